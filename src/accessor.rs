@@ -1,0 +1,268 @@
+//! Decoding accessors to `f32` (glTF 2.0 spec, section 3.6 "Binary Data Storage").
+//!
+//! Handles every component type, normalized integers (section 3.11's decoding formulas),
+//! `byteStride`, accessors without a buffer view (all zeros) and sparse substitution. Every
+//! byte range is checked against the bytes present before anything is allocated.
+
+use gltf::json::accessor::{ComponentType, Type};
+use gltf::json::validation::Checked;
+use gltf::json::Root;
+
+use crate::error::{Error, Result};
+
+#[derive(Debug)]
+/// An accessor's elements, decoded: `count * components` floats, element after element.
+pub struct Decoded {
+    pub values: Vec<f32>,
+    pub components: usize,
+}
+
+fn component_size(ct: ComponentType) -> usize {
+    match ct {
+        ComponentType::I8 | ComponentType::U8 => 1,
+        ComponentType::I16 | ComponentType::U16 => 2,
+        ComponentType::U32 | ComponentType::F32 => 4,
+    }
+}
+
+/// One component at `bytes[0..size]`, decoded as the spec says: floats as they are,
+/// normalized integers mapped to [0, 1] or [-1, 1], other integers as their value.
+fn decode(ct: ComponentType, normalized: bool, b: &[u8]) -> f32 {
+    match (ct, normalized) {
+        (ComponentType::F32, _) => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+        (ComponentType::I8, true) => (b[0] as i8 as f32 / 127.0).max(-1.0),
+        (ComponentType::U8, true) => b[0] as f32 / 255.0,
+        (ComponentType::I16, true) => (i16::from_le_bytes([b[0], b[1]]) as f32 / 32767.0).max(-1.0),
+        (ComponentType::U16, true) => u16::from_le_bytes([b[0], b[1]]) as f32 / 65535.0,
+        (ComponentType::U32, true) => {
+            u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32 / u32::MAX as f32
+        }
+        (ComponentType::I8, false) => b[0] as i8 as f32,
+        (ComponentType::U8, false) => b[0] as f32,
+        (ComponentType::I16, false) => i16::from_le_bytes([b[0], b[1]]) as f32,
+        (ComponentType::U16, false) => u16::from_le_bytes([b[0], b[1]]) as f32,
+        (ComponentType::U32, false) => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
+    }
+}
+
+/// The bytes of buffer view `view` from `offset` on, checked to hold `need` bytes.
+fn view_bytes<'a>(
+    root: &Root,
+    buffers: &'a [Vec<u8>],
+    view: usize,
+    offset: u64,
+    need: u64,
+) -> Result<&'a [u8]> {
+    let v = &root.buffer_views[view];
+    let buffer = &buffers[v.buffer.value()];
+    let view_start = v.byte_offset.map_or(0, |o| o.0);
+    let view_len = v.byte_length.0;
+    let view_end = view_start
+        .checked_add(view_len)
+        .filter(|&end| end <= buffer.len() as u64)
+        .ok_or_else(|| {
+            Error::invalid(format!(
+                "buffer view {view}: bytes {view_start}..+{view_len} run past the end of buffer {} ({} bytes)",
+                v.buffer.value(),
+                buffer.len()
+            ))
+        })?;
+    let start = view_start + offset;
+    let end = start.checked_add(need).filter(|&end| end <= view_end).ok_or_else(|| {
+        Error::invalid(format!(
+            "needs {need} bytes from byte {offset} of buffer view {view}, which is {view_len} bytes long"
+        ))
+    })?;
+    Ok(&buffer[start as usize..end as usize])
+}
+
+/// Decodes accessor `index` of `root` to floats.
+pub fn read_f32(root: &Root, buffers: &[Vec<u8>], index: usize) -> Result<Decoded> {
+    read_inner(root, buffers, index).map_err(|e| e.at(format!("accessor {index}")))
+}
+
+fn read_inner(root: &Root, buffers: &[Vec<u8>], index: usize) -> Result<Decoded> {
+    let acc = &root.accessors[index];
+    let (Checked::Valid(ct), Checked::Valid(ty)) = (&acc.component_type, &acc.type_) else {
+        return Err(Error::invalid("unknown componentType or type"));
+    };
+    let ct = ct.0;
+    let components = match ty {
+        Type::Scalar => 1,
+        Type::Vec2 => 2,
+        Type::Vec3 => 3,
+        Type::Vec4 => 4,
+        Type::Mat2 | Type::Mat3 | Type::Mat4 => {
+            return Err(Error::unsupported("matrix accessors are not animation data"))
+        }
+    };
+    let count = acc.count.0;
+    let size = component_size(ct) as u64;
+    let elem = size * components as u64;
+    // Output is 4 bytes a component whatever the input is; bound it before allocating.
+    let floats = count
+        .checked_mul(components as u64)
+        .filter(|&f| f <= (isize::MAX as u64) / 8)
+        .ok_or_else(|| Error::invalid(format!("count {count} is impossibly large")))?;
+
+    let mut values = match acc.buffer_view {
+        Some(view) => {
+            let stride = root.buffer_views[view.value()]
+                .byte_stride
+                .map_or(elem, |s| s.0 as u64);
+            if stride < elem {
+                return Err(Error::invalid(format!(
+                    "byteStride {stride} of buffer view {} is less than the element size {elem}",
+                    view.value()
+                )));
+            }
+            let need = if count == 0 {
+                0
+            } else {
+                stride * (count - 1) + elem
+            };
+            let offset = acc.byte_offset.map_or(0, |o| o.0);
+            let bytes = view_bytes(root, buffers, view.value(), offset, need)?;
+            let mut values = Vec::with_capacity(floats as usize);
+            for e in 0..count as usize {
+                let at = e * stride as usize;
+                for c in 0..components {
+                    let b = at + c * size as usize;
+                    values.push(decode(ct, acc.normalized, &bytes[b..b + size as usize]));
+                }
+            }
+            values
+        }
+        None => {
+            // Without a buffer view the elements are zeros; without sparse data either, the
+            // file claims `count` elements it does not hold, so bound the allocation.
+            if acc.sparse.is_none() || floats > (1 << 26) {
+                return Err(Error::invalid(format!(
+                    "has no bufferView and no sparse data to give its {count} elements"
+                )));
+            }
+            vec![0.0; floats as usize]
+        }
+    };
+
+    if let Some(sparse) = &acc.sparse {
+        let n = sparse.count.0;
+        if n > count {
+            return Err(Error::invalid(format!(
+                "sparse count {n} exceeds the accessor's count {count}"
+            )));
+        }
+        let Checked::Valid(ict) = &sparse.indices.component_type else {
+            return Err(Error::invalid("sparse indices: unknown componentType"));
+        };
+        let isize_ = component_size(ict.0) as u64;
+        let idx = view_bytes(
+            root,
+            buffers,
+            sparse.indices.buffer_view.value(),
+            sparse.indices.byte_offset.0,
+            n * isize_,
+        )
+        .map_err(|e| e.at("sparse indices"))?;
+        let vals = view_bytes(
+            root,
+            buffers,
+            sparse.values.buffer_view.value(),
+            sparse.values.byte_offset.0,
+            n * elem,
+        )
+        .map_err(|e| e.at("sparse values"))?;
+        for k in 0..n as usize {
+            let ib = &idx[k * isize_ as usize..(k + 1) * isize_ as usize];
+            let target = match ib.len() {
+                1 => ib[0] as u64,
+                2 => u16::from_le_bytes([ib[0], ib[1]]) as u64,
+                _ => u32::from_le_bytes([ib[0], ib[1], ib[2], ib[3]]) as u64,
+            };
+            if target >= count {
+                return Err(Error::invalid(format!(
+                    "sparse index {target} is out of range (count {count})"
+                )));
+            }
+            for c in 0..components {
+                let b = k * elem as usize + c * size as usize;
+                values[target as usize * components + c] =
+                    decode(ct, acc.normalized, &vals[b..b + size as usize]);
+            }
+        }
+    }
+    Ok(Decoded { values, components })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn root_with(accessor: serde_json::Value, views: serde_json::Value, len: usize) -> Root {
+        serde_json::from_value(serde_json::json!({
+            "asset": {"version": "2.0"},
+            "buffers": [{"byteLength": len}],
+            "bufferViews": views,
+            "accessors": [accessor],
+        }))
+        .unwrap()
+    }
+
+    #[test]
+    fn normalized_integers_follow_the_spec() {
+        // Spec 3.11: i8 -> max(c / 127, -1), u16 -> c / 65535.
+        let bytes = vec![0x80u8, 0x7F, 0x00, 0x01];
+        let root = root_with(
+            serde_json::json!({"bufferView": 0, "componentType": 5120, "normalized": true, "count": 1, "type": "VEC4"}),
+            serde_json::json!([{"buffer": 0, "byteLength": 4}]),
+            4,
+        );
+        let d = read_f32(&root, &[bytes], 0).unwrap();
+        assert_eq!(d.values, vec![-1.0, 1.0, 0.0, 1.0 / 127.0]);
+
+        let bytes = 65535u16.to_le_bytes().to_vec();
+        let root = root_with(
+            serde_json::json!({"bufferView": 0, "componentType": 5123, "normalized": true, "count": 1, "type": "SCALAR"}),
+            serde_json::json!([{"buffer": 0, "byteLength": 2}]),
+            2,
+        );
+        assert_eq!(read_f32(&root, &[bytes], 0).unwrap().values, vec![1.0]);
+    }
+
+    #[test]
+    fn stride_and_sparse_substitution() {
+        // Two VEC2 floats with a stride of 12 (4 padding bytes), then sparse: index 1 <- (7, 8).
+        let mut bytes = Vec::new();
+        for v in [1.0f32, 2.0, 99.0, 3.0, 4.0, 99.0] {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        bytes.extend_from_slice(&[1u8, 0, 0, 0]);
+        for v in [7.0f32, 8.0] {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        let root = root_with(
+            serde_json::json!({"bufferView": 0, "componentType": 5126, "count": 2, "type": "VEC2",
+                "sparse": {"count": 1, "indices": {"bufferView": 1, "componentType": 5121},
+                           "values": {"bufferView": 2}}}),
+            serde_json::json!([
+                {"buffer": 0, "byteLength": 24, "byteStride": 12},
+                {"buffer": 0, "byteOffset": 24, "byteLength": 1},
+                {"buffer": 0, "byteOffset": 28, "byteLength": 8}
+            ]),
+            36,
+        );
+        let d = read_f32(&root, &[bytes], 0).unwrap();
+        assert_eq!(d.values, vec![1.0, 2.0, 7.0, 8.0]);
+    }
+
+    #[test]
+    fn ranges_past_the_buffer_are_errors() {
+        let root = root_with(
+            serde_json::json!({"bufferView": 0, "componentType": 5126, "count": 1000000000, "type": "VEC3"}),
+            serde_json::json!([{"buffer": 0, "byteLength": 12}]),
+            12,
+        );
+        let err = read_f32(&root, &[vec![0; 12]], 0).unwrap_err().to_string();
+        assert!(err.starts_with("accessor 0: needs"), "{err}");
+    }
+}

@@ -1,0 +1,207 @@
+//! A fitted curve: the keys, plus how each segment between two keys is shaped.
+//!
+//! Every method of the paper yields, on each segment i (from key i to key i+1, local
+//! parameter u in [0, 1]), a polynomial of degree at most three. Such a polynomial is fixed
+//! by its end values and end derivatives, so every method is stored the same way: the keys
+//! and, per segment, the derivative dP/du at its start (`outgoing`) and end (`incoming`).
+//! Evaluation is then the Hermite form of eq. 5-8,
+//!
+//! ```text
+//! P(u) = [u³ u² u 1] · M · [P_i, P_{i+1}, P'_i, P'_{i+1}]ᵀ,
+//!        M = [[2, -2, 1, 1], [-3, 3, -2, -1], [0, 0, 1, 0], [1, 0, 0, 0]]     (eq. 7)
+//! ```
+//!
+//! Tangents are per unit of u, i.e. already scaled by the segment's duration, which is what
+//! makes one evaluator serve uniform (paper) and real (glTF) key times alike.
+
+/// Key times and values, borrowed from a track or a point series.
+#[derive(Clone, Copy, Debug)]
+pub struct Keys<'a> {
+    /// Strictly increasing. For a point series these are 0, 1, 2, ... (the paper's uniform
+    /// parameterisation).
+    pub times: &'a [f64],
+    /// `times.len() * dim` values, key after key.
+    pub values: &'a [f64],
+    pub dim: usize,
+}
+
+impl<'a> Keys<'a> {
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    pub fn value(&self, k: usize) -> &'a [f64] {
+        &self.values[k * self.dim..(k + 1) * self.dim]
+    }
+
+    /// Duration h_i = t_{i+1} - t_i of segment i.
+    pub fn h(&self, i: usize) -> f64 {
+        self.times[i + 1] - self.times[i]
+    }
+
+    /// The chord Δ_i = P_{i+1} - P_i of segment i, component `c`.
+    pub fn chord(&self, i: usize, c: usize) -> f64 {
+        self.values[(i + 1) * self.dim + c] - self.values[i * self.dim + c]
+    }
+}
+
+/// How the segments between keys are shaped.
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// Hold P_i until the next key (glTF STEP).
+    Step,
+    /// Eq. 1: (1 - u) P_i + u P_{i+1}.
+    Linear,
+    /// Eq. 6-8 with per-segment tangents dP/du, `(n - 1) * dim` each: `outgoing` at the
+    /// segment's start, `incoming` at its end.
+    Hermite {
+        outgoing: Vec<f64>,
+        incoming: Vec<f64>,
+    },
+}
+
+/// A curve through keys.
+#[derive(Clone, Debug)]
+pub struct Curve<'a> {
+    pub keys: Keys<'a>,
+    pub shape: Shape,
+}
+
+impl<'a> Curve<'a> {
+    pub fn new(keys: Keys<'a>, shape: Shape) -> Self {
+        if let Shape::Hermite { outgoing, incoming } = &shape {
+            let len = keys.len().saturating_sub(1) * keys.dim;
+            debug_assert_eq!(outgoing.len(), len);
+            debug_assert_eq!(incoming.len(), len);
+        }
+        Curve { keys, shape }
+    }
+
+    pub fn dim(&self) -> usize {
+        self.keys.dim
+    }
+
+    pub fn segments(&self) -> usize {
+        self.keys.len().saturating_sub(1)
+    }
+
+    /// Writes P(u) on segment `seg` into `out` (`dim` values). At u = 0 this is key `seg`
+    /// exactly; callers that need key `seg + 1` exactly take it from the keys.
+    #[inline]
+    pub fn eval_segment(&self, seg: usize, u: f64, out: &mut [f64]) {
+        let dim = self.keys.dim;
+        let p0 = &self.keys.values[seg * dim..(seg + 1) * dim];
+        let p1 = &self.keys.values[(seg + 1) * dim..(seg + 2) * dim];
+        match &self.shape {
+            Shape::Step => out.copy_from_slice(p0),
+            Shape::Linear => {
+                for c in 0..dim {
+                    out[c] = p0[c] + u * (p1[c] - p0[c]);
+                }
+            }
+            Shape::Hermite { outgoing, incoming } => {
+                let m0 = &outgoing[seg * dim..(seg + 1) * dim];
+                let m1 = &incoming[seg * dim..(seg + 1) * dim];
+                let u2 = u * u;
+                let u3 = u2 * u;
+                // The basis of eq. 7, applied column by column.
+                let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
+                let h01 = -2.0 * u3 + 3.0 * u2;
+                let h10 = u3 - 2.0 * u2 + u;
+                let h11 = u3 - u2;
+                for c in 0..dim {
+                    out[c] = h00 * p0[c] + h01 * p1[c] + h10 * m0[c] + h11 * m1[c];
+                }
+            }
+        }
+    }
+
+    /// The segment holding time `t` and the local parameter there. Times before the first
+    /// key map to u = 0 of segment 0, after the last to u = 1 of the last segment.
+    pub fn locate(&self, t: f64) -> (usize, f64) {
+        let times = self.keys.times;
+        let last = self.segments().saturating_sub(1);
+        let seg = times.partition_point(|&k| k <= t).saturating_sub(1).min(last);
+        let u = ((t - times[seg]) / (times[seg + 1] - times[seg])).clamp(0.0, 1.0);
+        (seg, u)
+    }
+
+    /// P(t) at a time. The value at the last key is that key.
+    pub fn eval(&self, t: f64, out: &mut [f64]) {
+        if self.keys.len() == 1 || t >= self.keys.times[self.keys.len() - 1] {
+            out.copy_from_slice(self.keys.value(self.keys.len() - 1));
+            return;
+        }
+        let (seg, u) = self.locate(t);
+        self.eval_segment(seg, u, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_basis_is_eq_7() {
+        // U^T M B with M from eq. 7, multiplied out independently of the basis functions.
+        let m = [
+            [2.0, -2.0, 1.0, 1.0],
+            [-3.0, 3.0, -2.0, -1.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0, 0.0],
+        ];
+        let (p0, p1, t0, t1) = (0.3, -1.2, 2.5, 0.7);
+        let keys = Keys {
+            times: &[0.0, 1.0],
+            values: &[p0, p1],
+            dim: 1,
+        };
+        let curve = Curve::new(
+            keys,
+            Shape::Hermite {
+                outgoing: vec![t0],
+                incoming: vec![t1],
+            },
+        );
+        for k in 0..=10 {
+            let u = k as f64 / 10.0;
+            let uv = [u * u * u, u * u, u, 1.0];
+            let b = [p0, p1, t0, t1];
+            let mut expect = 0.0;
+            for r in 0..4 {
+                for c in 0..4 {
+                    expect += uv[r] * m[r][c] * b[c];
+                }
+            }
+            let mut got = [0.0];
+            curve.eval_segment(0, u, &mut got);
+            assert!((got[0] - expect).abs() < 1e-12, "u={u}: {} vs {expect}", got[0]);
+        }
+    }
+
+    #[test]
+    fn locate_and_eval_at_times() {
+        let keys = Keys {
+            times: &[0.0, 1.0, 3.0],
+            values: &[0.0, 10.0, 30.0],
+            dim: 1,
+        };
+        let c = Curve::new(keys, Shape::Linear);
+        assert_eq!(c.locate(2.0), (1, 0.5));
+        assert_eq!(c.locate(1.0), (1, 0.0));
+        let mut v = [0.0];
+        c.eval(2.0, &mut v);
+        assert_eq!(v[0], 20.0);
+        c.eval(5.0, &mut v);
+        assert_eq!(v[0], 30.0);
+        let s = Curve::new(keys, Shape::Step);
+        s.eval(2.9, &mut v);
+        assert_eq!(v[0], 10.0);
+        s.eval(3.0, &mut v);
+        assert_eq!(v[0], 30.0);
+    }
+}

@@ -1,0 +1,251 @@
+//! Stage 1: load a glTF 2.0 asset (`.gltf` with external or data-URI resources, or `.glb`).
+//!
+//! The document is kept twice: as a `serde_json::Value`, so that everything the run does not
+//! change is written back exactly as it came (unknown extensions, extras, key order), and as
+//! the `gltf` crate's typed, validated [`Root`], which the later stages read.
+
+use std::path::{Path, PathBuf};
+
+use base64::Engine as _;
+use gltf::json::validation::{Error as RuleError, Validate};
+use gltf::json::Root;
+use serde_json::Value;
+
+use crate::error::{Context as _, Error, Result};
+use crate::glb;
+
+/// A loaded asset: its document and the bytes of every buffer.
+pub struct Asset {
+    pub path: PathBuf,
+    /// The folder that relative URIs resolve against.
+    pub base_dir: PathBuf,
+    /// The document as written, for lossless carry-over.
+    pub json: Value,
+    /// The same document, typed and validated.
+    pub root: Root,
+    /// The bytes of each buffer, exactly `byteLength` long.
+    pub buffers: Vec<Vec<u8>>,
+    /// Bytes read: the file and its external buffers.
+    pub input_bytes: u64,
+}
+
+impl Asset {
+    /// Loads and validates the asset at `path`.
+    pub fn open(path: &Path) -> Result<Asset> {
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        Self::from_bytes(path, &bytes).map_err(|e| e.in_file(path))
+    }
+
+    /// Loads an asset from bytes already read; `path` names it and locates its resources.
+    pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Asset> {
+        let base_dir = path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        let (json_bytes, bin) = if glb::is_glb(bytes) {
+            let chunks = glb::parse(bytes)?;
+            (chunks.json, chunks.bin)
+        } else {
+            (strip_bom(bytes), None)
+        };
+        let json: Value = serde_json::from_slice(json_bytes)
+            .map_err(|e| Error::format(format!("not glTF JSON: {e}")))?;
+        if !json.is_object() {
+            return Err(Error::format("not glTF JSON: the top level is not an object"));
+        }
+        let root: Root = serde_json::from_value(json.clone())
+            .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?;
+        validate(&root)?;
+        let mut asset = Asset {
+            path: path.to_path_buf(),
+            base_dir,
+            json,
+            root,
+            buffers: Vec::new(),
+            input_bytes: bytes.len() as u64,
+        };
+        asset.buffers = asset.resolve_buffers(bin)?;
+        Ok(asset)
+    }
+
+    fn resolve_buffers(&mut self, bin: Option<&[u8]>) -> Result<Vec<Vec<u8>>> {
+        let mut out = Vec::with_capacity(self.root.buffers.len());
+        for (i, buffer) in self.root.buffers.iter().enumerate() {
+            let place = format!("buffer {i}");
+            let declared = buffer.byte_length.0;
+            let mut data = match &buffer.uri {
+                None if i == 0 && bin.is_some() => bin.unwrap_or_default().to_vec(),
+                None => {
+                    return Err(Error::invalid(
+                        "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
+                    )
+                    .at(place))
+                }
+                Some(uri) => {
+                    let (data, external) = self.read_uri(uri).at(&place)?;
+                    if external {
+                        self.input_bytes += data.len() as u64;
+                    }
+                    data
+                }
+            };
+            if (data.len() as u64) < declared {
+                return Err(Error::invalid(format!(
+                    "byteLength is {declared} but only {} bytes are present",
+                    data.len()
+                ))
+                .at(place));
+            }
+            // A GLB chunk may carry up to 3 bytes of padding beyond byteLength.
+            data.truncate(declared as usize);
+            out.push(data);
+        }
+        Ok(out)
+    }
+
+    /// Reads what a URI names: a data URI's payload, or a file inside the asset's folder.
+    /// Returns the bytes and whether they came from an external file.
+    pub fn read_uri(&self, uri: &str) -> Result<(Vec<u8>, bool)> {
+        if let Some(rest) = uri.strip_prefix("data:") {
+            return decode_data_uri(rest).map(|d| (d, false));
+        }
+        let path = resolve_relative(&self.base_dir, uri)?;
+        let data = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+        Ok((data, true))
+    }
+}
+
+fn strip_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
+/// Runs the `gltf` crate's validation. Unknown entries of `extensionsRequired` are not an
+/// error here: this tool carries extensions over untouched, so it need not understand them.
+fn validate(root: &Root) -> Result<()> {
+    let mut problems = Vec::new();
+    root.validate(root, gltf::json::Path::new, &mut |path, error| {
+        let path = path().to_string();
+        let ignorable = matches!(error, RuleError::Unsupported)
+            && (path.starts_with("extensionsRequired") || path.contains("extensions"));
+        if !ignorable {
+            problems.push(format!("{path}: {error}"));
+        }
+    });
+    match problems.len() {
+        0 => Ok(()),
+        1 => Err(Error::invalid(format!("invalid glTF: {}", problems[0]))),
+        n => Err(Error::invalid(format!(
+            "invalid glTF: {} (and {} more problems)",
+            problems[0],
+            n - 1
+        ))),
+    }
+}
+
+/// Decodes the part of a data URI after `data:`: `[<mediatype>][;base64],<payload>`.
+fn decode_data_uri(rest: &str) -> Result<Vec<u8>> {
+    let (meta, payload) = rest
+        .split_once(',')
+        .ok_or_else(|| Error::invalid("data URI has no ',' before its payload"))?;
+    if !meta.ends_with(";base64") {
+        return Err(Error::unsupported(format!(
+            "data URI \"data:{meta},...\" is not base64-encoded"
+        )));
+    }
+    base64::engine::general_purpose::GeneralPurpose::new(
+        &base64::alphabet::STANDARD,
+        base64::engine::GeneralPurposeConfig::new()
+            .with_decode_padding_mode(base64::engine::DecodePaddingMode::Indifferent)
+            .with_decode_allow_trailing_bits(true),
+    )
+    .decode(payload.trim_end())
+    .map_err(|e| Error::invalid(format!("data URI \"data:{meta},...\": bad base64: {e}")))
+}
+
+/// Resolves a relative URI to a file inside `base_dir`. Absolute paths, `..` segments and
+/// URI schemes (`file:`, `http:`, ...) are refused: an asset may only read its own folder.
+pub fn resolve_relative(base_dir: &Path, uri: &str) -> Result<PathBuf> {
+    let refuse = |why: &str| Err(Error::request(format!("URI \"{uri}\" refused: {why}")));
+    let has_scheme = uri
+        .split_once(':')
+        .is_some_and(|(scheme, _)| {
+            !scheme.is_empty()
+                && scheme.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+                && scheme
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '.'))
+        });
+    if has_scheme {
+        return refuse("only relative file references and data URIs are allowed");
+    }
+    let decoded = percent_decode(uri).ok_or_else(|| {
+        Error::invalid(format!("URI \"{uri}\" has a bad percent-encoding"))
+    })?;
+    if decoded.starts_with('/') || decoded.starts_with('\\') {
+        return refuse("absolute paths are not allowed");
+    }
+    if decoded.split(['/', '\\']).any(|seg| seg == "..") {
+        return refuse("it leaves the asset's folder");
+    }
+    Ok(base_dir.join(decoded))
+}
+
+/// Decodes `%XX` escapes; `None` on a malformed escape or non-UTF-8 result.
+fn percent_decode(s: &str) -> Option<String> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn data_uris_decode_with_or_without_padding() {
+        assert_eq!(
+            decode_data_uri("application/octet-stream;base64,AAECAw==").unwrap(),
+            vec![0, 1, 2, 3]
+        );
+        assert_eq!(
+            decode_data_uri("application/gltf-buffer;base64,AAECAw").unwrap(),
+            vec![0, 1, 2, 3]
+        );
+        assert!(decode_data_uri("application/octet-stream;base64,@@@").is_err());
+        assert!(decode_data_uri("text/plain,hello").is_err());
+    }
+
+    #[test]
+    fn uris_stay_inside_the_folder() {
+        let base = Path::new("assets");
+        assert_eq!(
+            resolve_relative(base, "a%20b.bin").unwrap(),
+            Path::new("assets/a b.bin")
+        );
+        assert_eq!(
+            resolve_relative(base, "sub/x.bin").unwrap(),
+            Path::new("assets/sub/x.bin")
+        );
+        for bad in [
+            "../x.bin",
+            "sub/../../x.bin",
+            "/etc/passwd",
+            "file:///etc/passwd",
+            "http://example.com/x.bin",
+            "%2e%2e/x.bin",
+        ] {
+            assert!(resolve_relative(base, bad).is_err(), "{bad} accepted");
+        }
+    }
+}

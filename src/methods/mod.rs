@@ -1,0 +1,200 @@
+//! Stage 3: interpolation methods, one per file, behind one trait.
+//!
+//! A [`Method`] turns keys into a [`Curve`]. Adding a method is a new file with a type that
+//! implements the trait, and one line in [`REGISTRY`].
+//!
+//! The paper's methods are written for keys equally spaced in the parameter u. glTF keys
+//! have real times, so each method here has a *time-aware* form that reduces exactly to the
+//! paper's formula when the keys are equally spaced (NOTES.md, "Keyframes with real times");
+//! each method's documentation states both.
+
+use crate::curve::{Curve, Keys, Shape};
+use crate::error::Result;
+use crate::track::{Interpolation, Track};
+
+mod blended_parabolas;
+mod catmull_rom;
+mod hermite;
+mod linear;
+mod modified_catmull_rom;
+mod source;
+
+#[cfg(test)]
+mod paper_reference;
+
+pub use blended_parabolas::BlendedParabolas;
+pub use catmull_rom::CatmullRom;
+pub use hermite::Hermite;
+pub use linear::Linear;
+pub use modified_catmull_rom::ModifiedCatmullRom;
+pub use source::SourceInterpolation;
+
+/// The in- and out-tangents a CUBICSPLINE source carries, per unit of time, `n * dim` each.
+#[derive(Clone, Copy, Debug)]
+pub struct SourceTangents<'a> {
+    pub incoming: &'a [f64],
+    pub outgoing: &'a [f64],
+}
+
+/// What a method fits: the keys, and what the source says about them.
+#[derive(Clone, Copy, Debug)]
+pub struct Input<'a> {
+    pub keys: Keys<'a>,
+    pub interpolation: Interpolation,
+    pub tangents: Option<SourceTangents<'a>>,
+}
+
+impl<'a> Input<'a> {
+    /// The keys of a glTF track.
+    pub fn from_track(track: &'a Track) -> Self {
+        Input {
+            keys: Keys {
+                times: &track.times,
+                values: &track.values,
+                dim: track.dim,
+            },
+            interpolation: track.interpolation,
+            tangents: track.tangents.as_ref().map(|t| SourceTangents {
+                incoming: &t.incoming,
+                outgoing: &t.outgoing,
+            }),
+        }
+    }
+
+    /// A point series under the paper's uniform parameterisation: keys at 0, 1, 2, ...
+    pub fn series(times: &'a [f64], values: &'a [f64], dim: usize) -> Self {
+        Input {
+            keys: Keys { times, values, dim },
+            interpolation: Interpolation::Linear,
+            tangents: None,
+        }
+    }
+}
+
+/// An interpolation method.
+pub trait Method: Sync {
+    /// The name on the command line and in reports (`cm`, `bp`, ...).
+    fn name(&self) -> &'static str;
+    /// A one-line description for `--help` and reports.
+    fn summary(&self) -> &'static str;
+    /// Whether the method needs a source's own tangents (a point series has none).
+    fn needs_source(&self) -> bool {
+        false
+    }
+    /// Fits the curve through `input`'s keys. Every key is on the curve.
+    fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>>;
+}
+
+/// Every method, in the order `--help` lists them.
+pub static REGISTRY: &[&dyn Method] = &[
+    &Linear,
+    &Hermite,
+    &CatmullRom,
+    &ModifiedCatmullRom,
+    &BlendedParabolas,
+    &SourceInterpolation,
+];
+
+/// The method called `name`.
+pub fn by_name(name: &str) -> Option<&'static dyn Method> {
+    REGISTRY.iter().copied().find(|m| m.name() == name)
+}
+
+/// The names of all methods, for usage messages.
+pub fn names() -> Vec<&'static str> {
+    REGISTRY.iter().map(|m| m.name()).collect()
+}
+
+/// Per-segment tangent storage while a method fills it in.
+pub(crate) struct TangentBuf {
+    dim: usize,
+    outgoing: Vec<f64>,
+    incoming: Vec<f64>,
+}
+
+impl TangentBuf {
+    pub(crate) fn new(keys: &Keys<'_>) -> Self {
+        let len = keys.len().saturating_sub(1) * keys.dim;
+        TangentBuf {
+            dim: keys.dim,
+            outgoing: vec![0.0; len],
+            incoming: vec![0.0; len],
+        }
+    }
+
+    /// dP/du at the start of segment `seg`.
+    pub(crate) fn outgoing(&mut self, seg: usize) -> &mut [f64] {
+        &mut self.outgoing[seg * self.dim..(seg + 1) * self.dim]
+    }
+
+    /// dP/du at the end of segment `seg`.
+    pub(crate) fn incoming(&mut self, seg: usize) -> &mut [f64] {
+        &mut self.incoming[seg * self.dim..(seg + 1) * self.dim]
+    }
+
+    pub(crate) fn into_shape(self) -> Shape {
+        Shape::Hermite {
+            outgoing: self.outgoing,
+            incoming: self.incoming,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn registry_names_are_unique_and_found() {
+        let names = names();
+        for (i, n) in names.iter().enumerate() {
+            assert!(!names[..i].contains(n), "{n} twice");
+            assert_eq!(by_name(n).unwrap().name(), *n);
+        }
+        assert!(by_name("nope").is_none());
+    }
+
+    /// Every method, on non-uniform keys, passes through every key (u = 0 and u = 1 of each
+    /// segment), for n = 2, 3, 4 and more.
+    #[test]
+    fn every_curve_passes_through_its_keys() {
+        let times = [0.0, 0.1, 0.35, 0.4, 1.0, 1.7, 1.75];
+        let values = [
+            0.0, 1.0, 2.0, 1.5, -0.5, 3.0, 0.2, 0.3, 0.1, -1.0, 2.0, 4.0, 0.0, 0.0, 0.0, 5.0,
+            -2.0, 1.0, 5.5, -2.5, 1.5,
+        ];
+        let tangents = [0.7; 21];
+        for n in 2..=7 {
+            let input = Input {
+                keys: Keys {
+                    times: &times[..n],
+                    values: &values[..3 * n],
+                    dim: 3,
+                },
+                interpolation: Interpolation::CubicSpline,
+                tangents: Some(SourceTangents {
+                    incoming: &tangents[..3 * n],
+                    outgoing: &tangents[..3 * n],
+                }),
+            };
+            for method in REGISTRY {
+                let curve = method.fit(&input).unwrap();
+                let mut v = [0.0; 3];
+                for seg in 0..n - 1 {
+                    for (u, key) in [(0.0, seg), (1.0, seg + 1)] {
+                        curve.eval_segment(seg, u, &mut v);
+                        for c in 0..3 {
+                            let want = values[key * 3 + c];
+                            assert!(
+                                (v[c] - want).abs() < 1e-12,
+                                "{} n={n} seg={seg} u={u}: {} vs {want}",
+                                method.name(),
+                                v[c]
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,296 @@
+//! Stage 2: keyframe tracks, one per animation channel.
+//!
+//! A [`Track`] is keyframe *storage* only (times, values, source tangents, where it sits in
+//! the document); how to interpolate between the keys is the business of
+//! [`crate::methods`]. Values are widened to `f64` once, here, so that every method computes
+//! in double precision; they come back to `f32` only when written.
+
+use std::fmt;
+
+use gltf::json::animation::{Interpolation as JsonInterpolation, Property};
+use gltf::json::validation::Checked;
+use serde::Serialize;
+
+use crate::accessor;
+use crate::error::{Error, Result};
+use crate::load::Asset;
+
+/// The animated property of a channel (`channel.target.path`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Path {
+    Translation,
+    Rotation,
+    Scale,
+    Weights,
+}
+
+impl Path {
+    pub const ALL: [Path; 4] = [Path::Translation, Path::Rotation, Path::Scale, Path::Weights];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Path::Translation => "translation",
+            Path::Rotation => "rotation",
+            Path::Scale => "scale",
+            Path::Weights => "weights",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Path> {
+        Path::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// Components per key: fixed for TRS, the morph-target count for weights.
+    fn fixed_components(self) -> Option<usize> {
+        match self {
+            Path::Translation | Path::Scale => Some(3),
+            Path::Rotation => Some(4),
+            Path::Weights => None,
+        }
+    }
+}
+
+impl fmt::Display for Path {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A sampler's interpolation as the glTF spec defines it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "UPPERCASE")]
+pub enum Interpolation {
+    Linear,
+    Step,
+    #[serde(rename = "CUBICSPLINE")]
+    CubicSpline,
+}
+
+impl Interpolation {
+    pub fn name(self) -> &'static str {
+        match self {
+            Interpolation::Linear => "LINEAR",
+            Interpolation::Step => "STEP",
+            Interpolation::CubicSpline => "CUBICSPLINE",
+        }
+    }
+}
+
+/// Where a channel sits in the document.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Location {
+    pub animation: usize,
+    pub animation_name: Option<String>,
+    pub channel: usize,
+    pub sampler: usize,
+    pub node: usize,
+    pub node_name: Option<String>,
+    pub path: Path,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "animation {}", self.animation)?;
+        if let Some(name) = &self.animation_name {
+            write!(f, " {name:?}")?;
+        }
+        write!(f, ", channel {} (node {}", self.channel, self.node)?;
+        if let Some(name) = &self.node_name {
+            write!(f, " {name:?}")?;
+        }
+        write!(f, " {})", self.path)
+    }
+}
+
+/// The in- and out-tangents of a CUBICSPLINE sampler, per unit of *time* (the spec's a_k and
+/// b_k), `n * dim` each.
+#[derive(Clone, Debug)]
+pub struct Tangents {
+    pub incoming: Vec<f64>,
+    pub outgoing: Vec<f64>,
+}
+
+/// The keyframes of one channel.
+#[derive(Clone, Debug)]
+pub struct Track {
+    pub location: Location,
+    pub interpolation: Interpolation,
+    /// Key times in seconds, strictly increasing.
+    pub times: Vec<f64>,
+    /// Key values, `times.len() * dim`, key after key.
+    pub values: Vec<f64>,
+    /// Components per key.
+    pub dim: usize,
+    /// Present exactly when the source is CUBICSPLINE.
+    pub tangents: Option<Tangents>,
+}
+
+impl Track {
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    pub fn value(&self, k: usize) -> &[f64] {
+        &self.values[k * self.dim..(k + 1) * self.dim]
+    }
+
+    pub fn duration(&self) -> f64 {
+        match (self.times.first(), self.times.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        }
+    }
+}
+
+/// Where a channel sits, read from the (validated) document.
+pub fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<Location> {
+    let anim = &asset.root.animations[animation];
+    let ch = &anim.channels[channel];
+    let Checked::Valid(property) = &ch.target.path else {
+        return None;
+    };
+    let path = match property {
+        Property::Translation => Path::Translation,
+        Property::Rotation => Path::Rotation,
+        Property::Scale => Path::Scale,
+        Property::MorphTargetWeights => Path::Weights,
+    };
+    let node = ch.target.node.value();
+    Some(Location {
+        animation,
+        animation_name: anim.name.clone(),
+        channel,
+        sampler: ch.sampler.value(),
+        node,
+        node_name: asset.root.nodes[node].name.clone(),
+        path,
+    })
+}
+
+/// Every channel of the asset, in document order, with its location.
+pub fn channels(asset: &Asset) -> impl Iterator<Item = Location> + '_ {
+    asset
+        .root
+        .animations
+        .iter()
+        .enumerate()
+        .flat_map(move |(a, anim)| (0..anim.channels.len()).filter_map(move |c| locate(asset, a, c)))
+}
+
+/// Reads the keyframes of the channel at `location`, checking them as the spec requires:
+/// float key times that are finite and strictly increasing, finite values, and an output
+/// count that matches the input count.
+pub fn read(asset: &Asset, location: Location) -> Result<Track> {
+    read_inner(asset, &location).map_err(|e| e.at(&location))
+}
+
+fn read_inner(asset: &Asset, location: &Location) -> Result<Track> {
+    let sampler = &asset.root.animations[location.animation].samplers[location.sampler];
+    let interpolation = match sampler.interpolation {
+        Checked::Valid(JsonInterpolation::Linear) => Interpolation::Linear,
+        Checked::Valid(JsonInterpolation::Step) => Interpolation::Step,
+        Checked::Valid(JsonInterpolation::CubicSpline) => Interpolation::CubicSpline,
+        Checked::Invalid => return Err(Error::invalid("unknown sampler interpolation")),
+    };
+    let input_index = sampler.input.value();
+    let output_index = sampler.output.value();
+
+    let input = accessor::read_f32(&asset.root, &asset.buffers, input_index)?;
+    if input.components != 1 {
+        return Err(Error::invalid("key times must be a SCALAR accessor")
+            .at(format!("accessor {input_index}")));
+    }
+    let times: Vec<f64> = input.values.iter().map(|&t| t as f64).collect();
+    if times.is_empty() {
+        return Err(Error::invalid("has no keys").at(format!("accessor {input_index}")));
+    }
+    for (k, w) in times.windows(2).enumerate() {
+        if !(w[1] > w[0]) {
+            return Err(Error::invalid(format!(
+                "key times must increase: key {} is at {} s, key {} at {} s",
+                k,
+                w[0],
+                k + 1,
+                w[1]
+            ))
+            .at(format!("accessor {input_index}")));
+        }
+    }
+    if let Some(k) = times.iter().position(|t| !t.is_finite()) {
+        return Err(Error::invalid(format!("key time {k} is not finite"))
+            .at(format!("accessor {input_index}")));
+    }
+
+    let output = accessor::read_f32(&asset.root, &asset.buffers, output_index)?;
+    let n = times.len();
+    let per_key = if interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+    let elements = output.values.len() / output.components.max(1);
+    let out_place = format!("accessor {output_index}");
+    let dim = match location.path.fixed_components() {
+        Some(dim) => {
+            if output.components != dim || elements != n * per_key {
+                return Err(Error::invalid(format!(
+                    "{} output must hold {} elements of {dim} components ({} keys{}), found {} of {}",
+                    location.path,
+                    n * per_key,
+                    n,
+                    if per_key == 3 { " x in-tangent, value, out-tangent" } else { "" },
+                    elements,
+                    output.components
+                ))
+                .at(out_place));
+            }
+            dim
+        }
+        None => {
+            let floats = output.values.len();
+            if output.components != 1 || floats % (n * per_key) != 0 || floats == 0 {
+                return Err(Error::invalid(format!(
+                    "weights output must be a SCALAR accessor with a multiple of {} elements, found {} of {}",
+                    n * per_key,
+                    elements,
+                    output.components
+                ))
+                .at(out_place));
+            }
+            floats / (n * per_key)
+        }
+    };
+    if let Some(k) = output.values.iter().position(|v| !v.is_finite()) {
+        return Err(
+            Error::invalid(format!("value {} of key {} is not finite", k % dim, k / dim / per_key))
+                .at(out_place),
+        );
+    }
+    let wide: Vec<f64> = output.values.iter().map(|&v| v as f64).collect();
+    let (values, tangents) = if per_key == 3 {
+        // CUBICSPLINE stores, per key, the in-tangent, the value, then the out-tangent.
+        let part = |which: usize| -> Vec<f64> {
+            wide.chunks_exact(3 * dim)
+                .flat_map(|key| key[which * dim..(which + 1) * dim].iter().copied())
+                .collect()
+        };
+        (
+            part(1),
+            Some(Tangents {
+                incoming: part(0),
+                outgoing: part(2),
+            }),
+        )
+    } else {
+        (wide, None)
+    };
+    Ok(Track {
+        location: location.clone(),
+        interpolation,
+        times,
+        values,
+        dim,
+        tangents,
+    })
+}
