@@ -7,11 +7,19 @@
 //! point series (the paper's own setting) and [`inspect`] lists what a file animates.
 
 pub mod accessor;
+pub mod atomic;
 pub mod curve;
 pub mod error;
 pub mod glb;
+pub mod inspect;
 pub mod load;
+pub mod measure;
 pub mod methods;
+pub mod pipeline;
+pub mod report;
+pub mod sampling;
+pub mod series;
 pub mod track;
+pub mod write;
 
 pub use error::{Error, ErrorKind, Result};

@@ -1,0 +1,447 @@
+//! Stage 5b: writing the new document.
+//!
+//! The output is the input's JSON with exactly these changes:
+//!
+//! - each resampled channel points to a new LINEAR sampler over two new float accessors
+//!   (key times with `min`/`max`, as the spec requires of sampler inputs, and values);
+//!   channels whose baked times are equal share one time accessor;
+//! - samplers, accessors and buffer views that only the replaced samplers used are dropped,
+//!   and every index that pointed past them is renumbered;
+//! - all binary data goes into one buffer (the GLB binary chunk, or one sibling `.bin`),
+//!   each kept buffer view copied whole; images stored as external files are embedded as
+//!   buffer views, so the output loads from wherever it is written.
+//!
+//! Everything else (meshes, skins, materials, cameras, extensions, extras, key order) is
+//! carried over as it was. Indices inside extensions this tool does not know cannot be
+//! renumbered, so when the file uses such an extension nothing old is dropped and nothing
+//! is renumbered (the replaced samplers' data then stays in the file, unused).
+
+use std::collections::HashMap;
+
+use serde_json::{json, Map, Value};
+
+use crate::error::{Error, Result};
+use crate::load::Asset;
+use crate::sampling::Samples;
+
+/// A channel to point at new baked samples.
+pub struct BakedChannel<'a> {
+    pub animation: usize,
+    pub channel: usize,
+    pub samples: &'a Samples,
+}
+
+/// The container to write.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Container {
+    /// One `.glb` file; the buffer is its binary chunk.
+    Glb,
+    /// A `.gltf` file whose buffer is the sibling file `bin_uri`.
+    Gltf { bin_uri: String },
+}
+
+/// The new document and its one buffer.
+pub struct Document {
+    pub json: Value,
+    pub bin: Vec<u8>,
+}
+
+impl Document {
+    /// The bytes of the main file (the `.glb`, or the `.gltf` text) and, for `.gltf`, of the
+    /// sibling buffer.
+    pub fn serialize(&self, container: &Container) -> (Vec<u8>, Option<Vec<u8>>) {
+        match container {
+            Container::Glb => {
+                let json = serde_json::to_vec(&self.json).expect("JSON values serialize");
+                let bin = (!self.bin.is_empty()).then_some(self.bin.as_slice());
+                (crate::glb::write(&json, bin), None)
+            }
+            Container::Gltf { .. } => {
+                let mut text = serde_json::to_vec_pretty(&self.json).expect("JSON values serialize");
+                text.push(b'\n');
+                (text, (!self.bin.is_empty()).then(|| self.bin.clone()))
+            }
+        }
+    }
+}
+
+/// Extensions known to hold no accessor or buffer-view index other than those
+/// [`ACCESSOR_REFS`] and [`VIEW_REFS`] renumber.
+const KNOWN_EXTENSIONS: &[&str] = &[
+    "KHR_draco_mesh_compression",
+    "KHR_lights_punctual",
+    "KHR_mesh_quantization",
+    "KHR_texture_basisu",
+    "KHR_texture_transform",
+    "KHR_xmp_json_ld",
+    "EXT_mesh_gpu_instancing",
+    "EXT_texture_webp",
+    "EXT_texture_avif",
+    "EXT_lights_image_based",
+    "MSFT_texture_dds",
+];
+
+fn is_known_extension(name: &str) -> bool {
+    name.starts_with("KHR_materials_") || KNOWN_EXTENSIONS.contains(&name)
+}
+
+/// A step of a path to index slots in the JSON: a named member, or every element of an
+/// array / every member of an object.
+#[derive(Clone, Copy)]
+enum Step {
+    Key(&'static str),
+    Each,
+}
+use Step::{Each, Key};
+
+/// Every place in a glTF document that holds an accessor index.
+const ACCESSOR_REFS: &[&[Step]] = &[
+    &[Key("meshes"), Each, Key("primitives"), Each, Key("attributes"), Each],
+    &[Key("meshes"), Each, Key("primitives"), Each, Key("indices")],
+    &[Key("meshes"), Each, Key("primitives"), Each, Key("targets"), Each, Each],
+    &[Key("skins"), Each, Key("inverseBindMatrices")],
+    &[Key("animations"), Each, Key("samplers"), Each, Key("input")],
+    &[Key("animations"), Each, Key("samplers"), Each, Key("output")],
+    &[Key("nodes"), Each, Key("extensions"), Key("EXT_mesh_gpu_instancing"), Key("attributes"), Each],
+];
+
+/// Every place that holds a buffer-view index.
+const VIEW_REFS: &[&[Step]] = &[
+    &[Key("accessors"), Each, Key("bufferView")],
+    &[Key("accessors"), Each, Key("sparse"), Key("indices"), Key("bufferView")],
+    &[Key("accessors"), Each, Key("sparse"), Key("values"), Key("bufferView")],
+    &[Key("images"), Each, Key("bufferView")],
+    &[Key("meshes"), Each, Key("primitives"), Each, Key("extensions"), Key("KHR_draco_mesh_compression"), Key("bufferView")],
+];
+
+fn visit(value: &mut Value, path: &[Step], f: &mut dyn FnMut(&mut Value)) {
+    match path.split_first() {
+        None => f(value),
+        Some((Key(k), rest)) => {
+            if let Some(v) = value.get_mut(*k) {
+                visit(v, rest, f);
+            }
+        }
+        Some((Each, rest)) => match value {
+            Value::Array(items) => items.iter_mut().for_each(|v| visit(v, rest, f)),
+            Value::Object(members) => members.values_mut().for_each(|v| visit(v, rest, f)),
+            _ => {}
+        },
+    }
+}
+
+fn for_each_index(root: &mut Value, refs: &[&[Step]], f: &mut dyn FnMut(&mut Value)) {
+    for path in refs {
+        visit(root, path, f);
+    }
+}
+
+/// How often each of `len` objects is referenced from `refs`.
+fn count_refs(root: &mut Value, refs: &[&[Step]], len: usize) -> Vec<usize> {
+    let mut counts = vec![0; len];
+    for_each_index(root, refs, &mut |v| {
+        if let Some(i) = v.as_u64() {
+            if let Some(c) = counts.get_mut(i as usize) {
+                *c += 1;
+            }
+        }
+    });
+    counts
+}
+
+/// Keeps the elements of the array `root[key]` whose `keep` is true and renumbers the
+/// references in `refs`. Returns the new index of each old one.
+fn compact(root: &mut Value, key: &str, refs: &[&[Step]], keep: &[bool]) -> Vec<Option<usize>> {
+    let mut next = 0;
+    let remap: Vec<Option<usize>> = keep
+        .iter()
+        .map(|&k| {
+            k.then(|| {
+                next += 1;
+                next - 1
+            })
+        })
+        .collect();
+    if let Some(Value::Array(items)) = root.get_mut(key) {
+        let mut i = 0;
+        items.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+    }
+    for_each_index(root, refs, &mut |v| {
+        if let Some(Some(new)) = v.as_u64().and_then(|i| remap.get(i as usize)) {
+            *v = json!(new);
+        }
+    });
+    remap
+}
+
+fn array_len(root: &Value, key: &str) -> usize {
+    root.get(key).and_then(Value::as_array).map_or(0, Vec::len)
+}
+
+/// Appends `bytes` to `bin` at an offset congruent to `align_like` modulo 16, so data keeps
+/// whatever alignment it had; returns the offset.
+fn append_aligned(bin: &mut Vec<u8>, bytes: &[u8], align_like: usize) -> usize {
+    let want = align_like % 16;
+    while bin.len() % 16 != want {
+        bin.push(0);
+    }
+    let at = bin.len();
+    bin.extend_from_slice(bytes);
+    at
+}
+
+fn sniff_image_mime(bytes: &[u8], uri: &str) -> Option<&'static str> {
+    let lower = uri.to_ascii_lowercase();
+    if bytes.starts_with(b"\x89PNG") || lower.ends_with(".png") {
+        Some("image/png")
+    } else if bytes.starts_with(&[0xFF, 0xD8]) || lower.ends_with(".jpg") || lower.ends_with(".jpeg") {
+        Some("image/jpeg")
+    } else if bytes.get(8..12) == Some(b"WEBP") || lower.ends_with(".webp") {
+        Some("image/webp")
+    } else if bytes.starts_with(b"\xABKTX 20") || lower.ends_with(".ktx2") {
+        Some("image/ktx2")
+    } else {
+        None
+    }
+}
+
+/// Builds the new document from `asset` with `baked` channels replaced.
+pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -> Result<Document> {
+    let mut root = asset.json.clone();
+    let extensions_used: Vec<String> = root
+        .get("extensionsUsed")
+        .and_then(Value::as_array)
+        .map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect())
+        .unwrap_or_default();
+    if extensions_used.iter().any(|e| e == "EXT_meshopt_compression") {
+        return Err(Error::unsupported(
+            "EXT_meshopt_compression: its compressed buffer views cannot be relocated yet",
+        ));
+    }
+    let may_renumber = extensions_used.iter().all(|e| is_known_extension(e));
+
+    let (accessor_count, view_count) = (array_len(&root, "accessors"), array_len(&root, "bufferViews"));
+    let accessors_before = count_refs(&mut root, ACCESSOR_REFS, accessor_count);
+    let views_before = count_refs(&mut root, VIEW_REFS, view_count);
+
+    // 1. Point each baked channel at a new sampler; its accessors are filled in at step 4.
+    let mut new_samplers = Vec::with_capacity(baked.len());
+    for b in baked {
+        let anim = &mut root["animations"][b.animation];
+        let samplers = anim["samplers"].as_array_mut().expect("validated: samplers array");
+        samplers.push(json!({"input": null, "output": null, "interpolation": "LINEAR"}));
+        let index = samplers.len() - 1;
+        anim["channels"][b.channel]["sampler"] = json!(index);
+        new_samplers.push(index);
+    }
+
+    // 2. Drop the samplers no channel uses any more (only in animations we changed).
+    let mut touched: Vec<usize> = baked.iter().map(|b| b.animation).collect();
+    touched.sort_unstable();
+    touched.dedup();
+    for &a in &touched {
+        let anim = &mut root["animations"][a];
+        let count = anim["samplers"].as_array().map_or(0, Vec::len);
+        let mut used = vec![false; count];
+        for ch in anim["channels"].as_array().into_iter().flatten() {
+            if let Some(s) = ch["sampler"].as_u64() {
+                used[s as usize] = true;
+            }
+        }
+        let channel_refs: &[&[Step]] = &[&[Key("channels"), Each, Key("sampler")]];
+        let remap = compact(anim, "samplers", channel_refs, &used);
+        for (b, slot) in baked.iter().zip(new_samplers.iter_mut()) {
+            if b.animation == a {
+                *slot = remap[*slot].expect("a new sampler is used by its channel");
+            }
+        }
+    }
+
+    // 3. Drop the accessors only the dropped samplers used.
+    let accessors_after = count_refs(&mut root, ACCESSOR_REFS, accessors_before.len());
+    let keep_accessor: Vec<bool> = accessors_before
+        .iter()
+        .zip(&accessors_after)
+        .map(|(&before, &after)| !may_renumber || before == 0 || after > 0)
+        .collect();
+    compact(&mut root, "accessors", ACCESSOR_REFS, &keep_accessor);
+
+    // 4. Append the new accessors (times shared between channels with equal times).
+    let mut bin = Vec::new();
+    let mut new_data = Vec::new();
+    let mut new_accessors = Vec::new();
+    let first_new = array_len(&root, "accessors");
+    let mut times_accessor: HashMap<Vec<u32>, usize> = HashMap::new();
+    for (b, &sampler) in baked.iter().zip(&new_samplers) {
+        let s = b.samples;
+        let bits: Vec<u32> = s.times.iter().map(|t| t.to_bits()).collect();
+        let input = *times_accessor.entry(bits).or_insert_with(|| {
+            let offset = new_data.len();
+            new_data.extend(s.times.iter().flat_map(|t| t.to_le_bytes()));
+            new_accessors.push(json!({
+                "bufferView": null, "byteOffset": offset, "componentType": 5126,
+                "count": s.len(), "type": "SCALAR",
+                "min": [s.times[0]], "max": [s.times[s.len() - 1]],
+            }));
+            first_new + new_accessors.len() - 1
+        });
+        let offset = new_data.len();
+        new_data.extend(s.values.iter().flat_map(|v| v.to_le_bytes()));
+        let ty = match s.dim {
+            1 => "SCALAR",
+            2 => "VEC2",
+            3 => "VEC3",
+            4 => "VEC4",
+            _ => unreachable!("TRS outputs have 3 or 4 components"),
+        };
+        new_accessors.push(json!({
+            "bufferView": null, "byteOffset": offset, "componentType": 5126,
+            "count": s.len(), "type": ty,
+        }));
+        let output = first_new + new_accessors.len() - 1;
+        let sampler = &mut root["animations"][b.animation]["samplers"][sampler];
+        sampler["input"] = json!(input);
+        sampler["output"] = json!(output);
+    }
+
+    // 5. Drop the buffer views only dropped accessors used.
+    let views_after = count_refs(&mut root, VIEW_REFS, views_before.len());
+    let keep_view: Vec<bool> = views_before
+        .iter()
+        .zip(&views_after)
+        .map(|(&before, &after)| !may_renumber || before == 0 || after > 0)
+        .collect();
+    compact(&mut root, "bufferViews", VIEW_REFS, &keep_view);
+
+    // 6. Lay out the one output buffer: kept views, embedded images, then the new data.
+    let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
+    if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
+        for (view, &old) in views.iter_mut().zip(&kept_views) {
+            let source = &asset.root.buffer_views[old];
+            let data = &asset.buffers[source.buffer.value()];
+            let start = source.byte_offset.map_or(0, |o| o.0) as usize;
+            let end = start + source.byte_length.0 as usize;
+            let bytes = data.get(start..end).ok_or_else(|| {
+                Error::invalid(format!(
+                    "buffer view {old}: bytes {start}..{end} run past the end of buffer {}",
+                    source.buffer.value()
+                ))
+            })?;
+            let at = append_aligned(&mut bin, bytes, start);
+            view["buffer"] = json!(0);
+            view["byteOffset"] = json!(at);
+        }
+    }
+    embed_external_images(asset, &mut root, &mut bin)?;
+    if !new_accessors.is_empty() {
+        let at = append_aligned(&mut bin, &new_data, 0);
+        let views = root
+            .as_object_mut()
+            .expect("validated: object")
+            .entry("bufferViews")
+            .or_insert_with(|| json!([]))
+            .as_array_mut()
+            .expect("validated: bufferViews array");
+        views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": new_data.len()}));
+        let view = views.len() - 1;
+        let accessors = root
+            .as_object_mut()
+            .expect("validated: object")
+            .entry("accessors")
+            .or_insert_with(|| json!([]))
+            .as_array_mut()
+            .expect("validated: accessors array");
+        for mut a in new_accessors {
+            a["bufferView"] = json!(view);
+            accessors.push(a);
+        }
+    }
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+
+    let object = root.as_object_mut().expect("validated: object");
+    if bin.is_empty() {
+        object.remove("buffers");
+        object.remove("bufferViews");
+    } else {
+        let mut buffer = Map::new();
+        buffer.insert("byteLength".into(), json!(bin.len()));
+        if let Container::Gltf { bin_uri } = container {
+            buffer.insert("uri".into(), json!(bin_uri));
+        }
+        object.insert("buffers".into(), json!([buffer]));
+    }
+    Ok(Document { json: root, bin })
+}
+
+/// Moves images stored in external files into the buffer, as buffer views with a MIME type.
+fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut Vec<u8>) -> Result<()> {
+    let count = array_len(root, "images");
+    for i in 0..count {
+        let Some(uri) = root["images"][i]["uri"].as_str().map(String::from) else {
+            continue;
+        };
+        if uri.starts_with("data:") {
+            continue;
+        }
+        let (bytes, _) = asset.read_uri(&uri).map_err(|e| e.at(format!("image {i}")))?;
+        let mime = root["images"][i]["mimeType"]
+            .as_str()
+            .map(String::from)
+            .or_else(|| sniff_image_mime(&bytes, &uri).map(String::from));
+        let Some(mime) = mime else {
+            return Err(Error::unsupported(format!(
+                "cannot tell the MIME type of \"{uri}\" to embed it"
+            ))
+            .at(format!("image {i}")));
+        };
+        let at = append_aligned(bin, &bytes, 0);
+        let views = root
+            .as_object_mut()
+            .expect("validated: object")
+            .entry("bufferViews")
+            .or_insert_with(|| json!([]))
+            .as_array_mut()
+            .expect("validated: bufferViews array");
+        views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": bytes.len()}));
+        let view = views.len() - 1;
+        let image = root["images"][i].as_object_mut().expect("validated: image object");
+        image.remove("uri");
+        image.insert("bufferView".into(), json!(view));
+        image.insert("mimeType".into(), json!(mime));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compaction_renumbers_every_reference() {
+        let mut root = json!({
+            "accessors": [{"n": 0}, {"n": 1}, {"n": 2}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 2}, "indices": 0,
+                                       "targets": [{"POSITION": 2}]}]}],
+            "skins": [{"inverseBindMatrices": 0}],
+        });
+        let remap = compact(&mut root, "accessors", ACCESSOR_REFS, &[true, false, true]);
+        assert_eq!(remap, vec![Some(0), None, Some(1)]);
+        assert_eq!(root["accessors"], json!([{"n": 0}, {"n": 2}]));
+        assert_eq!(root["meshes"][0]["primitives"][0]["attributes"]["POSITION"], 1);
+        assert_eq!(root["meshes"][0]["primitives"][0]["targets"][0]["POSITION"], 1);
+        assert_eq!(root["meshes"][0]["primitives"][0]["indices"], 0);
+        assert_eq!(root["skins"][0]["inverseBindMatrices"], 0);
+    }
+
+    #[test]
+    fn aligned_append_keeps_alignment_class() {
+        let mut bin = vec![1, 2, 3];
+        assert_eq!(append_aligned(&mut bin, &[9], 20), 4);
+        assert_eq!(append_aligned(&mut bin, &[9], 0), 16);
+    }
+}
