@@ -93,7 +93,9 @@ fn read_inner(root: &Root, buffers: &[Vec<u8>], index: usize) -> Result<Decoded>
         Type::Vec3 => 3,
         Type::Vec4 => 4,
         Type::Mat2 | Type::Mat3 | Type::Mat4 => {
-            return Err(Error::unsupported("matrix accessors are not animation data"))
+            return Err(Error::unsupported(
+                "matrix accessors are not animation data",
+            ))
         }
     };
     let count = acc.count.0;

@@ -125,7 +125,10 @@ impl<'a> Curve<'a> {
     pub fn locate(&self, t: f64) -> (usize, f64) {
         let times = self.keys.times;
         let last = self.segments().saturating_sub(1);
-        let seg = times.partition_point(|&k| k <= t).saturating_sub(1).min(last);
+        let seg = times
+            .partition_point(|&k| k <= t)
+            .saturating_sub(1)
+            .min(last);
         let u = ((t - times[seg]) / (times[seg + 1] - times[seg])).clamp(0.0, 1.0);
         (seg, u)
     }
@@ -179,7 +182,11 @@ mod tests {
             }
             let mut got = [0.0];
             curve.eval_segment(0, u, &mut got);
-            assert!((got[0] - expect).abs() < 1e-12, "u={u}: {} vs {expect}", got[0]);
+            assert!(
+                (got[0] - expect).abs() < 1e-12,
+                "u={u}: {} vs {expect}",
+                got[0]
+            );
         }
     }
 

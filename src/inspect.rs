@@ -27,9 +27,19 @@ pub fn listing(asset: &Asset) -> Result<String> {
             .filter(|l| l.animation == a)
             .map(|l| track::read(asset, l.clone()))
             .collect::<Result<Vec<_>>>()?;
-        let start = tracks.iter().map(|t| t.times[0]).fold(f64::INFINITY, f64::min);
-        let end = tracks.iter().map(|t| t.times[t.len() - 1]).fold(f64::NEG_INFINITY, f64::max);
-        let name = anim.name.as_deref().map(|n| format!(" {n:?}")).unwrap_or_default();
+        let start = tracks
+            .iter()
+            .map(|t| t.times[0])
+            .fold(f64::INFINITY, f64::min);
+        let end = tracks
+            .iter()
+            .map(|t| t.times[t.len() - 1])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let name = anim
+            .name
+            .as_deref()
+            .map(|n| format!(" {n:?}"))
+            .unwrap_or_default();
         let _ = write!(s, "animation {a}{name}: {} channels", anim.channels.len());
         if tracks.is_empty() {
             let _ = writeln!(s);

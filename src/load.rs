@@ -51,7 +51,9 @@ impl Asset {
         let json: Value = serde_json::from_slice(json_bytes)
             .map_err(|e| Error::format(format!("not glTF JSON: {e}")))?;
         if !json.is_object() {
-            return Err(Error::format("not glTF JSON: the top level is not an object"));
+            return Err(Error::format(
+                "not glTF JSON: the top level is not an object",
+            ));
         }
         let root: Root = serde_json::from_value(json.clone())
             .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?;
@@ -75,12 +77,10 @@ impl Asset {
             let declared = buffer.byte_length.0;
             let mut data = match &buffer.uri {
                 None if i == 0 && bin.is_some() => bin.unwrap_or_default().to_vec(),
-                None => {
-                    return Err(Error::invalid(
-                        "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
-                    )
-                    .at(place))
-                }
+                None => return Err(Error::invalid(
+                    "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
+                )
+                .at(place)),
                 Some(uri) => {
                     let (data, external) = self.read_uri(uri).at(&place)?;
                     if external {
@@ -166,21 +166,21 @@ fn decode_data_uri(rest: &str) -> Result<Vec<u8>> {
 /// URI schemes (`file:`, `http:`, ...) are refused: an asset may only read its own folder.
 pub fn resolve_relative(base_dir: &Path, uri: &str) -> Result<PathBuf> {
     let refuse = |why: &str| Err(Error::request(format!("URI \"{uri}\" refused: {why}")));
-    let has_scheme = uri
-        .split_once(':')
-        .is_some_and(|(scheme, _)| {
-            !scheme.is_empty()
-                && scheme.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
-                && scheme
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '.'))
-        });
+    let has_scheme = uri.split_once(':').is_some_and(|(scheme, _)| {
+        !scheme.is_empty()
+            && scheme
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic())
+            && scheme
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '.'))
+    });
     if has_scheme {
         return refuse("only relative file references and data URIs are allowed");
     }
-    let decoded = percent_decode(uri).ok_or_else(|| {
-        Error::invalid(format!("URI \"{uri}\" has a bad percent-encoding"))
-    })?;
+    let decoded = percent_decode(uri)
+        .ok_or_else(|| Error::invalid(format!("URI \"{uri}\" has a bad percent-encoding")))?;
     if decoded.starts_with('/') || decoded.starts_with('\\') {
         return refuse("absolute paths are not allowed");
     }

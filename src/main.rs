@@ -64,7 +64,7 @@ struct ResampleArgs {
     /// The input .gltf or .glb file (never modified).
     input: PathBuf,
     /// The output file: .glb, or .gltf with a sibling .bin.
-    #[arg(short, long)]
+    #[arg(short, long, value_parser = parse_output)]
     output: PathBuf,
     #[command(flatten)]
     common: Common,
@@ -108,6 +108,13 @@ fn parse_du(s: &str) -> Result<f64, String> {
     }
 }
 
+fn parse_output(s: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(s);
+    pipeline::container_for(&path)
+        .map(|_| path)
+        .map_err(|_| format!("{s:?} must end in .glb or .gltf"))
+}
+
 fn parse_path(s: &str) -> Result<Path, String> {
     match Path::from_name(s) {
         Some(Path::Translation) => Ok(Path::Translation),
@@ -146,7 +153,10 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Curve(args) => curve(args),
         Command::Inspect { file } => {
             let asset = Asset::open(&file)?;
-            print!("{}", inspect::listing(&asset).map_err(|e| e.in_file(&file))?);
+            print!(
+                "{}",
+                inspect::listing(&asset).map_err(|e| e.in_file(&file))?
+            );
             Ok(())
         }
     }
@@ -166,7 +176,10 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
     if let Some(path) = &args.report {
         let mut bytes = serde_json::to_vec_pretty(&resampled.report).expect("reports serialize");
         bytes.push(b'\n');
-        extra.push(OutputFile { path: path.clone(), bytes });
+        extra.push(OutputFile {
+            path: path.clone(),
+            bytes,
+        });
     }
     let report = resampled.commit(extra)?;
     if !args.quiet {
@@ -186,20 +199,27 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
             s
         }
     };
-    let name = args.file.clone().unwrap_or_else(|| PathBuf::from("<stdin>"));
+    let name = args
+        .file
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("<stdin>"));
     let parsed = series::parse(&text).map_err(|e| e.in_file(&name))?;
     let method = method(&args.common.method);
     match &args.output {
         Some(path) => {
             let mut bytes = Vec::new();
             series::interpolate(&parsed, method, args.common.du, &mut bytes)?;
-            gltf_resample::atomic::write_all(&[OutputFile { path: path.clone(), bytes }])
+            gltf_resample::atomic::write_all(&[OutputFile {
+                path: path.clone(),
+                bytes,
+            }])
         }
         None => {
             let stdout = std::io::stdout();
             let mut lock = stdout.lock();
             series::interpolate(&parsed, method, args.common.du, &mut lock)?;
-            lock.flush().map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))
+            lock.flush()
+                .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))
         }
     }
 }

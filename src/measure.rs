@@ -11,8 +11,9 @@
 //! Each is given as the maximum and the root mean square over time,
 //! `rms = sqrt((1/T) ∫ |a(t) - b(t)|² dt)`. The integral uses Simpson's rule on
 //! [`SUBDIVISIONS`] sub-intervals of every interval compared; the maximum is taken over the
-//! same points and refined at the largest one by the vertex of the parabola through it and
-//! its neighbours, so that it is not underestimated (tests check it against brute force).
+//! same points and refined, in every interval that may hold the overall maximum, by a
+//! golden-section search around its largest point, so that it is not underestimated (tests
+//! check it against brute force).
 
 use serde::Serialize;
 
@@ -47,22 +48,24 @@ impl Accumulator {
         for j in 0..=n {
             let ej = err(j as f64 / n as f64);
             e[j] = ej;
-            let w = if j == 0 || j == n { 1.0 } else if j % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if j == 0 || j == n {
+                1.0
+            } else if j % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             simpson += w * ej * ej;
             if ej > e[best] {
                 best = j;
             }
         }
         let mut max = e[best];
-        if best > 0 && best < n {
-            // Vertex of the parabola through the largest sample and its neighbours.
-            let (a, b, c) = (e[best - 1], e[best], e[best + 1]);
-            let curvature = a - 2.0 * b + c;
-            if curvature < 0.0 {
-                let offset = 0.5 * (a - c) / curvature;
-                let s = (best as f64 + offset) / n as f64;
-                max = max.max(err(s.clamp(0.0, 1.0)));
-            }
+        // Only an interval that may hold the overall maximum is worth refining.
+        if max >= self.max && max > 0.0 {
+            let lo = best.saturating_sub(1) as f64 / n as f64;
+            let hi = (best + 1).min(n) as f64 / n as f64;
+            max = max.max(golden_section_max(&mut err, lo, hi));
         }
         self.max = self.max.max(max);
         self.integral_sq += simpson * dt / (3.0 * n as f64);
@@ -79,8 +82,36 @@ impl Accumulator {
     }
 }
 
+/// The maximum of a unimodal `f` on [lo, hi], by golden-section search.
+fn golden_section_max(f: &mut impl FnMut(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let mut a = hi - INV_PHI * (hi - lo);
+    let mut b = lo + INV_PHI * (hi - lo);
+    let (mut fa, mut fb) = (f(a), f(b));
+    for _ in 0..40 {
+        if fa < fb {
+            lo = a;
+            a = b;
+            fa = fb;
+            b = lo + INV_PHI * (hi - lo);
+            fb = f(b);
+        } else {
+            hi = b;
+            b = a;
+            fb = fa;
+            a = hi - INV_PHI * (hi - lo);
+            fa = f(a);
+        }
+    }
+    fa.max(fb)
+}
+
 fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// How far the LINEAR playback of `samples` strays from `curve`.

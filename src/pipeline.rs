@@ -119,11 +119,19 @@ fn run_on(
             _ => None,
         };
         if let Some((reason, n)) = reason {
-            skipped.push(SkippedChannel::new(&track.location, track.interpolation, n, reason));
+            skipped.push(SkippedChannel::new(
+                &track.location,
+                track.interpolation,
+                n,
+                reason,
+            ));
             continue;
         }
         let input = Input::from_track(&track);
-        let curve = options.method.fit(&input).map_err(|e| e.at(&track.location))?;
+        let curve = options
+            .method
+            .fit(&input)
+            .map_err(|e| e.at(&track.location))?;
         let source = SourceInterpolation.fit(&input)?;
         let samples = sampling::bake(&curve, options.du);
         let loc = &track.location;
@@ -194,10 +202,15 @@ mod tests {
 
     #[test]
     fn containers_by_extension() {
-        assert_eq!(container_for(FsPath::new("a/b.GLB")).unwrap(), Container::Glb);
+        assert_eq!(
+            container_for(FsPath::new("a/b.GLB")).unwrap(),
+            Container::Glb
+        );
         assert_eq!(
             container_for(FsPath::new("my walk.gltf")).unwrap(),
-            Container::Gltf { bin_uri: "my%20walk.bin".into() }
+            Container::Gltf {
+                bin_uri: "my%20walk.bin".into()
+            }
         );
         assert!(container_for(FsPath::new("x.obj")).is_err());
     }

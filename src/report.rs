@@ -86,7 +86,12 @@ pub struct SkippedChannel {
 }
 
 impl SkippedChannel {
-    pub fn new(location: &Location, interpolation: Interpolation, keys: usize, reason: &str) -> Self {
+    pub fn new(
+        location: &Location,
+        interpolation: Interpolation,
+        keys: usize,
+        reason: &str,
+    ) -> Self {
         SkippedChannel {
             animation: location.animation,
             animation_name: location.animation_name.clone(),
@@ -140,7 +145,11 @@ fn combine(parts: impl Iterator<Item = (ErrorStats, f64)>) -> ErrorStats {
         sum_sq += e.rms * e.rms * d;
         duration += d;
     }
-    let rms = if duration > 0.0 { (sum_sq / duration).sqrt() } else { 0.0 };
+    let rms = if duration > 0.0 {
+        (sum_sq / duration).sqrt()
+    } else {
+        0.0
+    };
     ErrorStats { max, rms }
 }
 
@@ -208,9 +217,16 @@ impl Report {
         let mut rows: Vec<&ChannelReport> = self.channels.iter().collect();
         let hidden = rows.len().saturating_sub(TABLE_ROWS);
         if hidden > 0 {
-            rows.sort_by(|a, b| b.deviation_from_source.max.total_cmp(&a.deviation_from_source.max));
+            rows.sort_by(|a, b| {
+                b.deviation_from_source
+                    .max
+                    .total_cmp(&a.deviation_from_source.max)
+            });
             rows.truncate(TABLE_ROWS);
-            let _ = writeln!(s, "the {TABLE_ROWS} channels that deviate most from their source:");
+            let _ = writeln!(
+                s,
+                "the {TABLE_ROWS} channels that deviate most from their source:"
+            );
         }
         if !rows.is_empty() {
             let _ = writeln!(

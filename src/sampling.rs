@@ -120,7 +120,11 @@ mod tests {
     fn bake_keeps_keys_and_counts() {
         let times = [0.0, 0.5, 1.25, 2.0];
         let values = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8];
-        let keys = Keys { times: &times, values: &values, dim: 2 };
+        let keys = Keys {
+            times: &times,
+            values: &values,
+            dim: 2,
+        };
         let curve = Curve::new(keys, Shape::Linear);
         for du in [1.0, 0.5, 0.3, 0.1, 0.01] {
             let s = bake(&curve, du);
@@ -128,7 +132,10 @@ mod tests {
             let steps = steps_per_segment(du);
             for k in 0..4 {
                 assert_eq!(s.times[k * steps], times[k] as f32);
-                assert_eq!(s.value(k * steps), &[values[2 * k] as f32, values[2 * k + 1] as f32]);
+                assert_eq!(
+                    s.value(k * steps),
+                    &[values[2 * k] as f32, values[2 * k + 1] as f32]
+                );
             }
             assert!(s.times.windows(2).all(|w| w[1] > w[0]));
         }
@@ -138,7 +145,11 @@ mod tests {
     fn keys_closer_than_f32_resolution_still_give_increasing_times() {
         let times = [1000.0, 1000.0 + 1e-4, 1001.0];
         let values = [0.0, 1.0, 2.0];
-        let keys = Keys { times: &times, values: &values, dim: 1 };
+        let keys = Keys {
+            times: &times,
+            values: &values,
+            dim: 1,
+        };
         let s = bake(&Curve::new(keys, Shape::Linear), 0.01);
         assert!(s.times.windows(2).all(|w| w[1] > w[0]));
         assert!(s.times.contains(&((1000.0 + 1e-4) as f32)));

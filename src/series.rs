@@ -72,11 +72,20 @@ pub fn parse(text: &str) -> Result<Series> {
     if values.is_empty() {
         return Err(Error::invalid("no data rows"));
     }
-    Ok(Series { header, values, dim })
+    Ok(Series {
+        header,
+        values,
+        dim,
+    })
 }
 
 /// Interpolates `series` with `method` at step ΔU and writes the points as CSV rows.
-pub fn interpolate(series: &Series, method: &dyn Method, du: f64, out: &mut dyn Write) -> Result<()> {
+pub fn interpolate(
+    series: &Series,
+    method: &dyn Method,
+    du: f64,
+    out: &mut dyn Write,
+) -> Result<()> {
     if method.needs_source() {
         return Err(Error::method(format!(
             "method {} needs a glTF source's interpolation or tangents; a point series has \
@@ -124,7 +133,10 @@ mod tests {
         assert_eq!(s.dim, 2);
         let err = parse("1,2\n3,abc\n").unwrap_err().to_string();
         assert_eq!(err, "line 2, column 2: \"abc\" is not a finite number");
-        assert!(parse("1,2\n3\n").unwrap_err().to_string().contains("line 2: 1 columns"));
+        assert!(parse("1,2\n3\n")
+            .unwrap_err()
+            .to_string()
+            .contains("line 2: 1 columns"));
         assert!(parse("# only\n").is_err());
     }
 

@@ -26,7 +26,12 @@ pub enum Path {
 }
 
 impl Path {
-    pub const ALL: [Path; 4] = [Path::Translation, Path::Rotation, Path::Scale, Path::Weights];
+    pub const ALL: [Path; 4] = [
+        Path::Translation,
+        Path::Rotation,
+        Path::Scale,
+        Path::Weights,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -179,7 +184,9 @@ pub fn channels(asset: &Asset) -> impl Iterator<Item = Location> + '_ {
         .animations
         .iter()
         .enumerate()
-        .flat_map(move |(a, anim)| (0..anim.channels.len()).filter_map(move |c| locate(asset, a, c)))
+        .flat_map(move |(a, anim)| {
+            (0..anim.channels.len()).filter_map(move |c| locate(asset, a, c))
+        })
 }
 
 /// Reads the keyframes of the channel at `location`, checking them as the spec requires:
@@ -209,8 +216,12 @@ fn read_inner(asset: &Asset, location: &Location) -> Result<Track> {
     if times.is_empty() {
         return Err(Error::invalid("has no keys").at(format!("accessor {input_index}")));
     }
+    if let Some(k) = times.iter().position(|t| !t.is_finite()) {
+        return Err(Error::invalid(format!("key time {k} is not finite"))
+            .at(format!("accessor {input_index}")));
+    }
     for (k, w) in times.windows(2).enumerate() {
-        if !(w[1] > w[0]) {
+        if w[1] <= w[0] {
             return Err(Error::invalid(format!(
                 "key times must increase: key {} is at {} s, key {} at {} s",
                 k,
@@ -221,14 +232,14 @@ fn read_inner(asset: &Asset, location: &Location) -> Result<Track> {
             .at(format!("accessor {input_index}")));
         }
     }
-    if let Some(k) = times.iter().position(|t| !t.is_finite()) {
-        return Err(Error::invalid(format!("key time {k} is not finite"))
-            .at(format!("accessor {input_index}")));
-    }
 
     let output = accessor::read_f32(&asset.root, &asset.buffers, output_index)?;
     let n = times.len();
-    let per_key = if interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+    let per_key = if interpolation == Interpolation::CubicSpline {
+        3
+    } else {
+        1
+    };
     let elements = output.values.len() / output.components.max(1);
     let out_place = format!("accessor {output_index}");
     let dim = match location.path.fixed_components() {
@@ -262,10 +273,12 @@ fn read_inner(asset: &Asset, location: &Location) -> Result<Track> {
         }
     };
     if let Some(k) = output.values.iter().position(|v| !v.is_finite()) {
-        return Err(
-            Error::invalid(format!("value {} of key {} is not finite", k % dim, k / dim / per_key))
-                .at(out_place),
-        );
+        return Err(Error::invalid(format!(
+            "value {} of key {} is not finite",
+            k % dim,
+            k / dim / per_key
+        ))
+        .at(out_place));
     }
     let wide: Vec<f64> = output.values.iter().map(|&v| v as f64).collect();
     let (values, tangents) = if per_key == 3 {

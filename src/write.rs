@@ -57,7 +57,8 @@ impl Document {
                 (crate::glb::write(&json, bin), None)
             }
             Container::Gltf { .. } => {
-                let mut text = serde_json::to_vec_pretty(&self.json).expect("JSON values serialize");
+                let mut text =
+                    serde_json::to_vec_pretty(&self.json).expect("JSON values serialize");
                 text.push(b'\n');
                 (text, (!self.bin.is_empty()).then(|| self.bin.clone()))
             }
@@ -96,22 +97,70 @@ use Step::{Each, Key};
 
 /// Every place in a glTF document that holds an accessor index.
 const ACCESSOR_REFS: &[&[Step]] = &[
-    &[Key("meshes"), Each, Key("primitives"), Each, Key("attributes"), Each],
+    &[
+        Key("meshes"),
+        Each,
+        Key("primitives"),
+        Each,
+        Key("attributes"),
+        Each,
+    ],
     &[Key("meshes"), Each, Key("primitives"), Each, Key("indices")],
-    &[Key("meshes"), Each, Key("primitives"), Each, Key("targets"), Each, Each],
+    &[
+        Key("meshes"),
+        Each,
+        Key("primitives"),
+        Each,
+        Key("targets"),
+        Each,
+        Each,
+    ],
     &[Key("skins"), Each, Key("inverseBindMatrices")],
     &[Key("animations"), Each, Key("samplers"), Each, Key("input")],
-    &[Key("animations"), Each, Key("samplers"), Each, Key("output")],
-    &[Key("nodes"), Each, Key("extensions"), Key("EXT_mesh_gpu_instancing"), Key("attributes"), Each],
+    &[
+        Key("animations"),
+        Each,
+        Key("samplers"),
+        Each,
+        Key("output"),
+    ],
+    &[
+        Key("nodes"),
+        Each,
+        Key("extensions"),
+        Key("EXT_mesh_gpu_instancing"),
+        Key("attributes"),
+        Each,
+    ],
 ];
 
 /// Every place that holds a buffer-view index.
 const VIEW_REFS: &[&[Step]] = &[
     &[Key("accessors"), Each, Key("bufferView")],
-    &[Key("accessors"), Each, Key("sparse"), Key("indices"), Key("bufferView")],
-    &[Key("accessors"), Each, Key("sparse"), Key("values"), Key("bufferView")],
+    &[
+        Key("accessors"),
+        Each,
+        Key("sparse"),
+        Key("indices"),
+        Key("bufferView"),
+    ],
+    &[
+        Key("accessors"),
+        Each,
+        Key("sparse"),
+        Key("values"),
+        Key("bufferView"),
+    ],
     &[Key("images"), Each, Key("bufferView")],
-    &[Key("meshes"), Each, Key("primitives"), Each, Key("extensions"), Key("KHR_draco_mesh_compression"), Key("bufferView")],
+    &[
+        Key("meshes"),
+        Each,
+        Key("primitives"),
+        Each,
+        Key("extensions"),
+        Key("KHR_draco_mesh_compression"),
+        Key("bufferView"),
+    ],
 ];
 
 fn visit(value: &mut Value, path: &[Step], f: &mut dyn FnMut(&mut Value)) {
@@ -197,7 +246,10 @@ fn sniff_image_mime(bytes: &[u8], uri: &str) -> Option<&'static str> {
     let lower = uri.to_ascii_lowercase();
     if bytes.starts_with(b"\x89PNG") || lower.ends_with(".png") {
         Some("image/png")
-    } else if bytes.starts_with(&[0xFF, 0xD8]) || lower.ends_with(".jpg") || lower.ends_with(".jpeg") {
+    } else if bytes.starts_with(&[0xFF, 0xD8])
+        || lower.ends_with(".jpg")
+        || lower.ends_with(".jpeg")
+    {
         Some("image/jpeg")
     } else if bytes.get(8..12) == Some(b"WEBP") || lower.ends_with(".webp") {
         Some("image/webp")
@@ -214,16 +266,26 @@ pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -
     let extensions_used: Vec<String> = root
         .get("extensionsUsed")
         .and_then(Value::as_array)
-        .map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect())
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect()
+        })
         .unwrap_or_default();
-    if extensions_used.iter().any(|e| e == "EXT_meshopt_compression") {
+    if extensions_used
+        .iter()
+        .any(|e| e == "EXT_meshopt_compression")
+    {
         return Err(Error::unsupported(
             "EXT_meshopt_compression: its compressed buffer views cannot be relocated yet",
         ));
     }
     let may_renumber = extensions_used.iter().all(|e| is_known_extension(e));
 
-    let (accessor_count, view_count) = (array_len(&root, "accessors"), array_len(&root, "bufferViews"));
+    let (accessor_count, view_count) = (
+        array_len(&root, "accessors"),
+        array_len(&root, "bufferViews"),
+    );
     let accessors_before = count_refs(&mut root, ACCESSOR_REFS, accessor_count);
     let views_before = count_refs(&mut root, VIEW_REFS, view_count);
 
@@ -231,7 +293,9 @@ pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -
     let mut new_samplers = Vec::with_capacity(baked.len());
     for b in baked {
         let anim = &mut root["animations"][b.animation];
-        let samplers = anim["samplers"].as_array_mut().expect("validated: samplers array");
+        let samplers = anim["samplers"]
+            .as_array_mut()
+            .expect("validated: samplers array");
         samplers.push(json!({"input": null, "output": null, "interpolation": "LINEAR"}));
         let index = samplers.len() - 1;
         anim["channels"][b.channel]["sampler"] = json!(index);
@@ -388,7 +452,9 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut Vec<u8>) -> 
         if uri.starts_with("data:") {
             continue;
         }
-        let (bytes, _) = asset.read_uri(&uri).map_err(|e| e.at(format!("image {i}")))?;
+        let (bytes, _) = asset
+            .read_uri(&uri)
+            .map_err(|e| e.at(format!("image {i}")))?;
         let mime = root["images"][i]["mimeType"]
             .as_str()
             .map(String::from)
@@ -409,7 +475,9 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut Vec<u8>) -> 
             .expect("validated: bufferViews array");
         views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": bytes.len()}));
         let view = views.len() - 1;
-        let image = root["images"][i].as_object_mut().expect("validated: image object");
+        let image = root["images"][i]
+            .as_object_mut()
+            .expect("validated: image object");
         image.remove("uri");
         image.insert("bufferView".into(), json!(view));
         image.insert("mimeType".into(), json!(mime));
@@ -432,8 +500,14 @@ mod tests {
         let remap = compact(&mut root, "accessors", ACCESSOR_REFS, &[true, false, true]);
         assert_eq!(remap, vec![Some(0), None, Some(1)]);
         assert_eq!(root["accessors"], json!([{"n": 0}, {"n": 2}]));
-        assert_eq!(root["meshes"][0]["primitives"][0]["attributes"]["POSITION"], 1);
-        assert_eq!(root["meshes"][0]["primitives"][0]["targets"][0]["POSITION"], 1);
+        assert_eq!(
+            root["meshes"][0]["primitives"][0]["attributes"]["POSITION"],
+            1
+        );
+        assert_eq!(
+            root["meshes"][0]["primitives"][0]["targets"][0]["POSITION"],
+            1
+        );
         assert_eq!(root["meshes"][0]["primitives"][0]["indices"], 0);
         assert_eq!(root["skins"][0]["inverseBindMatrices"], 0);
     }

@@ -100,7 +100,9 @@ mod tests {
             let values = &P[..2 * n];
             for (t0, h) in [(0.0, 1.0), (2.0, 1.0 / 30.0)] {
                 let times: Vec<f64> = (0..n).map(|k| t0 + h * k as f64).collect();
-                let curve = BlendedParabolas.fit(&Input::series(&times, values, 2)).unwrap();
+                let curve = BlendedParabolas
+                    .fit(&Input::series(&times, values, 2))
+                    .unwrap();
                 paper::assert_matches(&curve, values, |seg, u| paper::bp(values, 2, seg, u));
             }
         }
@@ -127,7 +129,9 @@ mod tests {
         assert!(end_gap > 0.1, "bp and cm should differ on the end segments");
         // And the production code agrees.
         let times: Vec<f64> = (0..n).map(|k| k as f64).collect();
-        let bp = BlendedParabolas.fit(&Input::series(&times, values, 2)).unwrap();
+        let bp = BlendedParabolas
+            .fit(&Input::series(&times, values, 2))
+            .unwrap();
         let cm = CatmullRom.fit(&Input::series(&times, values, 2)).unwrap();
         let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
         for seg in 1..n - 2 {
@@ -157,7 +161,9 @@ mod tests {
         let times = [0.0, 0.05, 0.3, 0.35, 0.9, 1.0];
         let values = [1.0, 0.0, 2.0, -1.0, 0.5, 0.7];
         let n = times.len();
-        let curve = BlendedParabolas.fit(&Input::series(&times, &values, 1)).unwrap();
+        let curve = BlendedParabolas
+            .fit(&Input::series(&times, &values, 1))
+            .unwrap();
         let r = |j: usize, t: f64| {
             lagrange(
                 [times[j], times[j + 1], times[j + 2]],
@@ -178,7 +184,11 @@ mod tests {
                     (1.0 - u) * r(seg - 1, t) + u * r(seg, t)
                 };
                 curve.eval_segment(seg, u, &mut got);
-                assert!((got[0] - want).abs() < 1e-12, "seg {seg} u {u}: {} vs {want}", got[0]);
+                assert!(
+                    (got[0] - want).abs() < 1e-12,
+                    "seg {seg} u {u}: {} vs {want}",
+                    got[0]
+                );
             }
         }
     }
@@ -188,7 +198,9 @@ mod tests {
         let f = |t: f64| 3.0 * t * t - 2.0 * t + 0.5;
         let times = [0.0, 0.02, 0.5, 0.51, 1.3, 2.0];
         let values: Vec<f64> = times.iter().map(|&t| f(t)).collect();
-        let curve = BlendedParabolas.fit(&Input::series(&times, &values, 1)).unwrap();
+        let curve = BlendedParabolas
+            .fit(&Input::series(&times, &values, 1))
+            .unwrap();
         let mut v = [0.0];
         for k in 0..=200 {
             let t = 2.0 * k as f64 / 200.0;

@@ -98,7 +98,9 @@ mod tests {
         let times = [0.0, 0.1, 0.5, 0.6, 1.4];
         let values = [0.0, 2.0, 1.0, 3.0, -1.0];
         let curve = CatmullRom.fit(&Input::series(&times, &values, 1)).unwrap();
-        let Shape::Hermite { outgoing, incoming } = &curve.shape else { panic!() };
+        let Shape::Hermite { outgoing, incoming } = &curve.shape else {
+            panic!()
+        };
         for i in 1..4 {
             let arriving = incoming[i - 1] / (times[i] - times[i - 1]);
             let leaving = outgoing[i] / (times[i + 1] - times[i]);
@@ -119,7 +121,9 @@ mod tests {
             assert!((v[0] - (2.0 * t + 1.0)).abs() < 1e-12);
         }
         // Eq. 10 on a line: zero end tangent.
-        let Shape::Hermite { outgoing, .. } = &curve.shape else { panic!() };
+        let Shape::Hermite { outgoing, .. } = &curve.shape else {
+            panic!()
+        };
         assert!(outgoing[0].abs() < 1e-12);
     }
 }

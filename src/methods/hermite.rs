@@ -73,9 +73,16 @@ mod tests {
         let a = [9.0, -1.0, 0.5];
         let b = [2.0, 4.0, 7.0];
         let input = Input {
-            keys: Keys { times: &times, values: &values, dim: 1 },
+            keys: Keys {
+                times: &times,
+                values: &values,
+                dim: 1,
+            },
             interpolation: Interpolation::CubicSpline,
-            tangents: Some(SourceTangents { incoming: &a, outgoing: &b }),
+            tangents: Some(SourceTangents {
+                incoming: &a,
+                outgoing: &b,
+            }),
         };
         let curve = Hermite.fit(&input).unwrap();
         for seg in 0..2 {
@@ -98,6 +105,8 @@ mod tests {
         let err = Hermite
             .fit(&Input::series(&[0.0, 1.0, 2.0], &[0.0, 1.0, 0.0], 1))
             .unwrap_err();
-        assert!(err.to_string().contains("needs the tangents of a CUBICSPLINE source"));
+        assert!(err
+            .to_string()
+            .contains("needs the tangents of a CUBICSPLINE source"));
     }
 }

@@ -41,7 +41,12 @@ impl Method for ModifiedCatmullRom {
             return Ok(Curve::new(keys, Shape::Linear));
         }
         let dim = keys.dim;
-        let length = |i: usize| (0..dim).map(|c| keys.chord(i, c).powi(2)).sum::<f64>().sqrt();
+        let length = |i: usize| {
+            (0..dim)
+                .map(|c| keys.chord(i, c).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
         let mut buf = TangentBuf::new(&keys);
         for i in 1..n - 1 {
             let chord: Vec<f64> = (0..dim)
@@ -52,9 +57,9 @@ impl Method for ModifiedCatmullRom {
                 continue; // zero chord, zero tangent (already zero)
             }
             let (left, right) = (length(i - 1) / chord_len, length(i) / chord_len);
-            for c in 0..dim {
-                buf.incoming(i - 1)[c] = left * chord[c];
-                buf.outgoing(i)[c] = right * chord[c];
+            for (c, &chord_c) in chord.iter().enumerate() {
+                buf.incoming(i - 1)[c] = left * chord_c;
+                buf.outgoing(i)[c] = right * chord_c;
             }
         }
         set_end_tangents(&keys, &mut buf);
@@ -75,7 +80,9 @@ mod tests {
         for n in 2..=7 {
             let values = &p[..2 * n];
             let times: Vec<f64> = (0..n).map(|k| k as f64 / 30.0).collect();
-            let curve = ModifiedCatmullRom.fit(&Input::series(&times, values, 2)).unwrap();
+            let curve = ModifiedCatmullRom
+                .fit(&Input::series(&times, values, 2))
+                .unwrap();
             paper::assert_matches(&curve, values, |seg, u| paper::cmp(values, 2, seg, u));
         }
     }
@@ -85,8 +92,12 @@ mod tests {
         // Points equally spaced along a line: |Δ| = |C| / 2, so CMP's tangents are eq. 9's.
         let times = [0.0, 1.0, 2.0, 3.0, 4.0];
         let values = [0.0, 0.0, 1.0, 2.0, 2.0, 4.0, 3.0, 6.0, 4.0, 8.0];
-        let cmp = ModifiedCatmullRom.fit(&Input::series(&times, &values, 2)).unwrap();
-        let cm = super::super::CatmullRom.fit(&Input::series(&times, &values, 2)).unwrap();
+        let cmp = ModifiedCatmullRom
+            .fit(&Input::series(&times, &values, 2))
+            .unwrap();
+        let cm = super::super::CatmullRom
+            .fit(&Input::series(&times, &values, 2))
+            .unwrap();
         let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
         for seg in 0..4 {
             for k in 0..=10 {

@@ -47,7 +47,10 @@ pub fn linear(p: &[f64], seg: usize, u: f64) -> Vec<f64> {
 
 pub fn linear_dim(p: &[f64], dim: usize, seg: usize, u: f64) -> Vec<f64> {
     let (a, b) = (point(p, dim, seg), point(p, dim, seg + 1));
-    a.iter().zip(b).map(|(a, b)| (1.0 - u) * a + u * b).collect()
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (1.0 - u) * a + u * b)
+        .collect()
 }
 
 /// Eq. 10, T_0 = (P_1 - (P_2 - P_1) - P_0) / 2, and its mirror image (NOTES.md).
@@ -121,12 +124,24 @@ pub fn cmp(p: &[f64], dim: usize, seg: usize, u: f64) -> Vec<f64> {
         if len == 0.0 {
             return vec![0.0; dim];
         }
-        let side = if right { norm(&diff(i + 1, i)) } else { norm(&diff(i, i - 1)) };
+        let side = if right {
+            norm(&diff(i + 1, i))
+        } else {
+            norm(&diff(i, i - 1))
+        };
         chord.iter().map(|c| side / len * c).collect()
     };
     let (t_first, t_last) = cm_end_tangents(p, dim);
-    let t0 = if seg == 0 { t_first } else { tangent(seg, true) };
-    let t1 = if seg + 2 == n { t_last } else { tangent(seg + 1, false) };
+    let t0 = if seg == 0 {
+        t_first
+    } else {
+        tangent(seg, true)
+    };
+    let t1 = if seg + 2 == n {
+        t_last
+    } else {
+        tangent(seg + 1, false)
+    };
     hermite(point(p, dim, seg), point(p, dim, seg + 1), &t0, &t1, u)
 }
 
@@ -155,11 +170,18 @@ pub fn bp(p: &[f64], dim: usize, seg: usize, u: f64) -> Vec<f64> {
     }
     let r = parabola(p, dim, seg - 1, 0.5 + u / 2.0);
     let s = parabola(p, dim, seg, u / 2.0);
-    r.iter().zip(s).map(|(r, s)| (1.0 - u) * r + u * s).collect()
+    r.iter()
+        .zip(s)
+        .map(|(r, s)| (1.0 - u) * r + u * s)
+        .collect()
 }
 
 /// Asserts that `curve` equals `reference(seg, u)` on every segment at u = 0, 0.05, ..., 1.
-pub fn assert_matches(curve: &Curve<'_>, values: &[f64], reference: impl Fn(usize, f64) -> Vec<f64>) {
+pub fn assert_matches(
+    curve: &Curve<'_>,
+    values: &[f64],
+    reference: impl Fn(usize, f64) -> Vec<f64>,
+) {
     let dim = curve.dim();
     let scale = values.iter().fold(1.0f64, |m, v| m.max(v.abs()));
     let mut got = vec![0.0; dim];

@@ -1,0 +1,132 @@
+//! Shared helpers of the integration tests: running the binary, validating every file it
+//! writes with the official Khronos glTF-Validator, and reading outputs back.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use gltf_resample::load::Asset;
+use gltf_resample::track::{self, Track};
+
+pub fn testdata(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("testdata")
+        .join(name)
+}
+
+/// A fresh, empty folder for one test's outputs.
+pub fn out_dir(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+pub fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gltf-resample"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs `resample` and asserts success; validates the output.
+pub fn resample_ok(args: &[&str], output: &Path) -> Output {
+    let mut all = vec!["resample"];
+    all.extend_from_slice(args);
+    let out_str = output.to_str().unwrap();
+    all.extend_from_slice(&["-o", out_str]);
+    let o = run(&all);
+    assert!(
+        o.status.success(),
+        "resample {args:?} failed: {}",
+        stderr(&o)
+    );
+    validate(&[output]);
+    o
+}
+
+/// Runs the Khronos glTF-Validator (npm `gltf-validator`) and fails on any error.
+pub fn validate(files: &[&Path]) {
+    let o = validator(files);
+    assert!(
+        o.status.success(),
+        "glTF-Validator found errors:\n{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        stderr(&o)
+    );
+}
+
+pub fn validator(files: &[&Path]) -> Output {
+    let interop = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/interop");
+    assert!(
+        interop.join("node_modules/gltf-validator").is_dir(),
+        "the validator is not installed: run `npm ci --prefix tests/interop` (see README)"
+    );
+    Command::new("node")
+        .arg(interop.join("validate.mjs"))
+        .args(files)
+        .output()
+        .expect("node runs")
+}
+
+/// Every channel of a file, read back with the library.
+pub fn tracks(path: &Path) -> Vec<Track> {
+    let asset = Asset::open(path).unwrap();
+    track::channels(&asset)
+        .map(|l| track::read(&asset, l).unwrap())
+        .collect()
+}
+
+pub fn report(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
+/// Writes a `.gltf` with one node per channel, each channel a translation, with the data in
+/// a data URI. `channels`: (times, values, interpolation); CUBICSPLINE values hold
+/// in-tangent, value, out-tangent per key as the spec lays them out.
+pub fn synthetic_gltf(path: &Path, channels: &[(Vec<f32>, Vec<f32>, &str)]) {
+    use base64::Engine as _;
+    let mut bin: Vec<u8> = Vec::new();
+    let (mut views, mut accessors, mut samplers, mut chans, mut nodes) =
+        (vec![], vec![], vec![], vec![], vec![]);
+    for (i, (times, values, interp)) in channels.iter().enumerate() {
+        for (data, ty) in [(times, "SCALAR"), (values, "VEC3")] {
+            let offset = bin.len();
+            bin.extend(data.iter().flat_map(|v| v.to_le_bytes()));
+            views.push(serde_json::json!({"buffer": 0, "byteOffset": offset, "byteLength": data.len() * 4}));
+            let count = if ty == "SCALAR" {
+                data.len()
+            } else {
+                data.len() / 3
+            };
+            let mut acc = serde_json::json!({"bufferView": views.len() - 1, "componentType": 5126, "count": count, "type": ty});
+            if ty == "SCALAR" {
+                acc["min"] = serde_json::json!([times[0]]);
+                acc["max"] = serde_json::json!([times[times.len() - 1]]);
+            }
+            accessors.push(acc);
+        }
+        samplers.push(
+            serde_json::json!({"input": 2 * i, "output": 2 * i + 1, "interpolation": interp}),
+        );
+        chans.push(serde_json::json!({"sampler": i, "target": {"node": i, "path": "translation"}}));
+        nodes.push(serde_json::json!({"name": format!("n{i}")}));
+    }
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(&bin)
+    );
+    let doc = serde_json::json!({
+        "asset": {"version": "2.0", "generator": "gltf-resample tests"},
+        "scene": 0, "scenes": [{"nodes": (0..nodes.len()).collect::<Vec<_>>()}],
+        "nodes": nodes,
+        "animations": [{"name": "synthetic", "samplers": samplers, "channels": chans}],
+        "accessors": accessors, "bufferViews": views,
+        "buffers": [{"byteLength": bin.len(), "uri": uri}],
+    });
+    std::fs::write(path, serde_json::to_vec_pretty(&doc).unwrap()).unwrap();
+}

@@ -1,0 +1,89 @@
+//! The report's errors against brute force: the max is not underestimated and the rms is
+//! the integral it claims to be.
+
+mod common;
+
+use common::testdata;
+use gltf_resample::load::Asset;
+use gltf_resample::measure;
+use gltf_resample::methods::{by_name, Input, Method};
+use gltf_resample::sampling;
+use gltf_resample::track;
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+#[test]
+fn reported_errors_match_brute_force() {
+    let asset = Asset::open(&testdata("linear_jitter.glb")).unwrap();
+    let location = track::channels(&asset)
+        .find(|l| l.path == track::Path::Translation)
+        .unwrap();
+    let track = track::read(&asset, location).unwrap();
+    let input = Input::from_track(&track);
+    for name in ["cm", "cmp", "bp"] {
+        let method: &dyn Method = by_name(name).unwrap();
+        let curve = method.fit(&input).unwrap();
+        let source = by_name("source").unwrap().fit(&input).unwrap();
+        let samples = sampling::bake(&curve, 0.5);
+        let bake = measure::baking_error(&curve, &samples);
+        let dev = measure::deviation(&curve, &source);
+
+        // Brute force: 4000 points per sample interval, plain Riemann sums.
+        let (mut max, mut sum, mut total) = (0.0f64, 0.0, 0.0);
+        let (mut on, mut off) = ([0.0; 3], [0.0; 3]);
+        let (mut dmax, mut dsum) = (0.0f64, 0.0);
+        let n = 4000;
+        for k in 0..samples.len() - 1 {
+            let (ta, tb) = (samples.times[k] as f64, samples.times[k + 1] as f64);
+            for j in 0..n {
+                let s = (j as f64 + 0.5) / n as f64;
+                let t = ta + s * (tb - ta);
+                curve.eval(t, &mut on);
+                for (c, o) in off.iter_mut().enumerate() {
+                    let (a, b) = (samples.value(k)[c] as f64, samples.value(k + 1)[c] as f64);
+                    *o = a + s * (b - a);
+                }
+                let e = dist(&on, &off);
+                max = max.max(e);
+                sum += e * e * (tb - ta) / n as f64;
+                source.eval(t, &mut off);
+                let d = dist(&on, &off);
+                dmax = dmax.max(d);
+                dsum += d * d * (tb - ta) / n as f64;
+            }
+            total += tb - ta;
+        }
+        let (rms, drms) = ((sum / total).sqrt(), (dsum / total).sqrt());
+        assert!(
+            bake.max >= max * (1.0 - 1e-6),
+            "{name}: baking max {} < brute {max}",
+            bake.max
+        );
+        assert!(
+            bake.max <= max * (1.0 + 1e-3),
+            "{name}: baking max {} > brute {max}",
+            bake.max
+        );
+        assert!(
+            (bake.rms - rms).abs() <= 1e-3 * rms,
+            "{name}: baking rms {} vs {rms}",
+            bake.rms
+        );
+        assert!(
+            dev.max >= dmax * (1.0 - 1e-6) && dev.max <= dmax * (1.0 + 1e-3),
+            "{name}: {} vs {dmax}",
+            dev.max
+        );
+        assert!(
+            (dev.rms - drms).abs() <= 1e-3 * drms,
+            "{name}: deviation rms {} vs {drms}",
+            dev.rms
+        );
+    }
+}
