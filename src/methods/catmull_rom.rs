@@ -8,7 +8,7 @@ use crate::error::Result;
 ///
 /// Paper form, keys equally spaced in u: Hermite (eq. 6-8) with the interior tangent
 /// `P'_i = (P_{i+1} - P_{i-1}) / 2` (eq. 9) as both in- and out-tangent, and the end tangents
-/// taken literally from eq. 10 and its mirror image (NOTES.md):
+/// taken literally from eq. 10 and its mirror image (docs/paper-notes.md):
 ///
 /// ```text
 /// P'_0     = (P_1 - (P_2 - P_1) - P_0) / 2
@@ -59,7 +59,7 @@ impl Method for CatmullRom {
     }
 }
 
-/// Eq. 10 and its mirror image in time-aware form; cm and cmp share them (NOTES.md).
+/// Eq. 10 and its mirror image in time-aware form; cm and cmp share them (docs/paper-notes.md).
 pub(crate) fn set_end_tangents(keys: &Keys<'_>, buf: &mut TangentBuf) {
     let n = keys.len();
     let (first, last) = (0, n - 2);

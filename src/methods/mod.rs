@@ -5,7 +5,7 @@
 //!
 //! The paper's methods are written for keys equally spaced in the parameter u. glTF keys
 //! have real times, so each method here has a *time-aware* form that reduces exactly to the
-//! paper's formula when the keys are equally spaced (NOTES.md, "Keyframes with real times");
+//! paper's formula when the keys are equally spaced (docs/paper-notes.md, "Keyframes with real times");
 //! each method's documentation states both.
 
 use crate::curve::{Curve, Keys, Shape};

@@ -1,5 +1,5 @@
 //! The paper's formulas under its own uniform parameterisation, written straight from the
-//! text and NOTES.md and independently of the production code (no shared tangent helpers,
+//! text and docs/paper-notes.md and independently of the production code (no shared tangent helpers,
 //! matrices multiplied out as printed). Tests compare every method against these.
 
 use crate::curve::Curve;
@@ -53,7 +53,7 @@ pub fn linear_dim(p: &[f64], dim: usize, seg: usize, u: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Eq. 10, T_0 = (P_1 - (P_2 - P_1) - P_0) / 2, and its mirror image (NOTES.md).
+/// Eq. 10, T_0 = (P_1 - (P_2 - P_1) - P_0) / 2, and its mirror image (docs/paper-notes.md).
 fn cm_end_tangents(p: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
     let n = p.len() / dim;
     let t_first = (0..dim)
@@ -155,7 +155,7 @@ fn parabola(p: &[f64], dim: usize, j: usize, w: f64) -> Vec<f64> {
         .collect()
 }
 
-/// BP (eq. 14) as NOTES.md reads it: interior segment i is
+/// BP (eq. 14) as docs/paper-notes.md reads it: interior segment i is
 /// (1 - u) R_{i-1}(0.5 + u/2) + u R_i(u/2); the first R_0(u/2); the last R_{n-3}(0.5 + u/2).
 pub fn bp(p: &[f64], dim: usize, seg: usize, u: f64) -> Vec<f64> {
     let n = p.len() / dim;
