@@ -9,7 +9,9 @@ use crate::error::{Error, Result};
 use crate::load::Asset;
 use crate::measure;
 use crate::methods::{Input, Method, SourceInterpolation};
-use crate::report::{self, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals};
+use crate::report::{
+    self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
+};
 use crate::sampling::{self, Samples};
 use crate::track::{self, Interpolation, Path};
 use crate::write::{self, BakedChannel, Container};
@@ -119,12 +121,11 @@ fn run_on(
             _ => None,
         };
         if let Some((reason, n)) = reason {
-            skipped.push(SkippedChannel::new(
-                &track.location,
-                track.interpolation,
-                n,
-                reason,
-            ));
+            skipped.push(SkippedChannel {
+                id: ChannelId::new(&track.location, track.interpolation),
+                keys: n,
+                reason: reason.to_string(),
+            });
             continue;
         }
         let input = Input::from_track(&track);
@@ -136,13 +137,7 @@ fn run_on(
         let samples = sampling::bake(&curve, options.du);
         let loc = &track.location;
         channels.push(ChannelReport {
-            animation: loc.animation,
-            animation_name: loc.animation_name.clone(),
-            channel: loc.channel,
-            node: loc.node,
-            node_name: loc.node_name.clone(),
-            path: loc.path,
-            source_interpolation: track.interpolation,
+            id: ChannelId::new(loc, track.interpolation),
             method: options.method.name().to_string(),
             keys_in: track.len(),
             keys_out: samples.len(),

@@ -50,9 +50,9 @@ pub struct Settings {
     pub paths: Vec<Path>,
 }
 
-/// One resampled channel.
+/// Which channel a row is about.
 #[derive(Clone, Debug, Serialize)]
-pub struct ChannelReport {
+pub struct ChannelId {
     pub animation: usize,
     pub animation_name: Option<String>,
     pub channel: usize,
@@ -60,6 +60,27 @@ pub struct ChannelReport {
     pub node_name: Option<String>,
     pub path: Path,
     pub source_interpolation: Interpolation,
+}
+
+impl ChannelId {
+    pub fn new(location: &Location, interpolation: Interpolation) -> Self {
+        ChannelId {
+            animation: location.animation,
+            animation_name: location.animation_name.clone(),
+            channel: location.channel,
+            node: location.node,
+            node_name: location.node_name.clone(),
+            path: location.path,
+            source_interpolation: interpolation,
+        }
+    }
+}
+
+/// One resampled channel.
+#[derive(Clone, Debug, Serialize)]
+pub struct ChannelReport {
+    #[serde(flatten)]
+    pub id: ChannelId,
     pub method: String,
     pub keys_in: usize,
     pub keys_out: usize,
@@ -74,36 +95,10 @@ pub struct ChannelReport {
 /// A channel within `--paths` that was carried over unchanged, and why.
 #[derive(Clone, Debug, Serialize)]
 pub struct SkippedChannel {
-    pub animation: usize,
-    pub animation_name: Option<String>,
-    pub channel: usize,
-    pub node: usize,
-    pub node_name: Option<String>,
-    pub path: Path,
-    pub source_interpolation: Interpolation,
+    #[serde(flatten)]
+    pub id: ChannelId,
     pub keys: usize,
     pub reason: String,
-}
-
-impl SkippedChannel {
-    pub fn new(
-        location: &Location,
-        interpolation: Interpolation,
-        keys: usize,
-        reason: &str,
-    ) -> Self {
-        SkippedChannel {
-            animation: location.animation,
-            animation_name: location.animation_name.clone(),
-            channel: location.channel,
-            node: location.node,
-            node_name: location.node_name.clone(),
-            path: location.path,
-            source_interpolation: interpolation,
-            keys,
-            reason: reason.to_string(),
-        }
-    }
 }
 
 /// Errors of all channels of one path, combined: the largest max, and the rms over all of
@@ -157,7 +152,8 @@ impl Totals {
     pub fn new(channels: &[ChannelReport], skipped: usize, untouched: usize) -> Totals {
         let mut by_path = BTreeMap::new();
         for path in Path::ALL {
-            let of_path: Vec<&ChannelReport> = channels.iter().filter(|c| c.path == path).collect();
+            let of_path: Vec<&ChannelReport> =
+                channels.iter().filter(|c| c.id.path == path).collect();
             if of_path.is_empty() {
                 continue;
             }
@@ -239,11 +235,11 @@ impl Report {
             let _ = writeln!(
                 s,
                 "  {:<18} {:>3} {:<22} {:<11} {:<11} {:>13} {:>10.3e} {:>10.3e}",
-                truncate(&name_of(c.animation, &c.animation_name), 18),
-                c.channel,
-                truncate(&name_of(c.node, &c.node_name), 22),
-                c.path.name(),
-                c.source_interpolation.name(),
+                truncate(&name_of(c.id.animation, &c.id.animation_name), 18),
+                c.id.channel,
+                truncate(&name_of(c.id.node, &c.id.node_name), 22),
+                c.id.path.name(),
+                c.id.source_interpolation.name(),
                 format!("{}>{}", c.keys_in, c.keys_out),
                 c.baking_error.max,
                 c.deviation_from_source.max
@@ -256,10 +252,10 @@ impl Report {
             let _ = writeln!(
                 s,
                 "  skipped animation {} channel {} ({}, {}): {}",
-                k.animation,
-                k.channel,
-                k.path.name(),
-                k.source_interpolation.name(),
+                k.id.animation,
+                k.id.channel,
+                k.id.path.name(),
+                k.id.source_interpolation.name(),
                 k.reason
             );
         }

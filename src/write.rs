@@ -242,6 +242,24 @@ fn append_aligned(bin: &mut Vec<u8>, bytes: &[u8], align_like: usize) -> usize {
     at
 }
 
+/// The top-level array `key`, created if absent.
+fn top_level_array<'a>(root: &'a mut Value, key: &str) -> &'a mut Vec<Value> {
+    root.as_object_mut()
+        .expect("validated: the document is an object")
+        .entry(key)
+        .or_insert_with(|| json!([]))
+        .as_array_mut()
+        .expect("validated: top-level members are arrays")
+}
+
+/// Appends `bytes` to the output buffer as a new buffer view; returns its index.
+fn push_view(root: &mut Value, bin: &mut Vec<u8>, bytes: &[u8]) -> usize {
+    let at = append_aligned(bin, bytes, 0);
+    let views = top_level_array(root, "bufferViews");
+    views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": bytes.len()}));
+    views.len() - 1
+}
+
 fn sniff_image_mime(bytes: &[u8], uri: &str) -> Option<&'static str> {
     let lower = uri.to_ascii_lowercase();
     if bytes.starts_with(b"\x89PNG") || lower.ends_with(".png") {
@@ -401,23 +419,8 @@ pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -
     }
     embed_external_images(asset, &mut root, &mut bin)?;
     if !new_accessors.is_empty() {
-        let at = append_aligned(&mut bin, &new_data, 0);
-        let views = root
-            .as_object_mut()
-            .expect("validated: object")
-            .entry("bufferViews")
-            .or_insert_with(|| json!([]))
-            .as_array_mut()
-            .expect("validated: bufferViews array");
-        views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": new_data.len()}));
-        let view = views.len() - 1;
-        let accessors = root
-            .as_object_mut()
-            .expect("validated: object")
-            .entry("accessors")
-            .or_insert_with(|| json!([]))
-            .as_array_mut()
-            .expect("validated: accessors array");
+        let view = push_view(&mut root, &mut bin, &new_data);
+        let accessors = top_level_array(&mut root, "accessors");
         for mut a in new_accessors {
             a["bufferView"] = json!(view);
             accessors.push(a);
@@ -465,16 +468,7 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut Vec<u8>) -> 
             ))
             .at(format!("image {i}")));
         };
-        let at = append_aligned(bin, &bytes, 0);
-        let views = root
-            .as_object_mut()
-            .expect("validated: object")
-            .entry("bufferViews")
-            .or_insert_with(|| json!([]))
-            .as_array_mut()
-            .expect("validated: bufferViews array");
-        views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": bytes.len()}));
-        let view = views.len() - 1;
+        let view = push_view(root, bin, &bytes);
         let image = root["images"][i]
             .as_object_mut()
             .expect("validated: image object");

@@ -20,11 +20,16 @@ fn same_track_data(a: &Track, b: &Track) -> bool {
 /// Checks an output against its input and its report: every translation channel resampled
 /// with the original keys at every `steps`-th sample, unchanged; all other channels
 /// untouched; report fields present and consistent with the file.
-fn check_output(input: &Path, output: &Path, report_path: &Path, method: &str, steps: usize) {
+fn check_output(
+    input: &Path,
+    output: &Path,
+    report: &serde_json::Value,
+    method: &str,
+    steps: usize,
+) {
     let before = tracks(input);
     let after = tracks(output);
     assert_eq!(before.len(), after.len(), "channel count");
-    let report = report(report_path);
     let rows = report["channels"].as_array().unwrap();
     let mut row = rows.iter();
     for (a, b) in before.iter().zip(&after) {
@@ -116,23 +121,12 @@ fn every_method_on_fox_and_box_in_both_containers() {
             for ext in ["glb", "gltf"] {
                 let stem = asset.split('.').next().unwrap();
                 let output = dir.join(format!("{stem}-{method}.{ext}"));
-                let report_path = dir.join(format!("{stem}-{method}-{ext}.json"));
-                let o = run(&[
-                    "resample",
-                    input.to_str().unwrap(),
-                    "-o",
-                    output.to_str().unwrap(),
-                    "--method",
-                    method,
-                    "--report",
-                    report_path.to_str().unwrap(),
-                ]);
-                assert!(o.status.success(), "{asset} {method}: {}", stderr(&o));
+                let (o, r) = resample_reported(&input, &output, &["--method", method]);
                 assert!(
                     stderr(&o).contains("channels resampled"),
                     "the stderr table"
                 );
-                check_output(&input, &output, &report_path, method, 10);
+                check_output(&input, &output, &r, method, 10);
                 outputs.push(output);
             }
         }
@@ -146,19 +140,8 @@ fn linear_and_source_on_linear_channels_cost_nothing() {
     let input = testdata("Fox.glb");
     for method in ["linear", "source"] {
         let output = dir.join(format!("{method}.glb"));
-        let rep = dir.join(format!("{method}.json"));
-        resample_ok(
-            &[
-                input.to_str().unwrap(),
-                "--method",
-                method,
-                "--report",
-                rep.to_str().unwrap(),
-                "-q",
-            ],
-            &output,
-        );
-        for r in report(&rep)["channels"].as_array().unwrap() {
+        let r = bake(&input, &output, method, "0.1");
+        for r in r["channels"].as_array().unwrap() {
             assert_eq!(r["deviation_from_source"]["max"], 0.0);
             // Only the rounding of samples to f32 remains (Fox moves over ~100 units).
             assert!(r["baking_error"]["max"].as_f64().unwrap() < 1e-4, "{r}");
@@ -173,20 +156,8 @@ fn smooth_methods_deviate_from_a_linear_source() {
     let mut max_dev = Vec::new();
     for method in ["cm", "cmp", "bp"] {
         let output = dir.join(format!("{method}.glb"));
-        let rep = dir.join(format!("{method}.json"));
-        resample_ok(
-            &[
-                input.to_str().unwrap(),
-                "--method",
-                method,
-                "--report",
-                rep.to_str().unwrap(),
-                "-q",
-            ],
-            &output,
-        );
-        let r = report(&rep);
-        check_output(&input, &output, &rep, method, 10);
+        let r = bake(&input, &output, method, "0.1");
+        check_output(&input, &output, &r, method, 10);
         max_dev.push(
             r["totals"]["by_path"]["translation"]["deviation_from_source"]["max"]
                 .as_f64()
@@ -206,21 +177,8 @@ fn baking_error_converges_quadratically_as_du_shrinks() {
     let mut errors = Vec::new();
     for du in ["0.5", "0.25", "0.125", "0.0625"] {
         let output = dir.join(format!("fox-{du}.glb"));
-        let rep = dir.join(format!("fox-{du}.json"));
-        resample_ok(
-            &[
-                input.to_str().unwrap(),
-                "--method",
-                "cm",
-                "--du",
-                du,
-                "--report",
-                rep.to_str().unwrap(),
-                "-q",
-            ],
-            &output,
-        );
-        let e = &report(&rep)["totals"]["by_path"]["translation"]["baking_error"];
+        let r = bake(&input, &output, "cm", du);
+        let e = &r["totals"]["by_path"]["translation"]["baking_error"];
         errors.push((e["max"].as_f64().unwrap(), e["rms"].as_f64().unwrap()));
     }
     // Linear interpolation of a smooth curve errs by h²/8·|P''|: halving ΔU quarters it.
@@ -238,21 +196,8 @@ fn jittered_key_times_keep_every_key_and_increase() {
     let input = testdata("linear_jitter.glb");
     for (du, steps) in [("0.3", 4), ("1", 1), ("0.01", 100)] {
         let output = dir.join(format!("j-{du}.glb"));
-        let rep = dir.join(format!("j-{du}.json"));
-        resample_ok(
-            &[
-                input.to_str().unwrap(),
-                "--method",
-                "bp",
-                "--du",
-                du,
-                "--report",
-                rep.to_str().unwrap(),
-                "-q",
-            ],
-            &output,
-        );
-        check_output(&input, &output, &rep, "bp", steps);
+        let r = bake(&input, &output, "bp", du);
+        check_output(&input, &output, &r, "bp", steps);
     }
 }
 
@@ -294,21 +239,7 @@ fn cubicspline_sources_bake_to_the_spec_curve_and_hermite_is_source() {
     let mut baked = Vec::new();
     for method in ["source", "hermite"] {
         let output = dir.join(format!("{method}.glb"));
-        let rep = dir.join(format!("{method}.json"));
-        resample_ok(
-            &[
-                input.to_str().unwrap(),
-                "--method",
-                method,
-                "--du",
-                "0.2",
-                "--report",
-                rep.to_str().unwrap(),
-                "-q",
-            ],
-            &output,
-        );
-        let r = report(&rep);
+        let r = bake(&input, &output, method, "0.2");
         assert_eq!(r["channels"][0]["source_interpolation"], "CUBICSPLINE");
         assert_eq!(r["channels"][0]["deviation_from_source"]["max"], 0.0);
         baked.push(tracks(&output).remove(0));
@@ -339,19 +270,7 @@ fn step_channels_are_carried_over_and_reported_as_skipped() {
     let dir = out_dir("step");
     let input = testdata("step.glb");
     let output = dir.join("step.gltf");
-    let rep = dir.join("step.json");
-    resample_ok(
-        &[
-            input.to_str().unwrap(),
-            "--method",
-            "cm",
-            "--report",
-            rep.to_str().unwrap(),
-            "-q",
-        ],
-        &output,
-    );
-    let r = report(&rep);
+    let r = bake(&input, &output, "cm", "0.1");
     assert_eq!(r["totals"]["channels_resampled"], 0);
     let skipped = r["skipped"].as_array().unwrap();
     assert_eq!(skipped.len(), 2);
@@ -466,4 +385,78 @@ fn unchanged_parts_of_the_document_are_carried_over() {
         old_samplers, new_samplers,
         "one sampler per channel, before and after"
     );
+}
+
+#[test]
+fn every_bundled_asset_bakes_faithfully_and_validates() {
+    let dir = out_dir("all_assets");
+    let mut outputs = Vec::new();
+    for entry in std::fs::read_dir(testdata("")).unwrap() {
+        let input = entry.unwrap().path();
+        let ext = input.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if ext != "glb" && ext != "gltf" {
+            continue;
+        }
+        let stem = input.file_stem().unwrap().to_str().unwrap().to_string();
+        for out_ext in ["glb", "gltf"] {
+            let output = dir.join(format!("{stem}.{out_ext}"));
+            let (_, r) = resample_reported(&input, &output, &["--method", "source", "-q"]);
+            for c in r["channels"].as_array().unwrap() {
+                assert_eq!(c["deviation_from_source"]["max"], 0.0, "{stem}: {c}");
+            }
+            let before = tracks(&input);
+            let after = tracks(&output);
+            assert_eq!(before.len(), after.len());
+            outputs.push(output);
+        }
+    }
+    assert!(outputs.len() >= 20);
+    validate(&outputs.iter().map(|p| p.as_path()).collect::<Vec<_>>());
+}
+
+#[test]
+fn external_images_are_embedded_so_the_output_loads_anywhere() {
+    let dir = out_dir("external_image");
+    let src_dir = dir.join("src");
+    std::fs::create_dir_all(&src_dir).unwrap();
+    // A real PNG: the texture embedded in Fox.glb.
+    let fox = gltf_resample::load::Asset::open(&testdata("Fox.glb")).unwrap();
+    let view = &fox.root.buffer_views[fox.root.images[0].buffer_view.unwrap().value()];
+    let start = view.byte_offset.map_or(0, |o| o.0) as usize;
+    let png = fox.buffers[0][start..start + view.byte_length.0 as usize].to_vec();
+    std::fs::write(src_dir.join("my texture.png"), &png).unwrap();
+
+    let input = src_dir.join("scene.gltf");
+    synthetic_gltf(
+        &input,
+        &[(
+            vec![0.0, 1.0, 2.0],
+            vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 0.0],
+            "LINEAR",
+        )],
+    );
+    let mut doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
+    doc["images"] =
+        serde_json::json!([{"uri": "my%20texture.png", "name": "tex", "extras": {"k": 1}}]);
+    doc["extras"] = serde_json::json!({"author": "test", "nested": [1, 2, {"a": null}]});
+    doc["asset"]["copyright"] = serde_json::json!("© someone");
+    std::fs::write(&input, serde_json::to_vec(&doc).unwrap()).unwrap();
+
+    // Written into another folder: the image must travel with it.
+    for name in ["out.glb", "out.gltf"] {
+        let output = dir.join(name);
+        resample_ok(&[input.to_str().unwrap(), "--method", "cm", "-q"], &output);
+        let out = gltf_resample::load::Asset::open(&output).unwrap();
+        let image = &out.json["images"][0];
+        assert!(image.get("uri").is_none());
+        assert_eq!(image["mimeType"], "image/png");
+        assert_eq!(image["name"], "tex");
+        assert_eq!(image["extras"], serde_json::json!({"k": 1}));
+        let v = &out.root.buffer_views[out.root.images[0].buffer_view.unwrap().value()];
+        let s = v.byte_offset.map_or(0, |o| o.0) as usize;
+        assert_eq!(out.buffers[0][s..s + v.byte_length.0 as usize], png[..]);
+        assert_eq!(out.json["extras"], doc["extras"]);
+        assert_eq!(out.json["asset"], doc["asset"]);
+    }
 }

@@ -1,7 +1,7 @@
 //! `bp`: blended parabolas, eq. 14.
 
-use super::{Input, Method, TangentBuf};
-use crate::curve::{Curve, Keys, Shape};
+use super::{fit_with_tangents, Input, Method};
+use crate::curve::{Curve, Keys};
 use crate::error::Result;
 
 /// Blended parabolas, BP (eq. 14).
@@ -39,27 +39,23 @@ impl Method for BlendedParabolas {
     }
 
     fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>> {
-        let keys = input.keys;
-        let n = keys.len();
-        if n < 3 {
-            return Ok(Curve::new(keys, Shape::Linear));
-        }
-        let mut buf = TangentBuf::new(&keys);
-        for j in 0..n - 2 {
-            for c in 0..keys.dim {
-                let slopes = ParabolaSlopes::new(&keys, j, c);
-                // R_j's slope at its middle key serves both segments that meet there.
-                buf.incoming(j)[c] = slopes.middle * keys.h(j);
-                buf.outgoing(j + 1)[c] = slopes.middle * keys.h(j + 1);
-                if j == 0 {
-                    buf.outgoing(0)[c] = slopes.start * keys.h(0);
-                }
-                if j == n - 3 {
-                    buf.incoming(n - 2)[c] = slopes.end * keys.h(n - 2);
+        Ok(fit_with_tangents(input, |keys, buf| {
+            let n = keys.len();
+            for j in 0..n - 2 {
+                for c in 0..keys.dim {
+                    let slopes = ParabolaSlopes::new(keys, j, c);
+                    // R_j's slope at its middle key serves both segments that meet there.
+                    buf.incoming(j)[c] = slopes.middle * keys.h(j);
+                    buf.outgoing(j + 1)[c] = slopes.middle * keys.h(j + 1);
+                    if j == 0 {
+                        buf.outgoing(0)[c] = slopes.start * keys.h(0);
+                    }
+                    if j == n - 3 {
+                        buf.incoming(n - 2)[c] = slopes.end * keys.h(n - 2);
+                    }
                 }
             }
-        }
-        Ok(Curve::new(keys, buf.into_shape()))
+        }))
     }
 }
 

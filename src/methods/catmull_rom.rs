@@ -1,7 +1,9 @@
 //! `cm`: the Catmull-Rom spline CM1/2, eq. 9-11.
 
-use super::{Input, Method, TangentBuf};
-use crate::curve::{Curve, Keys, Shape};
+use super::{fit_with_tangents, Input, Method, TangentBuf};
+#[cfg(test)]
+use crate::curve::Shape;
+use crate::curve::{Curve, Keys};
 use crate::error::Result;
 
 /// Catmull-Rom, CM1/2 (eq. 9-11).
@@ -39,23 +41,19 @@ impl Method for CatmullRom {
     }
 
     fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>> {
-        let keys = input.keys;
-        let n = keys.len();
-        if n < 3 {
-            return Ok(Curve::new(keys, Shape::Linear));
-        }
-        let mut buf = TangentBuf::new(&keys);
-        for i in 1..n - 1 {
-            let span = keys.times[i + 1] - keys.times[i - 1];
-            for c in 0..keys.dim {
-                let m = (keys.values[(i + 1) * keys.dim + c] - keys.values[(i - 1) * keys.dim + c])
-                    / span;
-                buf.incoming(i - 1)[c] = m * keys.h(i - 1);
-                buf.outgoing(i)[c] = m * keys.h(i);
+        Ok(fit_with_tangents(input, |keys, buf| {
+            for i in 1..keys.len() - 1 {
+                let span = keys.times[i + 1] - keys.times[i - 1];
+                for c in 0..keys.dim {
+                    let m = (keys.values[(i + 1) * keys.dim + c]
+                        - keys.values[(i - 1) * keys.dim + c])
+                        / span;
+                    buf.incoming(i - 1)[c] = m * keys.h(i - 1);
+                    buf.outgoing(i)[c] = m * keys.h(i);
+                }
             }
-        }
-        set_end_tangents(&keys, &mut buf);
-        Ok(Curve::new(keys, buf.into_shape()))
+            set_end_tangents(keys, buf);
+        }))
     }
 }
 

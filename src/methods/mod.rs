@@ -105,6 +105,21 @@ pub fn names() -> Vec<&'static str> {
     REGISTRY.iter().map(|m| m.name()).collect()
 }
 
+/// Fits a method that derives tangents from three or more keys: with fewer, every such
+/// method is linear (docs/paper-notes.md); otherwise `fill` sets the tangents of every segment.
+pub(crate) fn fit_with_tangents<'a>(
+    input: &Input<'a>,
+    fill: impl FnOnce(&Keys<'a>, &mut TangentBuf),
+) -> Curve<'a> {
+    let keys = input.keys;
+    if keys.len() < 3 {
+        return Curve::new(keys, Shape::Linear);
+    }
+    let mut buf = TangentBuf::new(&keys);
+    fill(&keys, &mut buf);
+    Curve::new(keys, buf.into_shape())
+}
+
 /// Per-segment tangent storage while a method fills it in.
 pub(crate) struct TangentBuf {
     dim: usize,

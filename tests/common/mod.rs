@@ -49,6 +49,36 @@ pub fn resample_ok(args: &[&str], output: &Path) -> Output {
     o
 }
 
+/// Runs `resample input -o output --report output.report.json EXTRA...`, asserts success
+/// and returns what it printed and the report. Does not validate (callers batch that).
+pub fn resample_reported(
+    input: &Path,
+    output: &Path,
+    extra: &[&str],
+) -> (Output, serde_json::Value) {
+    let report_path = PathBuf::from(format!("{}.report.json", output.display()));
+    let mut args = vec![
+        "resample",
+        input.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+        "--report",
+        report_path.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    (o, report(&report_path))
+}
+
+/// Resamples `input` into `output` with `method` at step `du`, quietly, validates the output
+/// and returns the report.
+pub fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::Value {
+    let (_, report) = resample_reported(input, output, &["--method", method, "--du", du, "-q"]);
+    validate(&[output]);
+    report
+}
+
 /// Runs the Khronos glTF-Validator (npm `gltf-validator`) and fails on any error.
 pub fn validate(files: &[&Path]) {
     let o = validator(files);
