@@ -14,6 +14,16 @@
 //! Tangents are per unit of u, i.e. already scaled by the segment's duration, which is what
 //! makes one evaluator serve uniform (paper) and real (glTF) key times alike.
 
+/// How the components of a key combine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Space {
+    /// Independent components (translation, scale, weights, point series).
+    Vector,
+    /// A unit quaternion (x, y, z, w): Linear segments are slerp along the shortest arc
+    /// (glTF 2.0 spec, Appendix C) and Hermite segments are normalized.
+    Quaternion,
+}
+
 /// Key times and values, borrowed from a track or a point series.
 #[derive(Clone, Copy, Debug)]
 pub struct Keys<'a> {
@@ -23,9 +33,20 @@ pub struct Keys<'a> {
     /// `times.len() * dim` values, key after key.
     pub values: &'a [f64],
     pub dim: usize,
+    pub space: Space,
 }
 
 impl<'a> Keys<'a> {
+    /// Vector-space keys.
+    pub fn new(times: &'a [f64], values: &'a [f64], dim: usize) -> Self {
+        Keys {
+            times,
+            values,
+            dim,
+            space: Space::Vector,
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.times.len()
     }
@@ -98,6 +119,7 @@ impl<'a> Curve<'a> {
         let p1 = &self.keys.values[(seg + 1) * dim..(seg + 2) * dim];
         match &self.shape {
             Shape::Step => out.copy_from_slice(p0),
+            Shape::Linear if self.keys.space == Space::Quaternion => slerp(p0, p1, u, out),
             Shape::Linear => {
                 for c in 0..dim {
                     out[c] = p0[c] + u * (p1[c] - p0[c]);
@@ -115,6 +137,9 @@ impl<'a> Curve<'a> {
                 let h11 = u3 - u2;
                 for c in 0..dim {
                     out[c] = h00 * p0[c] + h01 * p1[c] + h10 * m0[c] + h11 * m1[c];
+                }
+                if self.keys.space == Space::Quaternion {
+                    normalize(out);
                 }
             }
         }
@@ -144,6 +169,34 @@ impl<'a> Curve<'a> {
     }
 }
 
+/// Scales `q` to unit length (left alone if it is zero).
+pub fn normalize(q: &mut [f64]) {
+    let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if len > 0.0 {
+        q.iter_mut().for_each(|x| *x /= len);
+    }
+}
+
+/// Spherical linear interpolation along the shorter arc, as glTF 2.0 Appendix C defines it:
+/// with a = acos(|q0·q1|) and s = sign(q0·q1),
+/// `slerp = sin(a(1-u))/sin(a)·q0 + s·sin(a·u)/sin(a)·q1`; the result is normalized.
+pub fn slerp(q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
+    let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
+    let s = if d < 0.0 { -1.0 } else { 1.0 };
+    let cos = d.abs().min(1.0);
+    let (w0, w1) = if cos > 1.0 - 1e-12 {
+        (1.0 - u, u) // nearly equal: the limit of the formula
+    } else {
+        let a = cos.acos();
+        let sin = a.sin();
+        (((1.0 - u) * a).sin() / sin, (u * a).sin() / sin)
+    };
+    for c in 0..q0.len() {
+        out[c] = w0 * q0[c] + s * w1 * q1[c];
+    }
+    normalize(out);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -158,11 +211,8 @@ mod tests {
             [1.0, 0.0, 0.0, 0.0],
         ];
         let (p0, p1, t0, t1) = (0.3, -1.2, 2.5, 0.7);
-        let keys = Keys {
-            times: &[0.0, 1.0],
-            values: &[p0, p1],
-            dim: 1,
-        };
+        let values = [p0, p1];
+        let keys = Keys::new(&[0.0, 1.0], &values, 1);
         let curve = Curve::new(
             keys,
             Shape::Hermite {
@@ -192,11 +242,7 @@ mod tests {
 
     #[test]
     fn locate_and_eval_at_times() {
-        let keys = Keys {
-            times: &[0.0, 1.0, 3.0],
-            values: &[0.0, 10.0, 30.0],
-            dim: 1,
-        };
+        let keys = Keys::new(&[0.0, 1.0, 3.0], &[0.0, 10.0, 30.0], 1);
         let c = Curve::new(keys, Shape::Linear);
         assert_eq!(c.locate(2.0), (1, 0.5));
         assert_eq!(c.locate(1.0), (1, 0.0));
@@ -210,5 +256,34 @@ mod tests {
         assert_eq!(v[0], 10.0);
         s.eval(3.0, &mut v);
         assert_eq!(v[0], 30.0);
+    }
+
+    #[test]
+    fn slerp_takes_the_shorter_arc_at_constant_speed() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let q0 = [0.0, 0.0, 0.0, 1.0];
+        // 90° about z, stored with a negative w: the same rotation as its negation.
+        let q1 = [0.0, 0.0, -h, -h];
+        let mut q = [0.0; 4];
+        slerp(&q0, &q1, 0.5, &mut q);
+        // Halfway is 45° about z (sign of the result aside).
+        let want = [
+            0.0,
+            0.0,
+            (std::f64::consts::PI / 8.0).sin(),
+            (std::f64::consts::PI / 8.0).cos(),
+        ];
+        let dot: f64 = q.iter().zip(&want).map(|(a, b)| a * b).sum();
+        assert!((dot.abs() - 1.0).abs() < 1e-12, "{q:?}");
+        let keys = Keys {
+            times: &[0.0, 1.0],
+            values: &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -h, -h],
+            dim: 4,
+            space: Space::Quaternion,
+        };
+        let c = Curve::new(keys, Shape::Linear);
+        c.eval_segment(0, 0.5, &mut q);
+        let dot: f64 = q.iter().zip(&want).map(|(a, b)| a * b).sum();
+        assert!((dot.abs() - 1.0).abs() < 1e-12);
     }
 }

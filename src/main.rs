@@ -7,15 +7,17 @@ use std::process::ExitCode;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
-use gltf_resample::methods::{self, Method};
-use gltf_resample::pipeline::{self, OutputFile};
+use gltf_resample::methods::{self, Ends, Method};
+use gltf_resample::pipeline::{self, OutputFile, Steps};
+use gltf_resample::sampling::Rule;
 use gltf_resample::track::Path;
 use gltf_resample::{inspect, load::Asset, series, Error, ErrorKind};
 
 const EXAMPLES: &str = "\
 Examples:
   gltf-resample resample testdata/Fox.glb -o fox-cm.glb --method cm --du 0.1 --report fox.json
-  gltf-resample resample walk.gltf -o walk-baked.gltf --method source --du 0.05
+  gltf-resample resample walk.gltf -o walk-baked.gltf --paths all --method source --fps 60
+  gltf-resample resample cycle.glb -o cycle-smooth.glb --paths all --method cm --ends loop
   gltf-resample inspect testdata/BoxAnimated.gltf
   printf '0,0\\n1,2\\n2,1\\n3,3\\n' | gltf-resample curve --method bp --du 0.25";
 
@@ -53,11 +55,14 @@ struct Common {
     /// Interpolation method.
     #[arg(long, short, default_value = "cm", value_parser = method_parser())]
     method: String,
-    /// Step ΔU of the local parameter u in (0, 1]: each segment between two keys gets
-    /// u = ΔU, 2ΔU, ... and u = 1 (0.1 gives 10 samples a segment).
-    #[arg(long, default_value_t = 0.1, value_parser = parse_du)]
-    du: f64,
 }
+
+const DU_HELP: &str = "Step ΔU of the local parameter u in (0, 1]: each segment between two \
+     keys gets u = ΔU, 2ΔU, ... and u = 1 (0.1 gives 10 samples a segment) [default: 0.1]";
+const ENDS_HELP: &str = "End condition of cm, cmp, bp, centripetal and monotone: paper \
+     (eq. 10, the paper's own), natural (zero curvature), clamped (start and stop at rest), \
+     loop (cyclic clip: the seam is as smooth as any key), auto (loop where the first and \
+     last keys agree, else paper)";
 
 #[derive(Args)]
 struct ResampleArgs {
@@ -68,10 +73,21 @@ struct ResampleArgs {
     output: PathBuf,
     #[command(flatten)]
     common: Common,
-    /// Animated properties to resample, comma-separated; other channels are carried over
-    /// unchanged.
-    #[arg(long, default_value = "translation", value_delimiter = ',', value_parser = parse_path)]
-    paths: Vec<Path>,
+    #[arg(long, value_parser = parse_du, help = DU_HELP)]
+    du: Option<f64>,
+    /// Sample at F frames per second instead, at uniform times from each channel's first key
+    /// to its last (always included).
+    #[arg(long, value_parser = parse_fps, conflicts_with = "du")]
+    fps: Option<f64>,
+    /// Animated properties to resample, comma-separated (translation, rotation, scale,
+    /// weights) or `all`; other channels are carried over unchanged.
+    #[arg(long, default_value = "translation", value_delimiter = ',', value_parser = parse_paths)]
+    paths: Vec<Vec<Path>>,
+    #[arg(long, default_value = "auto", value_parser = parse_ends, help = ENDS_HELP)]
+    ends: Ends,
+    /// STEP channels: keep (carry them over unchanged) or bake (to LINEAR, jumps kept).
+    #[arg(long, default_value = "keep", value_parser = parse_steps)]
+    steps: Steps,
     /// Write the JSON report here.
     #[arg(long)]
     report: Option<PathBuf>,
@@ -86,6 +102,10 @@ struct CurveArgs {
     file: Option<PathBuf>,
     #[command(flatten)]
     common: Common,
+    #[arg(long, default_value_t = 0.1, value_parser = parse_du, help = DU_HELP)]
+    du: f64,
+    #[arg(long, default_value = "paper", value_parser = parse_ends, help = ENDS_HELP)]
+    ends: Ends,
     /// Write the points here (stdout when absent).
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -115,15 +135,35 @@ fn parse_output(s: &str) -> Result<PathBuf, String> {
         .map_err(|_| format!("{s:?} must end in .glb or .gltf"))
 }
 
-fn parse_path(s: &str) -> Result<Path, String> {
-    match Path::from_name(s) {
-        Some(Path::Translation) => Ok(Path::Translation),
-        Some(_) => Err(format!(
-            "{s} channels are not resampled by this version yet; use translation"
-        )),
-        None => Err(format!(
-            "unknown path {s:?}; one of translation, rotation, scale, weights"
-        )),
+fn parse_fps(s: &str) -> Result<f64, String> {
+    let fps: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
+    if fps.is_finite() && fps > 0.0 {
+        Ok(fps)
+    } else {
+        Err(format!("frames per second must be > 0, got {s}"))
+    }
+}
+
+fn parse_paths(s: &str) -> Result<Vec<Path>, String> {
+    if s == "all" {
+        return Ok(Path::ALL.to_vec());
+    }
+    Path::from_name(s).map(|p| vec![p]).ok_or_else(|| {
+        format!("unknown path {s:?}; one of translation, rotation, scale, weights, all")
+    })
+}
+
+fn parse_ends(s: &str) -> Result<Ends, String> {
+    Ends::from_name(s).ok_or_else(|| {
+        format!("unknown end condition {s:?}; one of paper, natural, clamped, loop, auto")
+    })
+}
+
+fn parse_steps(s: &str) -> Result<Steps, String> {
+    match s {
+        "keep" => Ok(Steps::Keep),
+        "bake" => Ok(Steps::Bake),
+        _ => Err(format!("{s:?}: one of keep, bake")),
     }
 }
 
@@ -163,13 +203,19 @@ fn run(cli: Cli) -> Result<(), Error> {
 }
 
 fn resample(args: ResampleArgs) -> Result<(), Error> {
-    let mut paths = args.paths;
+    let mut paths: Vec<Path> = args.paths.into_iter().flatten().collect();
     paths.sort();
     paths.dedup();
+    let rule = match args.fps {
+        Some(fps) => Rule::Fps(fps),
+        None => Rule::Du(args.du.unwrap_or(0.1)),
+    };
     let options = pipeline::Options {
         method: method(&args.common.method),
-        du: args.common.du,
+        rule,
         paths,
+        ends: args.ends,
+        steps: args.steps,
     };
     let resampled = pipeline::run(&args.input, &args.output, &options)?;
     let mut extra = Vec::new();
@@ -208,7 +254,7 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
     match &args.output {
         Some(path) => {
             let mut bytes = Vec::new();
-            series::interpolate(&parsed, method, args.common.du, &mut bytes)?;
+            series::interpolate(&parsed, method, args.du, args.ends, &mut bytes)?;
             gltf_resample::atomic::write_all(&[OutputFile {
                 path: path.clone(),
                 bytes,
@@ -217,7 +263,7 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
         None => {
             let stdout = std::io::stdout();
             let mut lock = stdout.lock();
-            series::interpolate(&parsed, method, args.common.du, &mut lock)?;
+            series::interpolate(&parsed, method, args.du, args.ends, &mut lock)?;
             lock.flush()
                 .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))
         }

@@ -5,24 +5,39 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
+use crate::curve::{Curve, Shape};
 use crate::error::{Error, Result};
 use crate::load::Asset;
 use crate::measure;
-use crate::methods::{Input, Method, SourceInterpolation};
+use crate::measure::ErrorStats;
+use crate::methods::{Ends, Input, Method, SourceInterpolation};
 use crate::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
-use crate::sampling::{self, Samples};
-use crate::track::{self, Interpolation, Path};
+use crate::sampling::{self, Rule, Samples};
+use crate::track::{self, Interpolation, Location, Path, Track};
 use crate::write::{self, BakedChannel, Container};
+
+/// What to do with STEP channels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Steps {
+    /// Carry them over unchanged (re-interpolating an intended jump destroys it).
+    Keep,
+    /// Bake them to LINEAR with their jumps kept ([`sampling::bake_step`]).
+    Bake,
+}
 
 /// What to do.
 pub struct Options {
     pub method: &'static dyn Method,
-    /// ΔU in (0, 1].
-    pub du: f64,
+    /// Where to sample: `--du` or `--fps`.
+    pub rule: Rule,
     /// The animated properties to resample; other channels are carried over unchanged.
     pub paths: Vec<Path>,
+    /// End condition of the tangent-deriving methods (`auto` decides per channel).
+    pub ends: Ends,
+    pub steps: Steps,
 }
 
 /// A file to write.
@@ -47,7 +62,7 @@ impl Resampled {
 }
 
 const STEP_REASON: &str = "STEP holds each key until the next; re-interpolating it would smear \
-     its jumps, so it is carried over unchanged";
+     its jumps, so it is carried over unchanged (--steps bake bakes it with its jumps kept)";
 const SINGLE_KEY_REASON: &str = "a single key: nothing to interpolate, carried over unchanged";
 
 /// The container an output path asks for, by its extension.
@@ -108,53 +123,42 @@ fn run_on(
     let mut channels = Vec::new();
     let mut skipped = Vec::new();
     let mut untouched = 0;
-    let mut baked: Vec<(usize, usize, Samples)> = Vec::new();
+    let mut baked: Vec<(Location, Samples)> = Vec::new();
     for location in track::channels(asset) {
         if !options.paths.contains(&location.path) {
             untouched += 1;
             continue;
         }
         let track = track::read(asset, location)?;
-        let reason = match (track.interpolation, track.len()) {
-            (Interpolation::Step, n) => Some((STEP_REASON, n)),
-            (_, 1) => Some((SINGLE_KEY_REASON, 1)),
-            _ => None,
-        };
-        if let Some((reason, n)) = reason {
+        let stepped = track.interpolation == Interpolation::Step;
+        if (stepped && options.steps == Steps::Keep) || track.len() == 1 {
+            let reason = if track.len() == 1 {
+                SINGLE_KEY_REASON
+            } else {
+                STEP_REASON
+            };
             skipped.push(SkippedChannel {
                 id: ChannelId::new(&track.location, track.interpolation),
-                keys: n,
+                keys: track.len(),
                 reason: reason.to_string(),
             });
             continue;
         }
-        let input = Input::from_track(&track);
-        let curve = options
-            .method
-            .fit(&input)
-            .map_err(|e| e.at(&track.location))?;
-        let source = SourceInterpolation.fit(&input)?;
-        let samples = sampling::bake(&curve, options.du);
-        let loc = &track.location;
-        channels.push(ChannelReport {
-            id: ChannelId::new(loc, track.interpolation),
-            method: options.method.name().to_string(),
-            keys_in: track.len(),
-            keys_out: samples.len(),
-            start: track.times[0],
-            end: track.times[track.len() - 1],
-            units: report::units(loc.path),
-            baking_error: measure::baking_error(&curve, &samples),
-            deviation_from_source: measure::deviation(&curve, &source),
-        });
-        baked.push((loc.animation, loc.channel, samples));
+        let (row, samples) = if stepped {
+            bake_step_channel(&track)
+        } else {
+            resample_channel(&track, options)?
+        };
+        channels.push(row);
+        baked.push((track.location, samples));
     }
 
     let replaced: Vec<BakedChannel<'_>> = baked
         .iter()
-        .map(|(animation, channel, samples)| BakedChannel {
-            animation: *animation,
-            channel: *channel,
+        .map(|(location, samples)| BakedChannel {
+            animation: location.animation,
+            channel: location.channel,
+            path: location.path,
             samples,
         })
         .collect();
@@ -181,14 +185,77 @@ fn run_on(
         },
         options: Settings {
             method: options.method.name().to_string(),
-            du: options.du,
+            du: match options.rule {
+                Rule::Du(du) => Some(du),
+                Rule::Fps(_) => None,
+            },
+            fps: match options.rule {
+                Rule::Fps(fps) => Some(fps),
+                Rule::Du(_) => None,
+            },
             paths: options.paths.clone(),
+            ends: options.ends,
+            steps: options.steps,
         },
         channels,
         skipped,
         totals,
     };
     Ok(Resampled { report, files })
+}
+
+/// Fits the method to one channel, samples it and measures both errors.
+fn resample_channel(track: &Track, options: &Options) -> Result<(ChannelReport, Samples)> {
+    let method = options.method;
+    // Methods that derive tangents from the values work on hemisphere-aligned quaternions;
+    // `source` and `hermite` follow the file's own representation.
+    let aligned;
+    let fitted = if track.location.path == Path::Rotation && !method.needs_source() {
+        aligned = track.hemisphere_aligned();
+        &aligned
+    } else {
+        track
+    };
+    let input = Input::from_track(fitted, options.ends);
+    let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
+    let source = SourceInterpolation.fit(&Input::from_track(track, Ends::Paper))?;
+    let samples = sampling::bake(&curve, options.rule, &track.values);
+    let path = track.location.path;
+    let row = ChannelReport {
+        id: ChannelId::new(&track.location, track.interpolation),
+        method: method.name().to_string(),
+        ends: method.uses_ends().then_some(input.ends),
+        keys_in: track.len(),
+        keys_out: samples.len(),
+        start: track.times[0],
+        end: track.times[track.len() - 1],
+        units: report::units(path),
+        baking_error: measure::baking_error(&curve, &samples, path),
+        deviation_from_source: measure::deviation(&curve, &source, path),
+    };
+    Ok((row, samples))
+}
+
+/// Bakes a STEP channel with its jumps kept; whatever `--method` says, the curve is the
+/// source's own, so the report names `source`.
+fn bake_step_channel(track: &Track) -> (ChannelReport, Samples) {
+    let input = Input::from_track(track, Ends::Paper);
+    let samples = sampling::bake_step(&input.keys);
+    let curve = Curve::new(input.keys, Shape::Step);
+    let path = track.location.path;
+    let row = ChannelReport {
+        id: ChannelId::new(&track.location, track.interpolation),
+        method: SourceInterpolation.name().to_string(),
+        ends: None,
+        keys_in: track.len(),
+        keys_out: samples.len(),
+        start: track.times[0],
+        end: track.times[track.len() - 1],
+        units: report::units(path),
+        baking_error: measure::baking_error(&curve, &samples, path),
+        deviation_from_source: ErrorStats::default(),
+    };
+    (row, samples)
 }
 
 #[cfg(test)]

@@ -9,6 +9,8 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::measure::ErrorStats;
+use crate::methods::Ends;
+use crate::pipeline::Steps;
 use crate::track::{Interpolation, Location, Path};
 
 /// The units errors of a path are measured in.
@@ -46,8 +48,13 @@ pub struct FileSize {
 #[derive(Clone, Debug, Serialize)]
 pub struct Settings {
     pub method: String,
-    pub du: f64,
+    /// ΔU, or `null` when sampling by `fps`.
+    pub du: Option<f64>,
+    /// Frames per second, or `null` when sampling by `du`.
+    pub fps: Option<f64>,
     pub paths: Vec<Path>,
+    pub ends: Ends,
+    pub steps: Steps,
 }
 
 /// Which channel a row is about.
@@ -82,6 +89,8 @@ pub struct ChannelReport {
     #[serde(flatten)]
     pub id: ChannelId,
     pub method: String,
+    /// The end condition applied (`auto` resolved), or `null` for a method without one.
+    pub ends: Option<Ends>,
     pub keys_in: usize,
     pub keys_out: usize,
     /// First and last key time, seconds.
@@ -205,10 +214,18 @@ impl Report {
     pub fn table(&self) -> String {
         let mut s = String::new();
         let o = &self.options;
+        let step = match (o.du, o.fps) {
+            (Some(du), _) => format!("ΔU {du}"),
+            (None, Some(fps)) => format!("{fps} fps"),
+            (None, None) => String::new(),
+        };
         let _ = writeln!(
             s,
-            "{} -> {}: method {}, ΔU {}",
-            self.input.path, self.output.path, o.method, o.du
+            "{} -> {}: method {}, {step}, ends {}",
+            self.input.path,
+            self.output.path,
+            o.method,
+            o.ends.name()
         );
         let mut rows: Vec<&ChannelReport> = self.channels.iter().collect();
         let hidden = rows.len().saturating_sub(TABLE_ROWS);

@@ -9,7 +9,7 @@ use std::io::Write;
 
 use crate::curve::Curve;
 use crate::error::{Error, Result};
-use crate::methods::{Input, Method};
+use crate::methods::{Ends, Input, Method};
 use crate::sampling;
 
 /// A parsed point series.
@@ -84,6 +84,7 @@ pub fn interpolate(
     series: &Series,
     method: &dyn Method,
     du: f64,
+    ends: Ends,
     out: &mut dyn Write,
 ) -> Result<()> {
     if method.needs_source() {
@@ -94,7 +95,7 @@ pub fn interpolate(
         )));
     }
     let times: Vec<f64> = (0..series.len()).map(|k| k as f64).collect();
-    let input = Input::series(&times, &series.values, series.dim);
+    let input = Input::series(&times, &series.values, series.dim).with_ends(ends);
     let curve: Curve<'_> = method.fit(&input)?;
     let io = |e| Error::new(crate::ErrorKind::Io(e));
     let mut out = std::io::BufWriter::new(out);
@@ -144,7 +145,7 @@ mod tests {
     fn writes_one_plus_n_minus_one_times_steps_rows() {
         let s = parse("0\n1\n4\n9\n").unwrap();
         let mut out = Vec::new();
-        interpolate(&s, by_name("linear").unwrap(), 0.25, &mut out).unwrap();
+        interpolate(&s, by_name("linear").unwrap(), 0.25, Ends::Paper, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         let rows: Vec<f64> = text.lines().map(|l| l.parse().unwrap()).collect();
         assert_eq!(rows.len(), 1 + 3 * 4);

@@ -144,6 +144,35 @@ impl Track {
         &self.values[k * self.dim..(k + 1) * self.dim]
     }
 
+    /// The same track with each quaternion negated where needed to lie in the hemisphere of
+    /// the one before (q and -q are the same rotation), so that methods working component by
+    /// component take the short way round. CUBICSPLINE tangents are negated with their key.
+    pub fn hemisphere_aligned(&self) -> Track {
+        let mut aligned = self.clone();
+        let dim = self.dim;
+        for k in 1..self.len() {
+            let (prev, this) = aligned.values.split_at_mut(k * dim);
+            let prev = &prev[(k - 1) * dim..];
+            let this = &mut this[..dim];
+            if prev
+                .iter()
+                .zip(this.iter())
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+                < 0.0
+            {
+                this.iter_mut().for_each(|v| *v = -*v);
+                if let Some(t) = &mut aligned.tangents {
+                    for c in k * dim..(k + 1) * dim {
+                        t.incoming[c] = -t.incoming[c];
+                        t.outgoing[c] = -t.outgoing[c];
+                    }
+                }
+            }
+        }
+        aligned
+    }
+
     pub fn duration(&self) -> f64 {
         match (self.times.first(), self.times.last()) {
             (Some(a), Some(b)) => b - a,

@@ -23,11 +23,13 @@ use serde_json::{json, Map, Value};
 use crate::error::{Error, Result};
 use crate::load::Asset;
 use crate::sampling::Samples;
+use crate::track::Path;
 
 /// A channel to point at new baked samples.
 pub struct BakedChannel<'a> {
     pub animation: usize,
     pub channel: usize,
+    pub path: Path,
     pub samples: &'a Samples,
 }
 
@@ -372,16 +374,15 @@ pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -
         });
         let offset = new_data.len();
         new_data.extend(s.values.iter().flat_map(|v| v.to_le_bytes()));
-        let ty = match s.dim {
-            1 => "SCALAR",
-            2 => "VEC2",
-            3 => "VEC3",
-            4 => "VEC4",
-            _ => unreachable!("TRS outputs have 3 or 4 components"),
+        // Weights are SCALAR, one element per morph target per key (spec 3.11).
+        let (ty, count) = match b.path {
+            Path::Translation | Path::Scale => ("VEC3", s.len()),
+            Path::Rotation => ("VEC4", s.len()),
+            Path::Weights => ("SCALAR", s.len() * s.dim),
         };
         new_accessors.push(json!({
             "bufferView": null, "byteOffset": offset, "componentType": 5126,
-            "count": s.len(), "type": ty,
+            "count": count, "type": ty,
         }));
         let output = first_new + new_accessors.len() - 1;
         let sampler = &mut root["animations"][b.animation]["samplers"][sampler];

@@ -6,9 +6,9 @@ mod common;
 use common::testdata;
 use gltf_resample::load::Asset;
 use gltf_resample::measure;
-use gltf_resample::methods::{by_name, Input, Method};
-use gltf_resample::sampling;
-use gltf_resample::track;
+use gltf_resample::methods::{by_name, Ends, Input, Method};
+use gltf_resample::sampling::{self, Rule};
+use gltf_resample::track::{self, Path};
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
@@ -25,14 +25,14 @@ fn reported_errors_match_brute_force() {
         .find(|l| l.path == track::Path::Translation)
         .unwrap();
     let track = track::read(&asset, location).unwrap();
-    let input = Input::from_track(&track);
+    let input = Input::from_track(&track, Ends::Paper);
     for name in ["cm", "cmp", "bp"] {
         let method: &dyn Method = by_name(name).unwrap();
         let curve = method.fit(&input).unwrap();
         let source = by_name("source").unwrap().fit(&input).unwrap();
-        let samples = sampling::bake(&curve, 0.5);
-        let bake = measure::baking_error(&curve, &samples);
-        let dev = measure::deviation(&curve, &source);
+        let samples = sampling::bake(&curve, Rule::Du(0.5), &track.values);
+        let bake = measure::baking_error(&curve, &samples, Path::Translation);
+        let dev = measure::deviation(&curve, &source, Path::Translation);
 
         // Brute force: 4000 points per sample interval, plain Riemann sums.
         let (mut max, mut sum, mut total) = (0.0f64, 0.0, 0.0);

@@ -175,7 +175,7 @@ fn baking_error_converges_quadratically_as_du_shrinks() {
     let dir = out_dir("convergence");
     let input = testdata("Fox.glb");
     let mut errors = Vec::new();
-    for du in ["0.5", "0.25", "0.125", "0.0625"] {
+    for du in ["0.25", "0.125", "0.0625", "0.03125"] {
         let output = dir.join(format!("fox-{du}.glb"));
         let r = bake(&input, &output, "cm", du);
         let e = &r["totals"]["by_path"]["translation"]["baking_error"];

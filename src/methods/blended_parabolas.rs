@@ -1,6 +1,6 @@
 //! `bp`: blended parabolas, eq. 14.
 
-use super::{fit_with_tangents, Input, Method};
+use super::{fit_with_tangents, no_finish, Input, Method};
 use crate::curve::{Curve, Keys};
 use crate::error::Result;
 
@@ -39,23 +39,27 @@ impl Method for BlendedParabolas {
     }
 
     fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>> {
-        Ok(fit_with_tangents(input, |keys, buf| {
-            let n = keys.len();
-            for j in 0..n - 2 {
-                for c in 0..keys.dim {
-                    let slopes = ParabolaSlopes::new(keys, j, c);
-                    // R_j's slope at its middle key serves both segments that meet there.
-                    buf.incoming(j)[c] = slopes.middle * keys.h(j);
-                    buf.outgoing(j + 1)[c] = slopes.middle * keys.h(j + 1);
-                    if j == 0 {
-                        buf.outgoing(0)[c] = slopes.start * keys.h(0);
-                    }
-                    if j == n - 3 {
-                        buf.incoming(n - 2)[c] = slopes.end * keys.h(n - 2);
+        Ok(fit_with_tangents(
+            input,
+            |keys, buf| {
+                let n = keys.len();
+                for j in 0..n - 2 {
+                    for c in 0..keys.dim {
+                        let slopes = ParabolaSlopes::new(keys, j, c);
+                        // R_j's slope at its middle key serves both segments that meet there.
+                        buf.incoming(j)[c] = slopes.middle * keys.h(j);
+                        buf.outgoing(j + 1)[c] = slopes.middle * keys.h(j + 1);
+                        if j == 0 {
+                            buf.outgoing(0)[c] = slopes.start * keys.h(0);
+                        }
+                        if j == n - 3 {
+                            buf.incoming(n - 2)[c] = slopes.end * keys.h(n - 2);
+                        }
                     }
                 }
-            }
-        }))
+            },
+            no_finish,
+        ))
     }
 }
 

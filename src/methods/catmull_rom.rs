@@ -1,6 +1,6 @@
 //! `cm`: the Catmull-Rom spline CM1/2, eq. 9-11.
 
-use super::{fit_with_tangents, Input, Method, TangentBuf};
+use super::{fit_with_tangents, no_finish, Input, Method, TangentBuf};
 #[cfg(test)]
 use crate::curve::Shape;
 use crate::curve::{Curve, Keys};
@@ -41,19 +41,23 @@ impl Method for CatmullRom {
     }
 
     fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>> {
-        Ok(fit_with_tangents(input, |keys, buf| {
-            for i in 1..keys.len() - 1 {
-                let span = keys.times[i + 1] - keys.times[i - 1];
-                for c in 0..keys.dim {
-                    let m = (keys.values[(i + 1) * keys.dim + c]
-                        - keys.values[(i - 1) * keys.dim + c])
-                        / span;
-                    buf.incoming(i - 1)[c] = m * keys.h(i - 1);
-                    buf.outgoing(i)[c] = m * keys.h(i);
+        Ok(fit_with_tangents(
+            input,
+            |keys, buf| {
+                for i in 1..keys.len() - 1 {
+                    let span = keys.times[i + 1] - keys.times[i - 1];
+                    for c in 0..keys.dim {
+                        let m = (keys.values[(i + 1) * keys.dim + c]
+                            - keys.values[(i - 1) * keys.dim + c])
+                            / span;
+                        buf.incoming(i - 1)[c] = m * keys.h(i - 1);
+                        buf.outgoing(i)[c] = m * keys.h(i);
+                    }
                 }
-            }
-            set_end_tangents(keys, buf);
-        }))
+                set_end_tangents(keys, buf);
+            },
+            no_finish,
+        ))
     }
 }
 

@@ -23,6 +23,10 @@ impl Method for Hermite {
         "cubic Hermite with a CUBICSPLINE source's own tangents (eq. 6-8)"
     }
 
+    fn uses_ends(&self) -> bool {
+        false
+    }
+
     fn needs_source(&self) -> bool {
         true
     }
@@ -73,11 +77,8 @@ mod tests {
         let a = [9.0, -1.0, 0.5];
         let b = [2.0, 4.0, 7.0];
         let input = Input {
-            keys: Keys {
-                times: &times,
-                values: &values,
-                dim: 1,
-            },
+            keys: Keys::new(&times, &values, 1),
+            ends: crate::methods::Ends::Paper,
             interpolation: Interpolation::CubicSpline,
             tangents: Some(SourceTangents {
                 incoming: &a,

@@ -19,6 +19,10 @@ impl Method for Linear {
         "straight lines between keys (eq. 1)"
     }
 
+    fn uses_ends(&self) -> bool {
+        false
+    }
+
     fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>> {
         Ok(Curve::new(input.keys, Shape::Linear))
     }

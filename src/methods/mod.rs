@@ -8,12 +8,13 @@
 //! paper's formula when the keys are equally spaced (docs/paper-notes.md, "Keyframes with real times");
 //! each method's documentation states both.
 
-use crate::curve::{Curve, Keys, Shape};
+use crate::curve::{Curve, Keys, Shape, Space};
 use crate::error::Result;
-use crate::track::{Interpolation, Track};
+use crate::track::{Interpolation, Path, Track};
 
 mod blended_parabolas;
 mod catmull_rom;
+mod ends;
 mod hermite;
 mod linear;
 mod modified_catmull_rom;
@@ -24,6 +25,7 @@ mod paper_reference;
 
 pub use blended_parabolas::BlendedParabolas;
 pub use catmull_rom::CatmullRom;
+pub use ends::{ends_agree, Ends};
 pub use hermite::Hermite;
 pub use linear::Linear;
 pub use modified_catmull_rom::ModifiedCatmullRom;
@@ -36,37 +38,56 @@ pub struct SourceTangents<'a> {
     pub outgoing: &'a [f64],
 }
 
-/// What a method fits: the keys, and what the source says about them.
+/// What a method fits: the keys, what the source says about them, and the end condition.
 #[derive(Clone, Copy, Debug)]
 pub struct Input<'a> {
     pub keys: Keys<'a>,
     pub interpolation: Interpolation,
     pub tangents: Option<SourceTangents<'a>>,
+    /// Resolved: never [`Ends::Auto`] by the time a method sees it (see [`Ends::resolve`]).
+    pub ends: Ends,
 }
 
 impl<'a> Input<'a> {
-    /// The keys of a glTF track.
-    pub fn from_track(track: &'a Track) -> Self {
+    /// The keys of a glTF track; rotations are quaternions, everything else vectors.
+    pub fn from_track(track: &'a Track, ends: Ends) -> Self {
+        let space = if track.location.path == Path::Rotation {
+            Space::Quaternion
+        } else {
+            Space::Vector
+        };
+        let keys = Keys {
+            times: &track.times,
+            values: &track.values,
+            dim: track.dim,
+            space,
+        };
         Input {
-            keys: Keys {
-                times: &track.times,
-                values: &track.values,
-                dim: track.dim,
-            },
+            keys,
             interpolation: track.interpolation,
             tangents: track.tangents.as_ref().map(|t| SourceTangents {
                 incoming: &t.incoming,
                 outgoing: &t.outgoing,
             }),
+            ends: ends.resolve(&keys),
         }
     }
 
     /// A point series under the paper's uniform parameterisation: keys at 0, 1, 2, ...
     pub fn series(times: &'a [f64], values: &'a [f64], dim: usize) -> Self {
         Input {
-            keys: Keys { times, values, dim },
+            keys: Keys::new(times, values, dim),
             interpolation: Interpolation::Linear,
             tangents: None,
+            ends: Ends::Paper,
+        }
+    }
+
+    /// The same keys with another end condition (resolved here if `auto`).
+    pub fn with_ends(self, ends: Ends) -> Self {
+        Input {
+            ends: ends.resolve(&self.keys),
+            ..self
         }
     }
 }
@@ -77,9 +98,15 @@ pub trait Method: Sync {
     fn name(&self) -> &'static str;
     /// A one-line description for `--help` and reports.
     fn summary(&self) -> &'static str;
-    /// Whether the method needs a source's own tangents (a point series has none).
+    /// Whether the method follows the source's own representation (its interpolation or
+    /// tangents). Such a method cannot run on a point series, and its quaternions are taken
+    /// as stored; the others run on hemisphere-aligned quaternions.
     fn needs_source(&self) -> bool {
         false
+    }
+    /// Whether `--ends` changes this method's curve.
+    fn uses_ends(&self) -> bool {
+        true
     }
     /// Fits the curve through `input`'s keys. Every key is on the curve.
     fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>>;
@@ -106,19 +133,49 @@ pub fn names() -> Vec<&'static str> {
 }
 
 /// Fits a method that derives tangents from three or more keys: with fewer, every such
-/// method is linear (docs/paper-notes.md); otherwise `fill` sets the tangents of every segment.
+/// method is linear (docs/paper-notes.md). `fill` sets the tangents of every segment with
+/// the method's own ends; then the end condition is applied (`natural` and `clamped`
+/// override the end tangents, `loop` runs `fill` on the keys with a ghost key wrapped around
+/// at each end, so the real ends become interior keys), and last `finish`, for a method that
+/// must adjust all tangents afterwards (monotone's limiter).
 pub(crate) fn fit_with_tangents<'a>(
     input: &Input<'a>,
-    fill: impl FnOnce(&Keys<'a>, &mut TangentBuf),
+    fill: impl Fn(&Keys<'_>, &mut TangentBuf),
+    finish: impl Fn(&Keys<'_>, &mut TangentBuf),
 ) -> Curve<'a> {
     let keys = input.keys;
     if keys.len() < 3 {
         return Curve::new(keys, Shape::Linear);
     }
+    if input.ends == Ends::Loop {
+        let (times, values) = ends::with_loop_ghosts(&keys);
+        let extended = Keys {
+            times: &times,
+            values: &values,
+            ..keys
+        };
+        let mut ghost_buf = TangentBuf::new(&extended);
+        fill(&extended, &mut ghost_buf);
+        finish(&extended, &mut ghost_buf);
+        // Extended segment s + 1 is real segment s.
+        let dim = keys.dim;
+        let real = (keys.len() - 1) * dim;
+        let buf = TangentBuf {
+            dim,
+            outgoing: ghost_buf.outgoing[dim..dim + real].to_vec(),
+            incoming: ghost_buf.incoming[dim..dim + real].to_vec(),
+        };
+        return Curve::new(keys, buf.into_shape());
+    }
     let mut buf = TangentBuf::new(&keys);
     fill(&keys, &mut buf);
+    ends::apply(input.ends, &keys, &mut buf);
+    finish(&keys, &mut buf);
     Curve::new(keys, buf.into_shape())
 }
+
+/// A `finish` step that does nothing.
+pub(crate) fn no_finish(_: &Keys<'_>, _: &mut TangentBuf) {}
 
 /// Per-segment tangent storage while a method fills it in.
 pub(crate) struct TangentBuf {
@@ -181,11 +238,8 @@ mod tests {
         let tangents = [0.7; 21];
         for n in 2..=7 {
             let input = Input {
-                keys: Keys {
-                    times: &times[..n],
-                    values: &values[..3 * n],
-                    dim: 3,
-                },
+                keys: Keys::new(&times[..n], &values[..3 * n], 3),
+                ends: Ends::Paper,
                 interpolation: Interpolation::CubicSpline,
                 tangents: Some(SourceTangents {
                     incoming: &tangents[..3 * n],

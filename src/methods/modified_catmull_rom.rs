@@ -1,7 +1,7 @@
 //! `cmp`: the modified Catmull-Rom spline CMP, eq. 12-13.
 
 use super::catmull_rom::set_end_tangents;
-use super::{fit_with_tangents, Input, Method};
+use super::{fit_with_tangents, no_finish, Input, Method};
 use crate::curve::Curve;
 use crate::error::Result;
 
@@ -35,30 +35,34 @@ impl Method for ModifiedCatmullRom {
     }
 
     fn fit<'a>(&self, input: &Input<'a>) -> Result<Curve<'a>> {
-        Ok(fit_with_tangents(input, |keys, buf| {
-            let dim = keys.dim;
-            let length = |i: usize| {
-                (0..dim)
-                    .map(|c| keys.chord(i, c).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-            };
-            for i in 1..keys.len() - 1 {
-                let chord: Vec<f64> = (0..dim)
-                    .map(|c| keys.values[(i + 1) * dim + c] - keys.values[(i - 1) * dim + c])
-                    .collect();
-                let chord_len = chord.iter().map(|x| x * x).sum::<f64>().sqrt();
-                if chord_len == 0.0 {
-                    continue; // zero chord, zero tangent (already zero)
+        Ok(fit_with_tangents(
+            input,
+            |keys, buf| {
+                let dim = keys.dim;
+                let length = |i: usize| {
+                    (0..dim)
+                        .map(|c| keys.chord(i, c).powi(2))
+                        .sum::<f64>()
+                        .sqrt()
+                };
+                for i in 1..keys.len() - 1 {
+                    let chord: Vec<f64> = (0..dim)
+                        .map(|c| keys.values[(i + 1) * dim + c] - keys.values[(i - 1) * dim + c])
+                        .collect();
+                    let chord_len = chord.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    if chord_len == 0.0 {
+                        continue; // zero chord, zero tangent (already zero)
+                    }
+                    let (left, right) = (length(i - 1) / chord_len, length(i) / chord_len);
+                    for (c, &chord_c) in chord.iter().enumerate() {
+                        buf.incoming(i - 1)[c] = left * chord_c;
+                        buf.outgoing(i)[c] = right * chord_c;
+                    }
                 }
-                let (left, right) = (length(i - 1) / chord_len, length(i) / chord_len);
-                for (c, &chord_c) in chord.iter().enumerate() {
-                    buf.incoming(i - 1)[c] = left * chord_c;
-                    buf.outgoing(i)[c] = right * chord_c;
-                }
-            }
-            set_end_tangents(keys, buf);
-        }))
+                set_end_tangents(keys, buf);
+            },
+            no_finish,
+        ))
     }
 }
 

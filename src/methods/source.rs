@@ -22,6 +22,10 @@ impl Method for SourceInterpolation {
         "the channel's own glTF interpolation (faithful baking)"
     }
 
+    fn uses_ends(&self) -> bool {
+        false
+    }
+
     fn needs_source(&self) -> bool {
         true
     }
