@@ -138,3 +138,116 @@ pub(crate) fn with_loop_ghosts(keys: &Keys<'_>) -> (Vec<f64>, Vec<f64>) {
     values.extend(ghost(keys.value(1), keys.value(n - 1)));
     (times, values)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::Shape;
+    use crate::methods::{by_name, Input};
+
+    /// A closed loop sampled unevenly: P(t) = (cos 2πt, sin 2πt) at these times, last = first.
+    fn circle() -> (Vec<f64>, Vec<f64>) {
+        let times = vec![0.0, 0.1, 0.3, 0.45, 0.7, 0.8, 1.0];
+        let values = times
+            .iter()
+            .flat_map(|t: &f64| {
+                let a = 2.0 * std::f64::consts::PI * t;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        (times, values)
+    }
+
+    fn velocity_at_seam(curve: &crate::curve::Curve<'_>) -> ([f64; 2], [f64; 2]) {
+        let Shape::Hermite { outgoing, incoming } = &curve.shape else {
+            panic!()
+        };
+        let (n, t) = (curve.keys.len(), curve.keys.times);
+        let (h0, hl) = (t[1] - t[0], t[n - 1] - t[n - 2]);
+        let start = [outgoing[0] / h0, outgoing[1] / h0];
+        let end = [incoming[2 * (n - 2)] / hl, incoming[2 * (n - 2) + 1] / hl];
+        (start, end)
+    }
+
+    #[test]
+    fn loop_makes_the_seam_as_smooth_as_an_interior_key() {
+        let (times, values) = circle();
+        for name in ["cm", "cmp", "bp", "centripetal", "monotone"] {
+            let method = by_name(name).unwrap();
+            let input = Input::series(&times, &values, 2);
+            let looped = method.fit(&input.with_ends(Ends::Auto)).unwrap();
+            assert_eq!(
+                input.with_ends(Ends::Auto).ends,
+                Ends::Loop,
+                "auto sees the cycle"
+            );
+            let (a, b) = velocity_at_seam(&looped);
+            // Same direction at the seam (cmp and centripetal size each side's tangent by its
+            // own segment, at every key); cm, bp and monotone are C1, so the same velocity.
+            let cross = a[0] * b[1] - a[1] * b[0];
+            assert!(
+                cross.abs() < 1e-9 * (a[0].hypot(a[1]) * b[0].hypot(b[1])),
+                "{name}: {a:?} vs {b:?}"
+            );
+            assert!(
+                a[0] * b[0] + a[1] * b[1] > 0.0,
+                "{name}: opposite directions"
+            );
+            if !matches!(name, "cmp" | "centripetal") {
+                assert!(
+                    (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9,
+                    "{name}: {a:?} vs {b:?}"
+                );
+            }
+            if name == "cm" {
+                // The paper's eq. 10 does not join up: a visible kink at the seam.
+                let paper = method.fit(&input).unwrap();
+                let (a, b) = velocity_at_seam(&paper);
+                assert!(
+                    (a[0] - b[0]).abs() + (a[1] - b[1]).abs() > 0.5,
+                    "{a:?} vs {b:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn natural_has_zero_curvature_and_clamped_zero_velocity_at_the_ends() {
+        let times = [0.0, 0.2, 0.5, 0.6, 1.0];
+        let values = [0.0, 1.0, 0.5, 2.0, 1.0];
+        let input = Input::series(&times, &values, 1);
+        let curve = by_name("cm")
+            .unwrap()
+            .fit(&input.with_ends(Ends::Natural))
+            .unwrap();
+        let second = |seg: usize, u: f64| {
+            let e = 1e-4;
+            let (mut a, mut b, mut c) = ([0.0], [0.0], [0.0]);
+            curve.eval_segment(seg, u, &mut b);
+            curve.eval_segment(seg, (u + e).min(1.0), &mut c);
+            curve.eval_segment(seg, (u - e).max(0.0), &mut a);
+            (c[0] - 2.0 * b[0] + a[0]) / (e * e)
+        };
+        // P''(0) of the first segment and P''(1) of the last, by one-sided differences.
+        let mut p = [[0.0]; 3];
+        for (k, u) in [0.0, 1e-3, 2e-3].iter().enumerate() {
+            curve.eval_segment(0, *u, &mut p[k]);
+        }
+        assert!(((p[2][0] - 2.0 * p[1][0] + p[0][0]) / 1e-6).abs() < 1e-2);
+        assert!(second(3, 0.5).abs() > 1.0, "interior curvature is not zero");
+        let clamped = by_name("cm")
+            .unwrap()
+            .fit(&input.with_ends(Ends::Clamped))
+            .unwrap();
+        let Shape::Hermite { outgoing, incoming } = &clamped.shape else {
+            panic!()
+        };
+        assert_eq!((outgoing[0], incoming[3]), (0.0, 0.0));
+    }
+
+    #[test]
+    fn auto_is_paper_when_the_ends_differ() {
+        let input = Input::series(&[0.0, 1.0, 2.0], &[0.0, 1.0, 0.5], 1);
+        assert_eq!(input.with_ends(Ends::Auto).ends, Ends::Paper);
+    }
+}

@@ -14,10 +14,12 @@ use crate::track::{Interpolation, Path, Track};
 
 mod blended_parabolas;
 mod catmull_rom;
+mod centripetal;
 mod ends;
 mod hermite;
 mod linear;
 mod modified_catmull_rom;
+mod monotone;
 mod source;
 
 #[cfg(test)]
@@ -25,10 +27,12 @@ mod paper_reference;
 
 pub use blended_parabolas::BlendedParabolas;
 pub use catmull_rom::CatmullRom;
+pub use centripetal::Centripetal;
 pub use ends::{ends_agree, Ends};
 pub use hermite::Hermite;
 pub use linear::Linear;
 pub use modified_catmull_rom::ModifiedCatmullRom;
+pub use monotone::Monotone;
 pub use source::SourceInterpolation;
 
 /// The in- and out-tangents a CUBICSPLINE source carries, per unit of time, `n * dim` each.
@@ -119,6 +123,8 @@ pub static REGISTRY: &[&dyn Method] = &[
     &CatmullRom,
     &ModifiedCatmullRom,
     &BlendedParabolas,
+    &Centripetal,
+    &Monotone,
     &SourceInterpolation,
 ];
 
@@ -246,8 +252,10 @@ mod tests {
                     outgoing: &tangents[..3 * n],
                 }),
             };
-            for method in REGISTRY {
-                let curve = method.fit(&input).unwrap();
+            for (method, ends) in REGISTRY.iter().flat_map(|m| {
+                [Ends::Paper, Ends::Natural, Ends::Clamped, Ends::Loop].map(|e| (m, e))
+            }) {
+                let curve = method.fit(&input.with_ends(ends)).unwrap();
                 let mut v = [0.0; 3];
                 for seg in 0..n - 1 {
                     for (u, key) in [(0.0, seg), (1.0, seg + 1)] {
@@ -256,7 +264,7 @@ mod tests {
                             let want = values[key * 3 + c];
                             assert!(
                                 (v[c] - want).abs() < 1e-12,
-                                "{} n={n} seg={seg} u={u}: {} vs {want}",
+                                "{} {ends:?} n={n} seg={seg} u={u}: {} vs {want}",
                                 method.name(),
                                 v[c]
                             );
