@@ -91,8 +91,8 @@ fn normalized_short_rotations_decode_as_the_spec_says() {
         .iter()
         .find(|t| t.location.animation == 0 && t.location.channel == ch_index(anim, ch))
         .unwrap();
-    for c in 0..4 {
-        assert_eq!(track.values[c], raw[c] as f32 as f64, "component {c}");
+    for (c, &want) in raw.iter().enumerate() {
+        assert_eq!(track.values[c], want as f32 as f64, "component {c}");
     }
 }
 
@@ -175,11 +175,7 @@ fn baked_step_channels_jump_within_one_f32_step_and_keep_every_key() {
             row["method"], "source",
             "STEP is baked with its own interpolation"
         );
-        assert_eq!(
-            row["baking_error"]["max"].as_f64().unwrap() < 1e-9,
-            true,
-            "{row}"
-        );
+        assert!(row["baking_error"]["max"].as_f64().unwrap() < 1e-9, "{row}");
     }
     for (a, b) in tracks(&input).iter().zip(&tracks(&output)) {
         assert_eq!(a.interpolation, Interpolation::Step);
