@@ -7,6 +7,16 @@
 //! have real times, so each method here has a *time-aware* form that reduces exactly to the
 //! paper's formula when the keys are equally spaced (docs/paper-notes.md, "Keyframes with real times");
 //! each method's documentation states both.
+//!
+//! **Rotations.** Every method fits quaternions component by component in
+//! [`Space::Quaternion`]: `linear` and `source` on LINEAR keys are slerp along the shorter arc
+//! (glTF 2.0 Appendix C); methods that derive tangents from the values get hemisphere-aligned
+//! keys ([`Track::hemisphere_aligned`]) and every sample is normalized. We chose this over a
+//! log/exp (tangent-space) or SQUAD form because it keeps each method exactly the paper's
+//! formula on every path (so comparisons compare like with like), passes through every key,
+//! is as smooth as the method (normalization keeps C1 away from the origin, which aligned
+//! neighbours guarantee), and for the key spacing of real clips its angular speed differs from
+//! the log/exp form's by far less than the errors the report measures, in degrees.
 
 use crate::curve::{Curve, Keys, Shape, Space};
 use crate::error::Result;
