@@ -2,7 +2,7 @@
 //! them to dense LINEAR samples, with a report of what the resampling cost.
 //!
 //! Data flows one way, one module per stage:
-//! [`load`] → [`track`] → [`methods`] (a [`curve::Curve`]) → [`sampling`] → [`write`] and
+//! [`load`] → [`track`] → [`methods`] (a [`curve::Curve`]) → [`sampling`] → [`write`](mod@write) and
 //! [`report`], tied together by [`pipeline`]. [`series`] applies the same methods to plain
 //! point series (the paper's own setting) and [`inspect`] lists what a file animates.
 //!
@@ -30,8 +30,11 @@ pub mod inspect;
 pub mod load;
 pub mod measure;
 pub mod methods;
+pub mod paper;
 pub mod pipeline;
+pub mod plot;
 pub mod report;
+pub mod rng;
 pub mod sampling;
 pub mod series;
 pub mod track;

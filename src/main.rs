@@ -43,6 +43,9 @@ enum Command {
     /// parameterisation.
     #[command(after_help = EXAMPLES)]
     Curve(CurveArgs),
+    /// Reproduce the paper's experiments (Table 1, Figures 1-3) as docs/paper-notes.md reads
+    /// them, printed beside the paper's own numbers.
+    Paper(PaperArgs),
     /// List the animations and channels of a glTF file.
     Inspect {
         /// A .gltf or .glb file.
@@ -109,6 +112,25 @@ struct CurveArgs {
     /// Write the points here (stdout when absent).
     #[arg(short, long)]
     output: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct PaperArgs {
+    /// Seed of the random data.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Random y: walk (a random walk, which shows the paper's trends) or uniform.
+    #[arg(long, default_value = "walk", value_parser = ["walk", "uniform"])]
+    data: String,
+    /// Write the results as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write the tables (Markdown, CSV) and the figures (SVG) into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Smaller timing sizes and fewer repetitions (for smoke tests).
+    #[arg(long)]
+    quick: bool,
 }
 
 fn method_parser() -> impl TypedValueParser<Value = String> {
@@ -191,6 +213,7 @@ fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Resample(args) => resample(args),
         Command::Curve(args) => curve(args),
+        Command::Paper(args) => paper(args),
         Command::Inspect { file } => {
             let asset = Asset::open(&file)?;
             print!(
@@ -268,4 +291,60 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
                 .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))
         }
     }
+}
+
+fn paper(args: PaperArgs) -> Result<(), Error> {
+    use gltf_resample::paper;
+    let data = if args.data == "uniform" {
+        paper::Data::Uniform
+    } else {
+        paper::Data::Walk
+    };
+    let mut settings = paper::Settings::paper(args.seed, data);
+    if args.quick {
+        settings.timing_sizes = vec![100, 1_000, 10_000, 100_000];
+        settings.timing_sizes.truncate(3);
+        settings.timing_repetitions = 3;
+        settings.repetitions = 3;
+    }
+    let started = std::time::Instant::now();
+    let results = paper::run(settings);
+    println!("Table 1 (accuracy)\n\n{}", paper::table1_markdown(&results));
+    println!(
+        "Figures 1-3 (timing)\n\n{}",
+        paper::timing_markdown(&results)
+    );
+    println!("Time per point, largest size over smallest (1 = linear time):");
+    for (m, du, ratio) in paper::scaling(&results) {
+        println!("  {m:<8} ΔU {du:<5} {ratio:.2}");
+    }
+    println!("\n({:.1} s)", started.elapsed().as_secs_f64());
+    let mut files = Vec::new();
+    if let Some(path) = &args.json {
+        let mut bytes = serde_json::to_vec_pretty(&results).expect("results serialize");
+        bytes.push(b'\n');
+        files.push(OutputFile {
+            path: path.clone(),
+            bytes,
+        });
+    }
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let mut put = |name: &str, text: String| {
+            files.push(OutputFile {
+                path: dir.join(name),
+                bytes: text.into_bytes(),
+            });
+        };
+        put("table1.md", paper::table1_markdown(&results));
+        put("table1.csv", paper::table1_csv(&results));
+        put("timing.md", paper::timing_markdown(&results));
+        put("timing.csv", paper::timing_csv(&results));
+        let figures = paper::figures(&results)
+            .map_err(|e| Error::new(ErrorKind::Io(std::io::Error::other(e))).in_file(dir))?;
+        for (name, svg) in figures {
+            put(&name, svg);
+        }
+    }
+    gltf_resample::atomic::write_all(&files)
 }
