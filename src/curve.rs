@@ -70,6 +70,32 @@ impl<'a> Keys<'a> {
     }
 }
 
+/// The Hermite basis of eq. 7 at one u: h00, h01 (weights of P_i, P_{i+1}) and h10, h11
+/// (weights of the tangents). Sampling at a step ΔU uses the same u on every segment, so the
+/// basis is computed once per u rather than once per sample.
+#[derive(Clone, Copy, Debug)]
+pub struct Basis {
+    pub u: f64,
+    h00: f64,
+    h01: f64,
+    h10: f64,
+    h11: f64,
+}
+
+impl Basis {
+    pub fn at(u: f64) -> Basis {
+        let u2 = u * u;
+        let u3 = u2 * u;
+        Basis {
+            u,
+            h00: 2.0 * u3 - 3.0 * u2 + 1.0,
+            h01: -2.0 * u3 + 3.0 * u2,
+            h10: u3 - 2.0 * u2 + u,
+            h11: u3 - u2,
+        }
+    }
+}
+
 /// How the segments between keys are shaped.
 #[derive(Clone, Debug)]
 pub enum Shape {
@@ -114,29 +140,30 @@ impl<'a> Curve<'a> {
     /// exactly; callers that need key `seg + 1` exactly take it from the keys.
     #[inline]
     pub fn eval_segment(&self, seg: usize, u: f64, out: &mut [f64]) {
+        self.eval_basis(seg, &Basis::at(u), out);
+    }
+
+    /// [`Curve::eval_segment`] with the basis at u computed beforehand.
+    #[inline]
+    pub fn eval_basis(&self, seg: usize, b: &Basis, out: &mut [f64]) {
         let dim = self.keys.dim;
-        let p0 = &self.keys.values[seg * dim..(seg + 1) * dim];
-        let p1 = &self.keys.values[(seg + 1) * dim..(seg + 2) * dim];
+        let p = &self.keys.values[seg * dim..(seg + 2) * dim];
+        let (p0, p1) = p.split_at(dim);
+        let out = &mut out[..dim];
         match &self.shape {
             Shape::Step => out.copy_from_slice(p0),
-            Shape::Linear if self.keys.space == Space::Quaternion => slerp(p0, p1, u, out),
+            Shape::Linear if self.keys.space == Space::Quaternion => slerp(p0, p1, b.u, out),
             Shape::Linear => {
-                for c in 0..dim {
-                    out[c] = p0[c] + u * (p1[c] - p0[c]);
+                for ((o, &a), &c) in out.iter_mut().zip(p0).zip(p1) {
+                    *o = a + b.u * (c - a);
                 }
             }
             Shape::Hermite { outgoing, incoming } => {
                 let m0 = &outgoing[seg * dim..(seg + 1) * dim];
                 let m1 = &incoming[seg * dim..(seg + 1) * dim];
-                let u2 = u * u;
-                let u3 = u2 * u;
                 // The basis of eq. 7, applied column by column.
-                let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
-                let h01 = -2.0 * u3 + 3.0 * u2;
-                let h10 = u3 - 2.0 * u2 + u;
-                let h11 = u3 - u2;
                 for c in 0..dim {
-                    out[c] = h00 * p0[c] + h01 * p1[c] + h10 * m0[c] + h11 * m1[c];
+                    out[c] = b.h00 * p0[c] + b.h01 * p1[c] + b.h10 * m0[c] + b.h11 * m1[c];
                 }
                 if self.keys.space == Space::Quaternion {
                     normalize(out);

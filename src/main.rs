@@ -43,6 +43,9 @@ enum Command {
     /// parameterisation.
     #[command(after_help = EXAMPLES)]
     Curve(CurveArgs),
+    /// Compare methods on a file's own channels: rebuild each from every k-th key and
+    /// measure against the original.
+    Compare(CompareArgs),
     /// Reproduce the paper's experiments (Table 1, Figures 1-3) as docs/paper-notes.md reads
     /// them, printed beside the paper's own numbers.
     Paper(PaperArgs),
@@ -112,6 +115,32 @@ struct CurveArgs {
     /// Write the points here (stdout when absent).
     #[arg(short, long)]
     output: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// A .gltf or .glb file.
+    file: PathBuf,
+    /// Animated properties to compare, comma-separated, or `all`.
+    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = parse_paths)]
+    paths: Vec<Vec<Path>>,
+    /// Methods to compare, comma-separated [default: every method that applies].
+    #[arg(long, value_delimiter = ',', value_parser = method_parser())]
+    methods: Vec<String>,
+    /// Decimations: keep every k-th key (and the last).
+    #[arg(long, default_value = "2,4,8", value_delimiter = ',', value_parser = clap::value_parser!(u32).range(2..))]
+    keep_every: Vec<u32>,
+    #[arg(long, default_value = "auto", value_parser = parse_ends, help = ENDS_HELP)]
+    ends: Ends,
+    /// Timing repetitions per channel (the median is reported, after one warm-up).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    repetitions: u32,
+    /// Write the rows as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write a self-contained HTML page (tables and plots) here.
+    #[arg(long)]
+    html: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -214,6 +243,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Resample(args) => resample(args),
         Command::Curve(args) => curve(args),
         Command::Paper(args) => paper(args),
+        Command::Compare(args) => compare(args),
         Command::Inspect { file } => {
             let asset = Asset::open(&file)?;
             print!(
@@ -302,8 +332,7 @@ fn paper(args: PaperArgs) -> Result<(), Error> {
     };
     let mut settings = paper::Settings::paper(args.seed, data);
     if args.quick {
-        settings.timing_sizes = vec![100, 1_000, 10_000, 100_000];
-        settings.timing_sizes.truncate(3);
+        settings.timing_sizes = vec![100, 1_000, 10_000];
         settings.timing_repetitions = 3;
         settings.repetitions = 3;
     }
@@ -345,6 +374,44 @@ fn paper(args: PaperArgs) -> Result<(), Error> {
         for (name, svg) in figures {
             put(&name, svg);
         }
+    }
+    gltf_resample::atomic::write_all(&files)
+}
+
+fn compare(args: CompareArgs) -> Result<(), Error> {
+    use gltf_resample::compare;
+    let mut paths: Vec<Path> = args.paths.into_iter().flatten().collect();
+    paths.sort();
+    paths.dedup();
+    let methods: Vec<&'static dyn Method> = if args.methods.is_empty() {
+        methods::REGISTRY.to_vec()
+    } else {
+        args.methods.iter().map(|m| method(m)).collect()
+    };
+    let options = compare::Options {
+        paths,
+        methods,
+        keep_every: args.keep_every.iter().map(|&k| k as usize).collect(),
+        ends: args.ends,
+        repetitions: args.repetitions as usize,
+    };
+    let asset = Asset::open(&args.file)?;
+    let result = compare::compare(&asset, &options).map_err(|e| e.in_file(&args.file))?;
+    print!("{}", result.table());
+    let mut files = Vec::new();
+    if let Some(path) = &args.json {
+        let mut bytes = serde_json::to_vec_pretty(&result).expect("rows serialize");
+        bytes.push(b'\n');
+        files.push(OutputFile {
+            path: path.clone(),
+            bytes,
+        });
+    }
+    if let Some(path) = &args.html {
+        files.push(OutputFile {
+            path: path.clone(),
+            bytes: result.html().into_bytes(),
+        });
     }
     gltf_resample::atomic::write_all(&files)
 }

@@ -5,7 +5,7 @@
 //! `1 + (n - 1)·steps` samples with `steps` = [`steps_per_segment`], and every key is a
 //! sample, unchanged.
 
-use crate::curve::{Curve, Keys, Space};
+use crate::curve::{Basis, Curve, Keys, Space};
 
 /// Tolerance of the rule "while k·ΔU < 1 - 1e-9".
 const END_TOLERANCE: f64 = 1e-9;
@@ -110,18 +110,19 @@ pub fn bake(curve: &Curve<'_>, rule: Rule, stored: &[f64]) -> Samples {
     match rule {
         Rule::Du(du) => {
             let us = interior_parameters(du);
+            let bases: Vec<Basis> = us.iter().map(|&u| Basis::at(u)).collect();
             let mut out = Samples::with_capacity(1 + curve.segments() * (us.len() + 1), dim);
             out.push(keys.times[0] as f32, key(0), 1.0);
             for seg in 0..curve.segments() {
                 let (t0, h) = (keys.times[seg], keys.h(seg));
                 let next_key = keys.times[seg + 1] as f32;
                 let sign = stored_sign(curve, stored, seg);
-                for &u in &us {
-                    let t = (t0 + u * h) as f32;
+                for b in &bases {
+                    let t = (t0 + b.u * h) as f32;
                     if t <= out.last_time() || t >= next_key {
                         continue;
                     }
-                    curve.eval_segment(seg, u, &mut scratch);
+                    curve.eval_basis(seg, b, &mut scratch);
                     out.push(t, &scratch, sign);
                 }
                 out.push(next_key, key(seg + 1), 1.0);
@@ -181,12 +182,12 @@ pub fn bake_step(keys: &Keys<'_>) -> Samples {
 /// order (the paper's setting: keys at u = 0, 1, 2, ...).
 pub fn for_each_series_sample(curve: &Curve<'_>, du: f64, mut emit: impl FnMut(&[f64])) {
     let keys = curve.keys;
-    let us = interior_parameters(du);
+    let bases: Vec<Basis> = interior_parameters(du).into_iter().map(Basis::at).collect();
     let mut scratch = vec![0.0; keys.dim];
     emit(keys.value(0));
     for seg in 0..curve.segments() {
-        for &u in &us {
-            curve.eval_segment(seg, u, &mut scratch);
+        for b in &bases {
+            curve.eval_basis(seg, b, &mut scratch);
             emit(&scratch);
         }
         emit(keys.value(seg + 1));
