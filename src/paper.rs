@@ -457,84 +457,6 @@ pub fn timing_csv(results: &Results) -> String {
     csv
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn quick() -> Settings {
-        Settings {
-            repetitions: 4,
-            timing_sizes: vec![50, 500],
-            timing_repetitions: 1,
-            ..Settings::paper(1, Data::Walk)
-        }
-    }
-
-    #[test]
-    fn nearest_picks_the_closer_neighbour() {
-        let xs = [0.0, 1.0, 2.0, 4.0];
-        assert_eq!(nearest(&xs, -1.0), 0);
-        assert_eq!(nearest(&xs, 1.4), 1);
-        assert_eq!(nearest(&xs, 1.6), 2);
-        assert_eq!(nearest(&xs, 3.5), 3);
-        assert_eq!(nearest(&xs, 9.0), 3);
-    }
-
-    #[test]
-    fn eq14_evaluated_literally_equals_the_bp_method() {
-        let mut rng = SplitMix64::new(3);
-        let points = random_points(&mut rng, Data::Walk, 30);
-        let mut literal = Vec::new();
-        bp_eq14(&points, 0.1, &mut literal);
-        let method = interpolate(&points, by_name("bp").unwrap(), 0.1);
-        assert_eq!(literal.len(), method.len());
-        for (a, b) in literal.iter().zip(&method) {
-            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
-        }
-    }
-
-    #[test]
-    fn table_1_properties_hold() {
-        let rows = accuracy(&quick());
-        let get = |k: usize, m: &str, du: f64| {
-            rows.iter()
-                .find(|r| r.keep_every == k && r.method == m && r.du == du)
-                .unwrap()
-                .error
-        };
-        for m in ACCURACY_METHODS {
-            // Fewer kept points, larger errors.
-            for du in [0.1, 0.2, 0.01] {
-                assert!(
-                    get(4, m, du) < get(8, m, du) && get(8, m, du) < get(16, m, du),
-                    "{m} {du}"
-                );
-            }
-            // ΔU changes the measure little (the paper's first conclusion): within 15 %.
-            for k in [4, 8, 16] {
-                let (a, b) = (get(k, m, 0.1), get(k, m, 0.01));
-                assert!((a - b).abs() < 0.15 * a, "{m} every {k}: {a} vs {b}");
-            }
-        }
-        // The other reading grows with the number of samples, i.e. with 1/ΔU.
-        let other = |du: f64| {
-            rows.iter()
-                .find(|r| r.keep_every == 4 && r.method == "cm" && r.du == du)
-                .unwrap()
-                .error_other_reading
-        };
-        assert!(other(0.01) > 5.0 * other(0.1));
-    }
-
-    #[test]
-    fn timing_rows_cover_every_size_method_and_step() {
-        let s = quick();
-        let rows = timing(&s);
-        assert_eq!(rows.len(), 2 * 3 * TIMING_METHODS.len());
-        assert!(rows.iter().all(|r| r.seconds > 0.0 && r.samples > r.points));
-    }
-}
-
 /// The figures: timing against points (log-log), one per ΔU, and the paper's Fig. 4–6, the
 /// first 20 original points of one run with each method's curve, one per kept-point count.
 /// Returns (file name, SVG).
@@ -645,4 +567,82 @@ pub fn scaling(results: &Results) -> Vec<(String, f64, f64)> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quick() -> Settings {
+        Settings {
+            repetitions: 4,
+            timing_sizes: vec![50, 500],
+            timing_repetitions: 1,
+            ..Settings::paper(1, Data::Walk)
+        }
+    }
+
+    #[test]
+    fn nearest_picks_the_closer_neighbour() {
+        let xs = [0.0, 1.0, 2.0, 4.0];
+        assert_eq!(nearest(&xs, -1.0), 0);
+        assert_eq!(nearest(&xs, 1.4), 1);
+        assert_eq!(nearest(&xs, 1.6), 2);
+        assert_eq!(nearest(&xs, 3.5), 3);
+        assert_eq!(nearest(&xs, 9.0), 3);
+    }
+
+    #[test]
+    fn eq14_evaluated_literally_equals_the_bp_method() {
+        let mut rng = SplitMix64::new(3);
+        let points = random_points(&mut rng, Data::Walk, 30);
+        let mut literal = Vec::new();
+        bp_eq14(&points, 0.1, &mut literal);
+        let method = interpolate(&points, by_name("bp").unwrap(), 0.1);
+        assert_eq!(literal.len(), method.len());
+        for (a, b) in literal.iter().zip(&method) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn table_1_properties_hold() {
+        let rows = accuracy(&quick());
+        let get = |k: usize, m: &str, du: f64| {
+            rows.iter()
+                .find(|r| r.keep_every == k && r.method == m && r.du == du)
+                .unwrap()
+                .error
+        };
+        for m in ACCURACY_METHODS {
+            // Fewer kept points, larger errors.
+            for du in [0.1, 0.2, 0.01] {
+                assert!(
+                    get(4, m, du) < get(8, m, du) && get(8, m, du) < get(16, m, du),
+                    "{m} {du}"
+                );
+            }
+            // ΔU changes the measure little (the paper's first conclusion): within 15 %.
+            for k in [4, 8, 16] {
+                let (a, b) = (get(k, m, 0.1), get(k, m, 0.01));
+                assert!((a - b).abs() < 0.15 * a, "{m} every {k}: {a} vs {b}");
+            }
+        }
+        // The other reading grows with the number of samples, i.e. with 1/ΔU.
+        let other = |du: f64| {
+            rows.iter()
+                .find(|r| r.keep_every == 4 && r.method == "cm" && r.du == du)
+                .unwrap()
+                .error_other_reading
+        };
+        assert!(other(0.01) > 5.0 * other(0.1));
+    }
+
+    #[test]
+    fn timing_rows_cover_every_size_method_and_step() {
+        let s = quick();
+        let rows = timing(&s);
+        assert_eq!(rows.len(), 2 * 3 * TIMING_METHODS.len());
+        assert!(rows.iter().all(|r| r.seconds > 0.0 && r.samples > r.points));
+    }
 }
