@@ -138,7 +138,7 @@ fn read_inner(root: &Root, buffers: &[Vec<u8>], index: usize) -> Result<Decoded>
         None => {
             // Without a buffer view the elements are zeros; without sparse data either, the
             // file claims `count` elements it does not hold, so bound the allocation.
-            if acc.sparse.is_none() || floats > (1 << 26) {
+            if acc.sparse.is_none() || floats > (1 << 24) {
                 return Err(Error::invalid(format!(
                     "has no bufferView and no sparse data to give its {count} elements"
                 )));

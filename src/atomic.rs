@@ -57,7 +57,7 @@ fn canonical(path: &Path) -> Option<PathBuf> {
     Some(parent.join(path.file_name()?))
 }
 
-/// Refuses an output path that is the input file.
+/// Refuses an output path that is the input file (or one of its resources).
 pub fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
     match (canonical(input), canonical(output)) {
         (Some(a), Some(b)) if a == b => Err(Error::request(format!(

@@ -103,6 +103,17 @@ impl Asset {
         Ok(out)
     }
 
+    /// The files this asset reads besides itself: external buffers and images.
+    pub fn external_files(&self) -> Vec<PathBuf> {
+        let buffers = self.root.buffers.iter().filter_map(|b| b.uri.as_deref());
+        let images = self.root.images.iter().filter_map(|i| i.uri.as_deref());
+        buffers
+            .chain(images)
+            .filter(|uri| !uri.starts_with("data:"))
+            .filter_map(|uri| resolve_relative(&self.base_dir, uri).ok())
+            .collect()
+    }
+
     /// Reads what a URI names: a data URI's payload, or a file inside the asset's folder.
     /// Returns the bytes and whether they came from an external file.
     pub fn read_uri(&self, uri: &str) -> Result<(Vec<u8>, bool)> {
@@ -110,7 +121,9 @@ impl Asset {
             return decode_data_uri(rest).map(|d| (d, false));
         }
         let path = resolve_relative(&self.base_dir, uri)?;
-        let data = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+        // The error names the asset (set by the caller) and the resource as a place.
+        let data = std::fs::read(&path)
+            .map_err(|e| Error::new(e.into()).at(format!("URI \"{uri}\" ({})", path.display())))?;
         Ok((data, true))
     }
 }
@@ -122,6 +135,33 @@ fn strip_bom(bytes: &[u8]) -> &[u8] {
 /// Runs the `gltf` crate's validation. Unknown entries of `extensionsRequired` are not an
 /// error here: this tool carries extensions over untouched, so it need not understand them.
 fn validate(root: &Root) -> Result<()> {
+    // The gltf crate's primitive check indexes the POSITION accessor before the index itself
+    // is checked (gltf-json 1.4, mesh.rs), so check that one first.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position =
+                gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+            if let Some(index) = primitive.attributes.get(&position) {
+                if index.value() >= root.accessors.len() {
+                    return Err(Error::invalid(format!(
+                        "invalid glTF: meshes[{m}].primitives[{p}].attributes.POSITION: accessor {} does not exist",
+                        index.value()
+                    )));
+                }
+            }
+        }
+    }
+    // Nor does it check a channel's target node (gltf-json 1.4, animation.rs).
+    for (a, animation) in root.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            if channel.target.node.value() >= root.nodes.len() {
+                return Err(Error::invalid(format!(
+                    "invalid glTF: animations[{a}].channels[{c}].target.node: node {} does not exist",
+                    channel.target.node.value()
+                )));
+            }
+        }
+    }
     let mut problems = Vec::new();
     root.validate(root, gltf::json::Path::new, &mut |path, error| {
         let path = path().to_string();

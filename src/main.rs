@@ -97,6 +97,10 @@ struct ResampleArgs {
     /// Write the JSON report here.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Carry channels with invalid animation data (non-finite values, key times that do not
+    /// increase, counts that do not match) over unchanged, with a warning, instead of failing.
+    #[arg(long)]
+    skip_invalid: bool,
     /// Print nothing on success.
     #[arg(long, short)]
     quiet: bool,
@@ -269,6 +273,7 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         paths,
         ends: args.ends,
         steps: args.steps,
+        skip_invalid: args.skip_invalid,
     };
     let resampled = pipeline::run(&args.input, &args.output, &options)?;
     let mut extra = Vec::new();
@@ -281,6 +286,17 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         });
     }
     let report = resampled.commit(extra)?;
+    for skip in report
+        .skipped
+        .iter()
+        .filter(|s| s.reason.starts_with("invalid"))
+    {
+        // Always shown, even with --quiet: data was not resampled.
+        eprintln!(
+            "warning: animation {} channel {}: {}",
+            skip.id.animation, skip.id.channel, skip.reason
+        );
+    }
     if !args.quiet {
         eprint!("{}", report.table());
     }

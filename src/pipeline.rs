@@ -6,7 +6,7 @@
 use std::path::{Path as FsPath, PathBuf};
 
 use crate::curve::{Curve, Shape};
-use crate::error::{Error, Result};
+use crate::error::{Error, ErrorKind, Result};
 use crate::load::Asset;
 use crate::measure;
 use crate::measure::ErrorStats;
@@ -38,6 +38,9 @@ pub struct Options {
     /// End condition of the tangent-deriving methods (`auto` decides per channel).
     pub ends: Ends,
     pub steps: Steps,
+    /// Carry channels with invalid animation data over unchanged (listed under `skipped`,
+    /// with the reason) instead of failing.
+    pub skip_invalid: bool,
 }
 
 /// A file to write.
@@ -110,7 +113,25 @@ pub fn run(input: &FsPath, output: &FsPath, options: &Options) -> Result<Resampl
         crate::atomic::refuse_overwriting_input(input, bin)?;
     }
     let asset = Asset::open(input)?;
+    for resource in asset.external_files() {
+        for out in std::iter::once(output).chain(bin_path.as_deref()) {
+            crate::atomic::refuse_overwriting_input(&resource, out)
+                .map_err(|e| e.in_file(input))?;
+        }
+    }
     run_on(&asset, output, bin_path, &container, options).map_err(|e| e.in_file(input))
+}
+
+/// Resamples an asset already loaded, for an output at `output` (which names the files and
+/// picks the container), writing nothing. The entry point for callers that hold the bytes
+/// themselves (the fuzz target, a server).
+pub fn run_asset(asset: &Asset, output: &FsPath, options: &Options) -> Result<Resampled> {
+    let container = container_for(output)?;
+    let bin_path = match &container {
+        Container::Glb => None,
+        Container::Gltf { .. } => Some(output.with_extension("bin")),
+    };
+    run_on(asset, output, bin_path, &container, options)
 }
 
 fn run_on(
@@ -129,7 +150,18 @@ fn run_on(
             untouched += 1;
             continue;
         }
-        let track = track::read(asset, location)?;
+        let track = match track::read(asset, location.clone()) {
+            Ok(track) => track,
+            Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {
+                skipped.push(SkippedChannel {
+                    id: ChannelId::new(&location, invalid_interpolation(asset, &location)),
+                    keys: 0,
+                    reason: format!("invalid animation data, carried over unchanged: {e}"),
+                });
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         let stepped = track.interpolation == Interpolation::Step;
         if (stepped && options.steps == Steps::Keep) || track.len() == 1 {
             let reason = if track.len() == 1 {
@@ -204,9 +236,34 @@ fn run_on(
     Ok(Resampled { report, files })
 }
 
+/// The interpolation a channel's sampler names, for reporting a channel that could not be read.
+fn invalid_interpolation(asset: &Asset, location: &Location) -> Interpolation {
+    use gltf::json::animation::Interpolation as I;
+    use gltf::json::validation::Checked;
+    match asset.root.animations[location.animation].samplers[location.sampler].interpolation {
+        Checked::Valid(I::Step) => Interpolation::Step,
+        Checked::Valid(I::CubicSpline) => Interpolation::CubicSpline,
+        _ => Interpolation::Linear,
+    }
+}
+
 /// Fits the method to one channel, samples it and measures both errors.
 fn resample_channel(track: &Track, options: &Options) -> Result<(ChannelReport, Samples)> {
     let method = options.method;
+    let planned = sampling::planned_samples(
+        options.rule,
+        track.len(),
+        track.times[0],
+        track.times[track.len() - 1],
+    );
+    if planned > sampling::MAX_SAMPLES {
+        return Err(Error::request(format!(
+            "{planned} samples over {} s exceed the limit of {} per channel; use a larger --du or a lower --fps",
+            track.duration(),
+            sampling::MAX_SAMPLES
+        ))
+        .at(&track.location));
+    }
     // Methods that derive tangents from the values work on hemisphere-aligned quaternions;
     // `source` and `hermite` follow the file's own representation.
     let aligned;

@@ -19,6 +19,30 @@ pub fn interior_parameters(du: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The most samples one channel (or point series) may produce: 100 million, 400 MB of f32
+/// per component. More is refused before anything is allocated.
+pub const MAX_SAMPLES: u64 = 100_000_000;
+
+/// How many samples `rule` gives for keys spanning `first..=last` with `keys` keys, computed
+/// without sampling (an upper bound for `--fps`, exact for `--du` unless keys are closer
+/// than f32 resolves).
+pub fn planned_samples(rule: Rule, keys: usize, first: f64, last: f64) -> u64 {
+    match rule {
+        Rule::Du(du) => {
+            let steps = (1.0 / du).ceil().min(u64::MAX as f64) as u64;
+            1u64.saturating_add((keys.saturating_sub(1) as u64).saturating_mul(steps))
+        }
+        Rule::Fps(fps) => {
+            let frames = ((last - first) * fps).ceil();
+            if frames.is_finite() && frames < u64::MAX as f64 {
+                (frames as u64).saturating_add(2)
+            } else {
+                u64::MAX
+            }
+        }
+    }
+}
+
 /// Samples per segment, u = 1 included: ΔU = 0.1 gives 10, ΔU = 0.3 gives 4.
 pub fn steps_per_segment(du: f64) -> usize {
     interior_parameters(du).len() + 1

@@ -94,6 +94,13 @@ pub fn interpolate(
             method.name()
         )));
     }
+    let planned = sampling::planned_samples(sampling::Rule::Du(du), series.len(), 0.0, 0.0);
+    if planned > sampling::MAX_SAMPLES {
+        return Err(Error::request(format!(
+            "{planned} points exceed the limit of {}; use a larger --du",
+            sampling::MAX_SAMPLES
+        )));
+    }
     let times: Vec<f64> = (0..series.len()).map(|k| k as f64).collect();
     let input = Input::series(&times, &series.values, series.dim).with_ends(ends);
     let curve: Curve<'_> = method.fit(&input)?;

@@ -6,7 +6,9 @@ import { readFile } from "node:fs/promises";
 import path from "node:path";
 import validator from "gltf-validator";
 
-const files = process.argv.slice(2);
+// --codes: print one JSON line per file, {"file", "errors": [codes]}, and exit 0.
+const codesOnly = process.argv[2] === "--codes";
+const files = process.argv.slice(codesOnly ? 3 : 2);
 if (files.length === 0) {
   console.error("usage: validate.mjs FILE...");
   process.exit(2);
@@ -30,6 +32,11 @@ for (const file of files) {
     continue;
   }
   const { numErrors, numWarnings, numInfos, messages } = result.issues;
+  if (codesOnly) {
+    const errors = [...new Set(messages.filter((m) => m.severity === 0).map((m) => m.code))];
+    console.log(JSON.stringify({ file, errors }));
+    continue;
+  }
   const warnings = [...new Set(messages.filter((m) => m.severity === 1).map((m) => m.code))];
   if (numErrors > 0) {
     failed++;
@@ -43,4 +50,4 @@ for (const file of files) {
     );
   }
 }
-process.exit(failed > 0 ? 1 : 0);
+process.exit(failed > 0 && !codesOnly ? 1 : 0);

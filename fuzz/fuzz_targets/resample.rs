@@ -1,0 +1,30 @@
+//! Load + resample + write on arbitrary bytes: must end in Ok or Err, never a panic, an
+//! abort, unbounded memory or a hang.
+#![no_main]
+
+use gltf_resample::load::Asset;
+use gltf_resample::methods::{by_name, Ends};
+use gltf_resample::pipeline::{run_asset, Options, Steps};
+use gltf_resample::sampling::Rule;
+use gltf_resample::track::Path;
+use libfuzzer_sys::fuzz_target;
+use std::path::Path as FsPath;
+
+fuzz_target!(|data: &[u8]| {
+    // A folder with no files in it: external URIs resolve to nothing.
+    let Ok(asset) = Asset::from_bytes(FsPath::new("/nonexistent-fuzz-dir/in.gltf"), data) else {
+        return;
+    };
+    let selector = data.first().copied().unwrap_or(0);
+    let method = ["source", "cm", "bp", "monotone"][(selector & 3) as usize];
+    let options = Options {
+        method: by_name(method).unwrap(),
+        rule: if selector & 4 == 0 { Rule::Du(0.25) } else { Rule::Fps(30.0) },
+        paths: Path::ALL.to_vec(),
+        ends: Ends::Auto,
+        steps: if selector & 8 == 0 { Steps::Keep } else { Steps::Bake },
+        skip_invalid: selector & 32 != 0,
+    };
+    let out = if selector & 16 == 0 { "out.glb" } else { "out.gltf" };
+    let _ = run_asset(&asset, FsPath::new(out), &options);
+});

@@ -1,0 +1,411 @@
+//! Hostile input: every file of the Khronos validator's corpus and a set of mutations end in
+//! a correct output or one line `error: FILE: ...`, exit status 1. Never a panic, no partial
+//! output, the input untouched.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::*;
+
+fn corpus_files() -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut stack = vec![testdata("validator-tests")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if matches!(
+                path.extension().and_then(|e| e.to_str()),
+                Some("gltf" | "glb")
+            ) {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// Runs `resample` on `input` and checks the contract: success with a valid output, or
+/// exit 1 with one line naming the file and no output. Returns whether it succeeded.
+fn contract(input: &Path, output: &Path, extra: &[&str]) -> bool {
+    let before = std::fs::read(input).unwrap();
+    let mut args = vec![
+        "resample",
+        input.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert_eq!(
+        std::fs::read(input).unwrap(),
+        before,
+        "{}: input changed",
+        input.display()
+    );
+    match o.status.code() {
+        Some(0) => {
+            assert!(output.exists());
+            true
+        }
+        Some(1) => {
+            let err = stderr(&o);
+            assert_eq!(err.lines().count(), 1, "{}: {err}", input.display());
+            assert!(err.starts_with("error: "), "{err}");
+            let name = input.file_name().unwrap().to_str().unwrap();
+            assert!(
+                err.contains(name),
+                "{}: error does not name the file: {err}",
+                input.display()
+            );
+            assert!(!output.exists(), "{}: partial output", input.display());
+            false
+        }
+        other => panic!("{}: exit {other:?}: {}", input.display(), stderr(&o)),
+    }
+}
+
+#[test]
+fn every_file_of_the_validator_corpus_is_answered_cleanly() {
+    let dir = out_dir("corpus");
+    let files = corpus_files();
+    assert!(files.len() > 300, "the corpus is there");
+    let mut written = Vec::new();
+    let mut refused = 0;
+    for (i, input) in files.iter().enumerate() {
+        let output = dir.join(format!("{i}.glb"));
+        if contract(
+            input,
+            &output,
+            &["--paths", "all", "--method", "cm", "--steps", "bake"],
+        ) {
+            written.push((input.clone(), output));
+        } else {
+            refused += 1;
+        }
+    }
+    assert!(
+        refused > 100 && written.len() > 100,
+        "{refused} refused, {} written",
+        written.len()
+    );
+    // What was accepted comes out with no validator error that its input did not already
+    // have (per the official report beside each corpus file): zero for valid inputs, and
+    // nothing added to invalid ones whose broken parts this tool carries over untouched.
+    let interop = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/interop/validate.mjs");
+    let mut clean_inputs = 0;
+    for chunk in written.chunks(80) {
+        let o = std::process::Command::new("node")
+            .arg(&interop)
+            .arg("--codes")
+            .args(chunk.iter().map(|(_, out)| out))
+            .output()
+            .unwrap();
+        let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(lines.len(), chunk.len(), "{}", stderr(&o));
+        for ((input, _), line) in chunk.iter().zip(&lines) {
+            let official = report(&PathBuf::from(format!("{}.report.json", input.display())));
+            let input_errors: Vec<&str> = official["issues"]["messages"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|m| m["severity"] == 0)
+                .map(|m| m["code"].as_str().unwrap())
+                .collect();
+            if input_errors.is_empty() {
+                clean_inputs += 1;
+            }
+            for code in line["errors"].as_array().unwrap() {
+                assert!(
+                    input_errors.contains(&code.as_str().unwrap()),
+                    "{}: output has {code}, which the input did not",
+                    input.display()
+                );
+            }
+        }
+    }
+    assert!(
+        clean_inputs > 50,
+        "valid corpus inputs came out valid: {clean_inputs}"
+    );
+}
+
+fn mutated(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    path
+}
+
+/// A valid one-channel .gltf whose JSON is then edited by `edit`.
+fn edited(dir: &Path, name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
+    let path = dir.join(name);
+    synthetic_gltf(
+        &path,
+        &[(
+            vec![0.0, 1.0, 2.0],
+            vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0],
+            "LINEAR",
+        )],
+    );
+    let mut doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    edit(&mut doc);
+    std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+    path
+}
+
+fn refused_with(input: &Path, says: &str, extra: &[&str]) {
+    let output = input.with_extension("out.glb");
+    assert!(
+        !contract(input, &output, extra),
+        "{} was accepted",
+        input.display()
+    );
+    let mut args = vec![
+        "resample",
+        input.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let err = stderr(&run(&args));
+    assert!(
+        err.contains(says),
+        "{}: expected {says:?} in {err}",
+        input.display()
+    );
+}
+
+#[test]
+fn mutations_are_refused_with_the_place_named() {
+    let dir = out_dir("mutations");
+    let fox = std::fs::read(testdata("Fox.glb")).unwrap();
+
+    // Truncated GLBs at many lengths, and every cut in the headers.
+    for cut in (0..64).chain((64..fox.len()).step_by(7919)) {
+        let p = mutated(&dir, &format!("cut{cut}.glb"), &fox[..cut]);
+        let output = dir.join(format!("cut{cut}.out.glb"));
+        assert!(!contract(&p, &output, &[]) || cut == fox.len());
+    }
+    // Wrong chunk lengths.
+    let mut bad = fox.clone();
+    bad[12..16].copy_from_slice(&(u32::MAX - 3).to_le_bytes());
+    refused_with(&mutated(&dir, "json-chunk.glb", &bad), "GLB chunk 0", &[]);
+    let mut bad = fox.clone();
+    bad[8..12].copy_from_slice(&((fox.len() + 100) as u32).to_le_bytes());
+    refused_with(&mutated(&dir, "total-length.glb", &bad), "GLB header", &[]);
+    // Flipped bytes anywhere: a valid output or a clean refusal, never anything else.
+    let mut rng = gltf_resample::rng::SplitMix64::new(99);
+    for i in 0..30 {
+        let mut bad = fox.clone();
+        for _ in 0..4 {
+            let at = (rng.next_u64() % fox.len() as u64) as usize;
+            bad[at] ^= 1 << (rng.next_u64() % 8);
+        }
+        let p = mutated(&dir, &format!("flip{i}.glb"), &bad);
+        let _ = contract(
+            &p,
+            &dir.join(format!("flip{i}.out.glb")),
+            &["--paths", "all"],
+        );
+    }
+
+    refused_with(
+        &mutated(&dir, "not-json.gltf", b"this is not JSON"),
+        "not glTF JSON",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "bad-base64.gltf", |d| {
+            d["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@@".into()
+        }),
+        "buffer 0: data URI",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "past-buffer.gltf", |d| {
+            d["bufferViews"][1]["byteLength"] = 4000.into()
+        }),
+        "buffer view 1",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "huge-count.gltf", |d| {
+            d["accessors"][1]["count"] = 4_000_000_000u64.into()
+        }),
+        "accessor 1",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "missing-sampler.gltf", |d| {
+            d["animations"][0]["channels"][0]["sampler"] = 7.into()
+        }),
+        "animations[0].channels[0].sampler",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "missing-node.gltf", |d| {
+            d["animations"][0]["channels"][0]["target"]["node"] = 9.into()
+        }),
+        "animations[0].channels[0].target.node",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "count-mismatch.gltf", |d| {
+            d["accessors"][0]["count"] = 2.into()
+        }),
+        "animation 0 \"synthetic\", channel 0",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "escape.gltf", |d| {
+            d["buffers"][0]["uri"] = "../secret.bin".into()
+        }),
+        "URI \"../secret.bin\" refused",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "absolute.gltf", |d| {
+            d["buffers"][0]["uri"] = "/etc/passwd".into()
+        }),
+        "refused",
+        &[],
+    );
+    refused_with(
+        &edited(&dir, "scheme.gltf", |d| {
+            d["buffers"][0]["uri"] = "http://example.com/x.bin".into()
+        }),
+        "refused",
+        &[],
+    );
+}
+
+/// A one-channel asset whose key data is `times`, `values` (written as floats).
+fn with_keys(dir: &Path, name: &str, times: Vec<f32>, values: Vec<f32>) -> PathBuf {
+    let path = dir.join(name);
+    synthetic_gltf(
+        &path,
+        &[
+            (times, values, "LINEAR"),
+            (vec![0.0, 1.0], vec![0.0; 6], "LINEAR"),
+        ],
+    );
+    path
+}
+
+#[test]
+fn invalid_animation_data_names_the_channel_or_is_skipped_on_request() {
+    let dir = out_dir("invalid_data");
+    let cases = [
+        (
+            "nan-key.gltf",
+            vec![0.0, f32::NAN, 2.0],
+            vec![0.0; 9],
+            "key time 1 is not finite",
+        ),
+        (
+            "inf-value.gltf",
+            vec![0.0, 1.0, 2.0],
+            vec![0.0, 0.0, f32::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            "value 2 of key 0 is not finite",
+        ),
+        (
+            "duplicate-times.gltf",
+            vec![0.0, 1.0, 1.0],
+            vec![0.0; 9],
+            "key times must increase",
+        ),
+        (
+            "decreasing-times.gltf",
+            vec![0.0, 2.0, 1.0],
+            vec![0.0; 9],
+            "key times must increase",
+        ),
+    ];
+    for (name, times, values, says) in cases {
+        let input = with_keys(&dir, name, times, values);
+        refused_with(
+            &input,
+            &format!("animation 0 \"synthetic\", channel 0 (node 0 \"n0\" translation), accessor"),
+            &[],
+        );
+        refused_with(&input, says, &[]);
+        // --skip-invalid: carried over unchanged, a warning, the other channel resampled.
+        let output = dir.join(name.replace(".gltf", ".out.glb"));
+        let report = dir.join(name.replace(".gltf", ".json"));
+        let o = run(&[
+            "resample",
+            input.to_str().unwrap(),
+            "-o",
+            output.to_str().unwrap(),
+            "--skip-invalid",
+            "-q",
+            "--report",
+            report.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            stderr(&o).starts_with("warning: animation 0 channel 0: invalid animation data"),
+            "{}",
+            stderr(&o)
+        );
+        let r = common::report(&report);
+        assert_eq!(r["totals"]["channels_resampled"], 1);
+        assert!(r["skipped"][0]["reason"].as_str().unwrap().contains(says));
+    }
+}
+
+#[test]
+fn the_output_never_overwrites_the_inputs_resources() {
+    let dir = out_dir("resources");
+    // Fox as .gltf with an external `fox.bin`: writing `fox.gltf` next to it would replace
+    // the input's own buffer.
+    let relaid = dir.join("fox.gltf");
+    resample_ok(
+        &[
+            testdata("Fox.glb").to_str().unwrap(),
+            "--method",
+            "source",
+            "--du",
+            "1",
+            "-q",
+        ],
+        &relaid,
+    );
+    let input = dir.join("in.gltf");
+    std::fs::rename(&relaid, &input).unwrap();
+    let bin_before = std::fs::read(dir.join("fox.bin")).unwrap();
+    let o = run(&[
+        "resample",
+        input.to_str().unwrap(),
+        "-o",
+        dir.join("fox.gltf").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("is the input file"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(dir.join("fox.bin")).unwrap(), bin_before);
+}
+
+#[test]
+fn a_failed_run_keeps_an_existing_output() {
+    let dir = out_dir("keep_existing");
+    let output = dir.join("good.glb");
+    std::fs::write(&output, b"previous good output").unwrap();
+    let o = run(&[
+        "resample",
+        testdata("Fox.glb").to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+        "--method",
+        "hermite",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(std::fs::read(&output).unwrap(), b"previous good output");
+}
