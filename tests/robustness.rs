@@ -333,7 +333,7 @@ fn invalid_animation_data_names_the_channel_or_is_skipped_on_request() {
         let input = with_keys(&dir, name, times, values);
         refused_with(
             &input,
-            &format!("animation 0 \"synthetic\", channel 0 (node 0 \"n0\" translation), accessor"),
+            "animation 0 \"synthetic\", channel 0 (node 0 \"n0\" translation), accessor",
             &[],
         );
         refused_with(&input, says, &[]);
