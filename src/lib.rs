@@ -23,6 +23,7 @@
 
 pub mod accessor;
 pub mod atomic;
+pub mod batch;
 pub mod compare;
 pub mod curve;
 pub mod error;

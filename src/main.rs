@@ -72,10 +72,12 @@ const ENDS_HELP: &str = "End condition of cm, cmp, bp, centripetal and monotone:
 
 #[derive(Args)]
 struct ResampleArgs {
-    /// The input .gltf or .glb file (never modified).
-    input: PathBuf,
-    /// The output file: .glb, or .gltf with a sibling .bin.
-    #[arg(short, long, value_parser = parse_output)]
+    /// The input .gltf or .glb file (never modified). Several files, or folders (searched
+    /// recursively), make a batch: OUTPUT is then a folder.
+    #[arg(required = true, num_args = 1..)]
+    input: Vec<PathBuf>,
+    /// The output file (.glb, or .gltf with a sibling .bin), or in batch mode the output folder.
+    #[arg(short, long)]
     output: PathBuf,
     #[command(flatten)]
     common: Common,
@@ -94,7 +96,7 @@ struct ResampleArgs {
     /// STEP channels: keep (carry them over unchanged) or bake (to LINEAR, jumps kept).
     #[arg(long, default_value = "keep", value_parser = parse_steps)]
     steps: Steps,
-    /// Write the JSON report here.
+    /// Write the JSON report here (in batch mode: a folder, one NAME.report.json per file).
     #[arg(long)]
     report: Option<PathBuf>,
     /// Carry channels with invalid animation data (non-finite values, key times that do not
@@ -183,13 +185,6 @@ fn parse_du(s: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_output(s: &str) -> Result<PathBuf, String> {
-    let path = PathBuf::from(s);
-    pipeline::container_for(&path)
-        .map(|_| path)
-        .map_err(|_| format!("{s:?} must end in .glb or .gltf"))
-}
-
 fn parse_fps(s: &str) -> Result<f64, String> {
     let fps: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
     if fps.is_finite() && fps > 0.0 {
@@ -259,7 +254,28 @@ fn run(cli: Cli) -> Result<(), Error> {
     }
 }
 
+/// A usage error (exit 2) in clap's format.
+fn usage_error(msg: String) -> ! {
+    use clap::CommandFactory;
+    Cli::command()
+        .error(clap::error::ErrorKind::InvalidValue, msg)
+        .exit()
+}
+
 fn resample(args: ResampleArgs) -> Result<(), Error> {
+    let batch = args.input.len() > 1
+        || args.input[0].is_dir()
+        || args.output.is_dir()
+        || args
+            .output
+            .to_string_lossy()
+            .ends_with(std::path::MAIN_SEPARATOR);
+    if !batch && pipeline::container_for(&args.output).is_err() {
+        usage_error(format!(
+            "output {:?} must end in .glb or .gltf",
+            args.output
+        ));
+    }
     let mut paths: Vec<Path> = args.paths.into_iter().flatten().collect();
     paths.sort();
     paths.dedup();
@@ -275,7 +291,16 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         steps: args.steps,
         skip_invalid: args.skip_invalid,
     };
-    let resampled = pipeline::run(&args.input, &args.output, &options)?;
+    if batch {
+        return resample_batch(
+            &args.input,
+            &args.output,
+            args.report.as_deref(),
+            args.quiet,
+            &options,
+        );
+    }
+    let resampled = pipeline::run(&args.input[0], &args.output, &options)?;
     let mut extra = Vec::new();
     if let Some(path) = &args.report {
         let mut bytes = serde_json::to_vec_pretty(&resampled.report).expect("reports serialize");
@@ -301,6 +326,60 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         eprint!("{}", report.table());
     }
     Ok(())
+}
+
+/// Batch mode: every file in parallel, a progress bar on a terminal, failures listed at the
+/// end; exit 1 if any file failed.
+fn resample_batch(
+    inputs: &[PathBuf],
+    out_dir: &std::path::Path,
+    report_dir: Option<&std::path::Path>,
+    quiet: bool,
+    options: &pipeline::Options,
+) -> Result<(), Error> {
+    use gltf_resample::batch;
+    use std::io::IsTerminal;
+    let jobs = batch::plan(inputs, out_dir, report_dir)?;
+    let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(jobs.len() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} files {elapsed} {msg}")
+                .expect("a valid template"),
+        );
+        bar
+    });
+    let results = batch::run_all(&jobs, options, &|job, _| {
+        if let Some(bar) = &bar {
+            bar.set_message(
+                job.input
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+            );
+            bar.inc(1);
+        }
+    });
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let failed: Vec<&Error> = results.iter().filter_map(|r| r.as_ref().err()).collect();
+    if !quiet {
+        let keys: usize = results.iter().flatten().map(|r| r.totals.keys_out).sum();
+        eprintln!(
+            "{} files: {} resampled ({keys} keys written), {} failed",
+            jobs.len(),
+            jobs.len() - failed.len(),
+            failed.len()
+        );
+    }
+    for e in &failed {
+        eprintln!("error: {e}");
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        std::process::exit(1)
+    }
 }
 
 fn curve(args: CurveArgs) -> Result<(), Error> {

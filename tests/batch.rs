@@ -1,0 +1,120 @@
+//! Batch mode on a folder of the test assets, good files and bad ones mixed.
+
+mod common;
+
+use common::*;
+
+#[test]
+fn a_folder_is_resampled_in_parallel_and_bad_files_are_reported_at_the_end() {
+    let dir = out_dir("batch");
+    let input = dir.join("library");
+    std::fs::create_dir_all(input.join("characters")).unwrap();
+    for name in ["Fox.glb", "BoxAnimated.gltf", "MorphStressTest.gltf"] {
+        std::fs::copy(testdata(name), input.join(name)).unwrap();
+    }
+    for name in [
+        "animations_external.gltf",
+        "animations_external.bin",
+        "cubic_jitter.glb",
+    ] {
+        std::fs::copy(testdata(name), input.join("characters").join(name)).unwrap();
+    }
+    std::fs::write(
+        input.join("truncated.glb"),
+        &std::fs::read(testdata("Fox.glb")).unwrap()[..3000],
+    )
+    .unwrap();
+    std::fs::write(input.join("characters/not-json.gltf"), b"<html>").unwrap();
+    std::fs::write(input.join("readme.txt"), b"not an asset").unwrap();
+
+    let out = dir.join("baked");
+    let reports = dir.join("reports");
+    let o = run(&[
+        "resample",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--paths",
+        "all",
+        "--method",
+        "source",
+        "--fps",
+        "30",
+        "--report",
+        reports.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "a failed file makes the batch fail"
+    );
+    let err = stderr(&o);
+    // On a pipe: no progress bar, just the summary and one line per failure.
+    assert!(err.contains("7 files: 5 resampled"), "{err}");
+    assert!(err.contains("2 failed"));
+    let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error: ")).collect();
+    assert_eq!(errors.len(), 2, "{err}");
+    assert!(errors
+        .iter()
+        .any(|l| l.contains("truncated.glb: GLB header")));
+    assert!(errors
+        .iter()
+        .any(|l| l.contains("not-json.gltf: not glTF JSON")));
+    assert!(!err.contains('\r'), "no progress bar on a pipe");
+
+    let written = [
+        "Fox.glb",
+        "BoxAnimated.gltf",
+        "MorphStressTest.gltf",
+        "characters/animations_external.gltf",
+        "characters/cubic_jitter.glb",
+    ];
+    for name in written {
+        let output = out.join(name);
+        assert!(output.exists(), "{name}");
+        let report = report(&reports.join(format!("{name}.report.json")));
+        assert_eq!(report["output"]["path"], output.to_str().unwrap());
+        assert_eq!(
+            tracks(&testdata(name.rsplit('/').next().unwrap())).len(),
+            tracks(&output).len()
+        );
+    }
+    assert!(out.join("characters/animations_external.bin").exists());
+    assert!(!out.join("truncated.glb").exists() && !out.join("readme.txt").exists());
+    validate(
+        &written
+            .iter()
+            .map(|n| out.join(n))
+            .collect::<Vec<_>>()
+            .iter()
+            .map(|p| p.as_path())
+            .collect::<Vec<_>>(),
+    );
+
+    // --quiet: only the failures.
+    let o = run(&[
+        "resample",
+        input.to_str().unwrap(),
+        "-o",
+        dir.join("q").to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).lines().all(|l| l.starts_with("error: ")),
+        "{}",
+        stderr(&o)
+    );
+
+    // Several files named on the command line, all good: exit 0.
+    let o = run(&[
+        "resample",
+        testdata("Fox.glb").to_str().unwrap(),
+        testdata("BoxAnimated.gltf").to_str().unwrap(),
+        "-o",
+        dir.join("two").to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("two/Fox.glb").exists() && dir.join("two/BoxAnimated.gltf").exists());
+}
