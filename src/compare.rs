@@ -144,7 +144,7 @@ fn fit_and_measure(
     tally.dropped += dropped.len();
     for seg in 0..full.len() - 1 {
         let (t0, h) = (full.times[seg], full.times[seg + 1] - full.times[seg]);
-        tally.dense.add_interval(h, |u| {
+        tally.dense.add_interval(h, measure::SUBDIVISIONS, |u| {
             curve.eval(t0 + u * h, &mut a);
             source.eval_segment(seg, u, &mut b);
             measure::difference(path, &a, &b)

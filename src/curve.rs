@@ -116,6 +116,8 @@ pub enum Shape {
 pub struct Curve<'a> {
     pub keys: Keys<'a>,
     pub shape: Shape,
+    /// For slerp segments (Linear in quaternion space): each segment's arc, computed once.
+    arcs: Vec<Arc>,
 }
 
 impl<'a> Curve<'a> {
@@ -125,7 +127,14 @@ impl<'a> Curve<'a> {
             debug_assert_eq!(outgoing.len(), len);
             debug_assert_eq!(incoming.len(), len);
         }
-        Curve { keys, shape }
+        let arcs = if keys.space == Space::Quaternion && matches!(shape, Shape::Linear) {
+            (0..keys.len().saturating_sub(1))
+                .map(|i| Arc::between(keys.value(i), keys.value(i + 1)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Curve { keys, shape, arcs }
     }
 
     pub fn dim(&self) -> usize {
@@ -152,7 +161,9 @@ impl<'a> Curve<'a> {
         let out = &mut out[..dim];
         match &self.shape {
             Shape::Step => out.copy_from_slice(p0),
-            Shape::Linear if self.keys.space == Space::Quaternion => slerp(p0, p1, b.u, out),
+            Shape::Linear if self.keys.space == Space::Quaternion => {
+                self.arcs[seg].eval(p0, p1, b.u, out)
+            }
             Shape::Linear => {
                 for ((o, &a), &c) in out.iter_mut().zip(p0).zip(p1) {
                     *o = a + b.u * (c - a);
@@ -208,20 +219,57 @@ pub fn normalize(q: &mut [f64]) {
 /// with a = acos(|q0·q1|) and s = sign(q0·q1),
 /// `slerp = sin(a(1-u))/sin(a)·q0 + s·sin(a·u)/sin(a)·q1`; the result is normalized.
 pub fn slerp(q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
-    let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
-    let s = if d < 0.0 { -1.0 } else { 1.0 };
-    let cos = d.abs().min(1.0);
-    let (w0, w1) = if cos > 1.0 - 1e-12 {
-        (1.0 - u, u) // nearly equal: the limit of the formula
-    } else {
-        let a = cos.acos();
-        let sin = a.sin();
-        (((1.0 - u) * a).sin() / sin, (u * a).sin() / sin)
-    };
-    for c in 0..q0.len() {
-        out[c] = w0 * q0[c] + s * w1 * q1[c];
+    Arc::between(q0, q1).eval(q0, q1, u, out);
+}
+
+/// The arc between two quaternions, computed once so that slerp at many u costs two sines
+/// and no inverse cosine.
+#[derive(Clone, Copy, Debug)]
+pub struct Arc {
+    /// a = acos(|q0·q1|); 0 when the two are (nearly) equal.
+    angle: f64,
+    inv_sin: f64,
+    /// sign(q0·q1): -1 takes q1's antipode, the shorter way.
+    sign: f64,
+}
+
+impl Arc {
+    pub fn between(q0: &[f64], q1: &[f64]) -> Arc {
+        let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
+        let sign = if d < 0.0 { -1.0 } else { 1.0 };
+        let cos = d.abs().min(1.0);
+        if cos > 1.0 - 1e-12 {
+            Arc {
+                angle: 0.0,
+                inv_sin: 0.0,
+                sign,
+            }
+        } else {
+            let angle = cos.acos();
+            Arc {
+                angle,
+                inv_sin: 1.0 / angle.sin(),
+                sign,
+            }
+        }
     }
-    normalize(out);
+
+    /// slerp(q0, q1, u), normalized.
+    #[inline]
+    pub fn eval(&self, q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
+        let (w0, w1) = if self.angle == 0.0 {
+            (1.0 - u, u) // nearly equal: the limit of the formula
+        } else {
+            (
+                ((1.0 - u) * self.angle).sin() * self.inv_sin,
+                (u * self.angle).sin() * self.inv_sin,
+            )
+        };
+        for c in 0..q0.len() {
+            out[c] = w0 * q0[c] + self.sign * w1 * q1[c];
+        }
+        normalize(out);
+    }
 }
 
 #[cfg(test)]

@@ -10,19 +10,24 @@
 //!
 //! Each is given as the maximum and the root mean square over time,
 //! `rms = sqrt((1/T) ∫ |a(t) - b(t)|² dt)`. The integral uses Simpson's rule on
-//! [`SUBDIVISIONS`] sub-intervals of every interval compared; the maximum is taken over the
-//! same points and refined, in every interval that may hold the overall maximum, by a
-//! golden-section search around its largest point, so that it is not underestimated (tests
-//! check it against brute force).
+//! [`SUBDIVISIONS`] sub-intervals of every key segment ([`BAKING_SUBDIVISIONS`] of every
+//! interval between written samples); the maximum is taken over the
+//! same points and then refined, in the intervals whose coarse maximum comes within 2 % of
+//! the largest, by a golden-section search around their largest point, so that it is not
+//! underestimated (tests check it against brute force).
 
 use serde::Serialize;
 
-use crate::curve::{slerp, Curve, Space};
+use crate::curve::{Arc, Curve, Space};
 use crate::sampling::Samples;
 use crate::track::Path;
 
-/// Sub-intervals per compared interval (even, for Simpson's rule).
+/// Sub-intervals per key segment compared by [`deviation`] (even, for Simpson's rule).
 pub const SUBDIVISIONS: usize = 16;
+/// Sub-intervals per interval between two written samples, for [`baking_error`]: such an
+/// interval is short and its error close to a parabola, on which Simpson's rule with 8 is
+/// within 0.05 % of the rms (tests check both against brute force).
+pub const BAKING_SUBDIVISIONS: usize = 8;
 
 /// An error over a channel's time range.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -40,15 +45,19 @@ pub struct Accumulator {
 }
 
 impl Accumulator {
-    /// Adds an interval of duration `dt`, on which `err(s)` is the error at fraction s.
-    pub fn add_interval(&mut self, dt: f64, mut err: impl FnMut(f64) -> f64) {
-        let n = SUBDIVISIONS;
-        let mut e = [0.0; SUBDIVISIONS + 1];
+    /// Adds an interval of duration `dt`, on which `err(s)` is the error at fraction s,
+    /// sampled at `n` + 1 points (n even). Returns the largest sample and its index, for
+    /// [`Accumulator::refine`].
+    pub fn add_interval(
+        &mut self,
+        dt: f64,
+        n: usize,
+        mut err: impl FnMut(f64) -> f64,
+    ) -> (f64, usize) {
         let mut simpson = 0.0;
-        let mut best = 0;
+        let (mut best, mut best_j) = (0.0, 0);
         for j in 0..=n {
             let ej = err(j as f64 / n as f64);
-            e[j] = ej;
             let w = if j == 0 || j == n {
                 1.0
             } else if j % 2 == 1 {
@@ -57,20 +66,23 @@ impl Accumulator {
                 2.0
             };
             simpson += w * ej * ej;
-            if ej > e[best] {
-                best = j;
+            if ej > best {
+                (best, best_j) = (ej, j);
             }
         }
-        let mut max = e[best];
-        // Only an interval that may hold the overall maximum is worth refining.
-        if max >= self.max && max > 0.0 {
-            let lo = best.saturating_sub(1) as f64 / n as f64;
-            let hi = (best + 1).min(n) as f64 / n as f64;
-            max = max.max(golden_section_max(&mut err, lo, hi));
-        }
-        self.max = self.max.max(max);
+        self.max = self.max.max(best);
         self.integral_sq += simpson * dt / (3.0 * n as f64);
         self.duration += dt;
+        (best, best_j)
+    }
+
+    /// Refines the maximum around sample `best_j` of an interval already added, by a
+    /// golden-section search between its neighbours.
+    pub fn refine(&mut self, best_j: usize, n: usize, err: impl FnMut(f64) -> f64) {
+        let lo = best_j.saturating_sub(1) as f64 / n as f64;
+        let hi = (best_j + 1).min(n) as f64 / n as f64;
+        let mut err = err;
+        self.max = self.max.max(golden_section_max(&mut err, lo, hi));
     }
 
     /// Adds an interval known only at its ends (trapezoid rule).
@@ -169,54 +181,135 @@ pub fn difference(path: Path, value: &[f64], reference: &[f64]) -> f64 {
     }
 }
 
+/// Intervals whose coarse maximum is within this fraction of the largest one are refined:
+/// 16 samples an interval cannot miss the maximum by more than a few parts in a thousand.
+const REFINE_WITHIN: f64 = 0.98;
+/// At most this many intervals are refined (ties beyond it hold the same maximum).
+const REFINE_AT_MOST: usize = 64;
+
+/// Refines the accumulated maximum in the intervals that may hold it: `candidates` are
+/// (coarse max, interval, sample index); `err(interval, s)` evaluates the error again.
+fn refine_top(
+    acc: &mut Accumulator,
+    n: usize,
+    mut candidates: Vec<(f64, usize, usize)>,
+    mut err: impl FnMut(usize, f64) -> f64,
+) {
+    let top = candidates.iter().fold(0.0f64, |m, c| m.max(c.0));
+    if top == 0.0 {
+        return;
+    }
+    candidates.retain(|c| c.0 >= REFINE_WITHIN * top);
+    candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+    candidates.truncate(REFINE_AT_MOST);
+    for (_, interval, j) in candidates {
+        acc.refine(j, n, |s| err(interval, s));
+    }
+}
+
+/// The baked playback and the curve on one interval between two samples, set up once per
+/// interval (its arc, its segment) so that each evaluation inside it is cheap.
+struct BakeProbe<'c, 's> {
+    curve: &'c Curve<'c>,
+    samples: &'s Samples,
+    path: Path,
+    interval: usize,
+    ta: f64,
+    tb: f64,
+    va: Vec<f64>,
+    vb: Vec<f64>,
+    arc: Option<Arc>,
+    segment: (usize, f64, f64),
+    on_curve: Vec<f64>,
+    baked: Vec<f64>,
+}
+
+impl<'c, 's> BakeProbe<'c, 's> {
+    fn new(curve: &'c Curve<'c>, samples: &'s Samples, path: Path) -> Self {
+        let dim = samples.dim;
+        BakeProbe {
+            curve,
+            samples,
+            path,
+            interval: usize::MAX,
+            ta: 0.0,
+            tb: 0.0,
+            va: vec![0.0; dim],
+            vb: vec![0.0; dim],
+            arc: None,
+            segment: (0, 0.0, 1.0),
+            on_curve: vec![0.0; dim],
+            baked: vec![0.0; dim],
+        }
+    }
+
+    /// Moves to the interval between samples k and k + 1.
+    fn at(&mut self, k: usize) {
+        if self.interval == k {
+            return;
+        }
+        self.interval = k;
+        let s = self.samples;
+        (self.ta, self.tb) = (s.times[k] as f64, s.times[k + 1] as f64);
+        for c in 0..s.dim {
+            self.va[c] = s.value(k)[c] as f64;
+            self.vb[c] = s.value(k + 1)[c] as f64;
+        }
+        self.arc =
+            (self.curve.keys.space == Space::Quaternion).then(|| Arc::between(&self.va, &self.vb));
+        let (seg, _) = self.curve.locate(0.5 * (self.ta + self.tb));
+        let times = self.curve.keys.times;
+        self.segment = (seg, times[seg], times[seg + 1] - times[seg]);
+    }
+
+    /// The error at fraction s of the current interval.
+    fn err(&mut self, s: f64) -> f64 {
+        let t = self.ta + s * (self.tb - self.ta);
+        if s == 0.0 || s == 1.0 {
+            // At the ends of an interval, the value at that time (the key's own, where a
+            // STEP curve jumps).
+            self.curve.eval(t, &mut self.on_curve);
+        } else {
+            let (seg, t0, h) = self.segment;
+            self.curve
+                .eval_segment(seg, ((t - t0) / h).clamp(0.0, 1.0), &mut self.on_curve);
+        }
+        match &self.arc {
+            Some(arc) => arc.eval(&self.va, &self.vb, s, &mut self.baked),
+            None => {
+                for c in 0..self.va.len() {
+                    self.baked[c] = self.va[c] + s * (self.vb[c] - self.va[c]);
+                }
+            }
+        }
+        difference(self.path, &self.baked, &self.on_curve)
+    }
+}
+
 /// How far the LINEAR playback of `samples` (lerp, or slerp for quaternions, as the glTF
 /// spec plays LINEAR) strays from `curve`, in the units of `path`.
 pub fn baking_error(curve: &Curve<'_>, samples: &Samples, path: Path) -> ErrorStats {
-    let dim = samples.dim;
     let mut acc = Accumulator::default();
-    let (mut on_curve, mut baked) = (vec![0.0; dim], vec![0.0; dim]);
-    let (mut va, mut vb) = (vec![0.0; dim], vec![0.0; dim]);
-    let times = curve.keys.times;
+    let mut probe = BakeProbe::new(curve, samples, path);
+    let mut candidates = Vec::new();
     for k in 0..samples.len().saturating_sub(1) {
         let (ta32, tb32) = (samples.times[k], samples.times[k + 1]);
-        let (ta, tb) = (ta32 as f64, tb32 as f64);
-        for c in 0..dim {
-            va[c] = samples.value(k)[c] as f64;
-            vb[c] = samples.value(k + 1)[c] as f64;
-        }
-        let mut err = |t: f64, s: f64, seg: Option<(usize, f64, f64)>| {
-            match seg {
-                Some((seg, t0, h)) => {
-                    curve.eval_segment(seg, ((t - t0) / h).clamp(0.0, 1.0), &mut on_curve)
-                }
-                // At the ends of an interval, the value at that time (the key's own, where a
-                // STEP curve jumps).
-                None => curve.eval(t, &mut on_curve),
-            }
-            if curve.keys.space == Space::Quaternion {
-                slerp(&va, &vb, s, &mut baked);
-            } else {
-                for c in 0..dim {
-                    baked[c] = va[c] + s * (vb[c] - va[c]);
-                }
-            }
-            difference(path, &baked, &on_curve)
-        };
+        let dt = tb32 as f64 - ta32 as f64;
+        probe.at(k);
         if tb32 == ta32.next_up() {
             // No f32 time lies strictly between the two samples (a baked STEP jump): a
             // player can only ever be at the ends.
-            let (e0, e1) = (err(ta, 0.0, None), err(tb, 1.0, None));
-            acc.add_endpoints(tb - ta, e0, e1);
+            let (e0, e1) = (probe.err(0.0), probe.err(1.0));
+            acc.add_endpoints(dt, e0, e1);
             continue;
         }
-        let (seg, _) = curve.locate(0.5 * (ta + tb));
-        let (t0, h) = (times[seg], times[seg + 1] - times[seg]);
-        acc.add_interval(tb - ta, |s| {
-            let t = ta + s * (tb - ta);
-            let inside = (s > 0.0 && s < 1.0).then_some((seg, t0, h));
-            err(t, s, inside)
-        });
+        let (best, j) = acc.add_interval(dt, BAKING_SUBDIVISIONS, |s| probe.err(s));
+        candidates.push((best, k, j));
     }
+    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates, |k, s| {
+        probe.at(k);
+        probe.err(s)
+    });
     acc.finish()
 }
 
@@ -226,13 +319,17 @@ pub fn deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: Path) -> ErrorS
     let dim = curve.dim();
     let mut acc = Accumulator::default();
     let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
+    let mut err = |seg: usize, u: f64| {
+        curve.eval_segment(seg, u, &mut a);
+        reference.eval_segment(seg, u, &mut b);
+        difference(path, &a, &b)
+    };
+    let mut candidates = Vec::with_capacity(curve.segments());
     for seg in 0..curve.segments() {
-        acc.add_interval(curve.keys.h(seg), |u| {
-            curve.eval_segment(seg, u, &mut a);
-            reference.eval_segment(seg, u, &mut b);
-            difference(path, &a, &b)
-        });
+        let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err(seg, u));
+        candidates.push((best, seg, j));
     }
+    refine_top(&mut acc, SUBDIVISIONS, candidates, &mut err);
     acc.finish()
 }
 
@@ -244,13 +341,19 @@ mod tests {
     fn rms_and_max_of_known_functions() {
         // e(s) = s on [0, 2]: max 1, mean square ∫ s² = 1/3.
         let mut acc = Accumulator::default();
-        acc.add_interval(2.0, |s| s);
+        acc.add_interval(2.0, SUBDIVISIONS, |s| s);
         let st = acc.finish();
         assert!((st.max - 1.0).abs() < 1e-15);
         assert!((st.rms - (1.0f64 / 3.0).sqrt()).abs() < 1e-12);
         // A sharp peak between grid points is found by the refinement: e(s) = 1 - 40|s - 0.53|.
         let mut acc = Accumulator::default();
-        acc.add_interval(1.0, |s| 1.0 - ((s - 0.53) * 3.0).powi(2));
+        let f = |s: f64| 1.0 - ((s - 0.53) * 3.0).powi(2);
+        let (_, j) = acc.add_interval(1.0, SUBDIVISIONS, f);
+        assert!(
+            acc.finish().max < 1.0 - 1e-4,
+            "the grid alone misses the peak"
+        );
+        acc.refine(j, SUBDIVISIONS, f);
         assert!((acc.finish().max - 1.0).abs() < 1e-12);
     }
 

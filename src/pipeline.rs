@@ -5,6 +5,8 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
+use rayon::prelude::*;
+
 use crate::curve::{Curve, Shape};
 use crate::error::{Error, ErrorKind, Result};
 use crate::load::Asset;
@@ -145,44 +147,21 @@ fn run_on(
     let mut skipped = Vec::new();
     let mut untouched = 0;
     let mut baked: Vec<(Location, Samples)> = Vec::new();
-    for location in track::channels(asset) {
-        if !options.paths.contains(&location.path) {
-            untouched += 1;
-            continue;
-        }
-        let track = match track::read(asset, location.clone()) {
-            Ok(track) => track,
-            Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {
-                skipped.push(SkippedChannel {
-                    id: ChannelId::new(&location, invalid_interpolation(asset, &location)),
-                    keys: 0,
-                    reason: format!("invalid animation data, carried over unchanged: {e}"),
-                });
-                continue;
+    // Channels are independent: fit, sample and measure them in parallel, in document order.
+    let locations: Vec<Location> = track::channels(asset).collect();
+    let outcomes: Vec<Result<Outcome>> = locations
+        .into_par_iter()
+        .map(|location| channel_outcome(asset, location, options))
+        .collect();
+    for outcome in outcomes {
+        match outcome? {
+            Outcome::Untouched => untouched += 1,
+            Outcome::Skipped(skip) => skipped.push(skip),
+            Outcome::Baked(row, location, samples) => {
+                channels.push(row);
+                baked.push((location, samples));
             }
-            Err(e) => return Err(e),
-        };
-        let stepped = track.interpolation == Interpolation::Step;
-        if (stepped && options.steps == Steps::Keep) || track.len() == 1 {
-            let reason = if track.len() == 1 {
-                SINGLE_KEY_REASON
-            } else {
-                STEP_REASON
-            };
-            skipped.push(SkippedChannel {
-                id: ChannelId::new(&track.location, track.interpolation),
-                keys: track.len(),
-                reason: reason.to_string(),
-            });
-            continue;
         }
-        let (row, samples) = if stepped {
-            bake_step_channel(&track)
-        } else {
-            resample_channel(&track, options)?
-        };
-        channels.push(row);
-        baked.push((track.location, samples));
     }
 
     let replaced: Vec<BakedChannel<'_>> = baked
@@ -234,6 +213,50 @@ fn run_on(
         totals,
     };
     Ok(Resampled { report, files })
+}
+
+/// What became of one channel.
+enum Outcome {
+    /// Outside `--paths`.
+    Untouched,
+    Skipped(SkippedChannel),
+    Baked(ChannelReport, Location, Samples),
+}
+
+fn channel_outcome(asset: &Asset, location: Location, options: &Options) -> Result<Outcome> {
+    if !options.paths.contains(&location.path) {
+        return Ok(Outcome::Untouched);
+    }
+    let track = match track::read(asset, location.clone()) {
+        Ok(track) => track,
+        Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {
+            return Ok(Outcome::Skipped(SkippedChannel {
+                id: ChannelId::new(&location, invalid_interpolation(asset, &location)),
+                keys: 0,
+                reason: format!("invalid animation data, carried over unchanged: {e}"),
+            }));
+        }
+        Err(e) => return Err(e),
+    };
+    let stepped = track.interpolation == Interpolation::Step;
+    if (stepped && options.steps == Steps::Keep) || track.len() == 1 {
+        let reason = if track.len() == 1 {
+            SINGLE_KEY_REASON
+        } else {
+            STEP_REASON
+        };
+        return Ok(Outcome::Skipped(SkippedChannel {
+            id: ChannelId::new(&track.location, track.interpolation),
+            keys: track.len(),
+            reason: reason.to_string(),
+        }));
+    }
+    let (row, samples) = if stepped {
+        bake_step_channel(&track)
+    } else {
+        resample_channel(&track, options)?
+    };
+    Ok(Outcome::Baked(row, track.location, samples))
 }
 
 /// The interpolation a channel's sampler names, for reporting a channel that could not be read.
@@ -288,7 +311,12 @@ fn resample_channel(track: &Track, options: &Options) -> Result<(ChannelReport, 
         end: track.times[track.len() - 1],
         units: report::units(path),
         baking_error: measure::baking_error(&curve, &samples, path),
-        deviation_from_source: measure::deviation(&curve, &source, path),
+        // `source` is the reference itself.
+        deviation_from_source: if method.name() == SourceInterpolation.name() {
+            ErrorStats::default()
+        } else {
+            measure::deviation(&curve, &source, path)
+        },
     };
     Ok((row, samples))
 }
