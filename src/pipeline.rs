@@ -157,7 +157,8 @@ fn run_on(
         match outcome? {
             Outcome::Untouched => untouched += 1,
             Outcome::Skipped(skip) => skipped.push(skip),
-            Outcome::Baked(row, location, samples) => {
+            Outcome::Baked(baked_channel) => {
+                let (row, location, samples) = *baked_channel;
                 channels.push(row);
                 baked.push((location, samples));
             }
@@ -220,7 +221,7 @@ enum Outcome {
     /// Outside `--paths`.
     Untouched,
     Skipped(SkippedChannel),
-    Baked(ChannelReport, Location, Samples),
+    Baked(Box<(ChannelReport, Location, Samples)>),
 }
 
 fn channel_outcome(asset: &Asset, location: Location, options: &Options) -> Result<Outcome> {
@@ -256,7 +257,7 @@ fn channel_outcome(asset: &Asset, location: Location, options: &Options) -> Resu
     } else {
         resample_channel(&track, options)?
     };
-    Ok(Outcome::Baked(row, track.location, samples))
+    Ok(Outcome::Baked(Box::new((row, track.location, samples))))
 }
 
 /// The interpolation a channel's sampler names, for reporting a channel that could not be read.

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# End to end against gltfpack: builds the big assets with tools/make_big_anim.py, runs
+# `gltf-resample resample IN -o OUT --paths all --method source --fps 120` and
+# `gltfpack -i IN -o OUT -af 120 -noq` alternately, and prints the median wall time and peak
+# memory of each and their ratios. Needs gltfpack (Debian: apt-get install gltfpack).
+#
+#   bash bench/compare.sh            # 3000 and 30000 keys a channel, 5 runs each
+#   bash bench/compare.sh --quick    # 300 keys, 2 runs (CI smoke run)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs=5
+sizes="3000 30000"
+if [ "${1:-}" = "--quick" ]; then runs=2; sizes="300"; fi
+command -v gltfpack >/dev/null || { echo "gltfpack not found: apt-get install gltfpack" >&2; exit 2; }
+cargo build --release --quiet
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+
+printf '%-8s %-10s %12s %12s\n' keys tool "wall (s)" "peak (MiB)"
+for keys in $sizes; do
+  in="$tmp/big$keys.glb"
+  python3 tools/make_big_anim.py "$in" --nodes 100 --keys "$keys" --jitter 0.3
+  : > "$tmp/ours" ; : > "$tmp/gltfpack"
+  for _ in $(seq "$runs"); do
+    /usr/bin/time -f "%e %M" -o "$tmp/t" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
+      --paths all --method source --fps 120 -q
+    cat "$tmp/t" >> "$tmp/ours"
+    /usr/bin/time -f "%e %M" -o "$tmp/t" gltfpack -i "$in" -o "$tmp/gltfpack.glb" -af 120 -noq >/dev/null
+    cat "$tmp/t" >> "$tmp/gltfpack"
+  done
+  for tool in ours gltfpack; do
+    wall=$(cut -d' ' -f1 "$tmp/$tool" | median)
+    mem=$(cut -d' ' -f2 "$tmp/$tool" | median)
+    printf '%-8s %-10s %12.2f %12.1f\n' "$keys" "$tool" "$wall" "$(echo "$mem / 1024" | bc -l)"
+    eval "${tool}_wall=$wall ${tool}_mem=$mem"
+  done
+  printf '%-8s %-10s %12.2fx %11.2fx   (input %s MB)\n' "$keys" "ratio" \
+    "$(echo "$ours_wall / $gltfpack_wall" | bc -l)" "$(echo "$ours_mem / $gltfpack_mem" | bc -l)" \
+    "$(($(stat -c %s "$in") / 1000000))"
+done
