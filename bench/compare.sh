@@ -6,10 +6,11 @@
 #
 #   bash bench/compare.sh            # 3000 and 30000 keys a channel, 5 runs each
 #   bash bench/compare.sh --quick    # 300 keys, 2 runs (CI smoke run)
+#   RUNS=3 SIZES=3000 bash bench/compare.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-runs=5
-sizes="3000 30000"
+runs=${RUNS:-5}
+sizes=${SIZES:-"3000 30000"}
 if [ "${1:-}" = "--quick" ]; then runs=2; sizes="300"; fi
 command -v gltfpack >/dev/null || { echo "gltfpack not found: apt-get install gltfpack" >&2; exit 2; }
 cargo build --release --quiet
