@@ -343,6 +343,16 @@ pub fn run(settings: Settings) -> Results {
     }
 }
 
+/// A Markdown table's header and rule: the `fixed` columns, then one per `columns` item.
+fn markdown_header(fixed: &[&str], columns: impl Iterator<Item = String>) -> String {
+    let names: Vec<String> = fixed.iter().map(|c| c.to_string()).chain(columns).collect();
+    format!(
+        "| {} |\n{}|\n",
+        names.join(" | "),
+        "|---".repeat(names.len())
+    )
+}
+
 /// Table 1 as Markdown: ours beside the paper's.
 pub fn table1_markdown(results: &Results) -> String {
     let s = &results.settings;
@@ -354,13 +364,10 @@ pub fn table1_markdown(results: &Results) -> String {
         s.data.name(),
         s.seed
     );
-    md.push_str("| points | method |");
-    for du in &s.accuracy_du {
-        md.push_str(&format!(" ΔU={du} |"));
-    }
-    md.push('\n');
-    md.push_str(&"|---".repeat(2 + s.accuracy_du.len()));
-    md.push_str("|\n");
+    md.push_str(&markdown_header(
+        &["points", "method"],
+        s.accuracy_du.iter().map(|du| format!("ΔU={du}")),
+    ));
     for &k in &s.keep_every {
         for (m, name) in ACCURACY_METHODS.iter().enumerate() {
             let points = (s.original_points - 1) / k + 1;
@@ -417,14 +424,12 @@ pub fn table1_csv(results: &Results) -> String {
 pub fn timing_markdown(results: &Results) -> String {
     let s = &results.settings;
     let mut md = String::from(
-        "Median time to fit and sample, in nanoseconds per input point (per output sample in brackets).\n\n| ΔU | method |",
+        "Median time to fit and sample, in nanoseconds per input point (per output sample in brackets).\n\n",
     );
-    for size in &s.timing_sizes {
-        md.push_str(&format!(" {size} |"));
-    }
-    md.push('\n');
-    md.push_str(&"|---".repeat(2 + s.timing_sizes.len()));
-    md.push_str("|\n");
+    md.push_str(&markdown_header(
+        &["ΔU", "method"],
+        s.timing_sizes.iter().map(|n| n.to_string()),
+    ));
     for &du in &s.timing_du {
         for method in TIMING_METHODS {
             md.push_str(&format!("| {du} | {method} |"));

@@ -302,24 +302,39 @@ fn resample_channel(track: &Track, options: &Options) -> Result<(ChannelReport, 
     let source = SourceInterpolation.fit(&Input::from_track(track, Ends::Paper))?;
     let samples = sampling::bake(&curve, options.rule, &track.values);
     let path = track.location.path;
-    let row = ChannelReport {
+    // `source` is the reference itself.
+    let deviation = if method.name() == SourceInterpolation.name() {
+        ErrorStats::default()
+    } else {
+        measure::deviation(&curve, &source, path)
+    };
+    let ends = method.uses_ends().then_some(input.ends);
+    let row = report_row(track, method.name(), ends, &curve, &samples, deviation);
+    Ok((row, samples))
+}
+
+/// The report's row for a channel baked from `curve` into `samples`.
+fn report_row(
+    track: &Track,
+    method: &str,
+    ends: Option<Ends>,
+    curve: &Curve<'_>,
+    samples: &Samples,
+    deviation: ErrorStats,
+) -> ChannelReport {
+    let path = track.location.path;
+    ChannelReport {
         id: ChannelId::new(&track.location, track.interpolation),
-        method: method.name().to_string(),
-        ends: method.uses_ends().then_some(input.ends),
+        method: method.to_string(),
+        ends,
         keys_in: track.len(),
         keys_out: samples.len(),
         start: track.times[0],
         end: track.times[track.len() - 1],
         units: report::units(path),
-        baking_error: measure::baking_error(&curve, &samples, path),
-        // `source` is the reference itself.
-        deviation_from_source: if method.name() == SourceInterpolation.name() {
-            ErrorStats::default()
-        } else {
-            measure::deviation(&curve, &source, path)
-        },
-    };
-    Ok((row, samples))
+        baking_error: measure::baking_error(curve, samples, path),
+        deviation_from_source: deviation,
+    }
 }
 
 /// Bakes a STEP channel with its jumps kept; whatever `--method` says, the curve is the
@@ -328,19 +343,14 @@ fn bake_step_channel(track: &Track) -> (ChannelReport, Samples) {
     let input = Input::from_track(track, Ends::Paper);
     let samples = sampling::bake_step(&input.keys);
     let curve = Curve::new(input.keys, Shape::Step);
-    let path = track.location.path;
-    let row = ChannelReport {
-        id: ChannelId::new(&track.location, track.interpolation),
-        method: SourceInterpolation.name().to_string(),
-        ends: None,
-        keys_in: track.len(),
-        keys_out: samples.len(),
-        start: track.times[0],
-        end: track.times[track.len() - 1],
-        units: report::units(path),
-        baking_error: measure::baking_error(&curve, &samples, path),
-        deviation_from_source: ErrorStats::default(),
-    };
+    let row = report_row(
+        track,
+        SourceInterpolation.name(),
+        None,
+        &curve,
+        &samples,
+        ErrorStats::default(),
+    );
     (row, samples)
 }
 

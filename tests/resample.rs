@@ -288,17 +288,7 @@ fn external_bin_layout_round_trips() {
     let dir = out_dir("external_bin");
     // ΔU = 1 with `source` writes exactly the keys: a lossless re-layout to .gltf + .bin.
     let relaid = dir.join("fox relaid.gltf");
-    resample_ok(
-        &[
-            testdata("Fox.glb").to_str().unwrap(),
-            "--method",
-            "source",
-            "--du",
-            "1",
-            "-q",
-        ],
-        &relaid,
-    );
+    fox_as_gltf(&relaid);
     let text = std::fs::read_to_string(&relaid).unwrap();
     assert!(
         text.contains("\"uri\": \"fox%20relaid.bin\""),

@@ -368,17 +368,7 @@ fn the_output_never_overwrites_the_inputs_resources() {
     // Fox as .gltf with an external `fox.bin`: writing `fox.gltf` next to it would replace
     // the input's own buffer.
     let relaid = dir.join("fox.gltf");
-    resample_ok(
-        &[
-            testdata("Fox.glb").to_str().unwrap(),
-            "--method",
-            "source",
-            "--du",
-            "1",
-            "-q",
-        ],
-        &relaid,
-    );
+    fox_as_gltf(&relaid);
     let input = dir.join("in.gltf");
     std::fs::rename(&relaid, &input).unwrap();
     let bin_before = std::fs::read(dir.join("fox.bin")).unwrap();

@@ -79,6 +79,23 @@ pub fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::
     report
 }
 
+/// Fox.glb laid out again as `.gltf` + `.bin` at `output` (`source` at ΔU = 1 writes exactly
+/// the keys, so nothing else changes).
+pub fn fox_as_gltf(output: &Path) {
+    let fox = testdata("Fox.glb");
+    resample_ok(
+        &[
+            fox.to_str().unwrap(),
+            "--method",
+            "source",
+            "--du",
+            "1",
+            "-q",
+        ],
+        output,
+    );
+}
+
 /// Runs the Khronos glTF-Validator (npm `gltf-validator`) and fails on any error.
 pub fn validate(files: &[&Path]) {
     let o = validator(files);
