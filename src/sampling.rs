@@ -141,13 +141,25 @@ pub fn bake(curve: &Curve<'_>, rule: Rule, stored: &[f64]) -> Samples {
                 let (t0, h) = (keys.times[seg], keys.h(seg));
                 let next_key = keys.times[seg + 1] as f32;
                 let sign = stored_sign(curve, stored, seg);
+                let fast = curve.vector_segment(seg);
                 for b in &bases {
                     let t = (t0 + b.u * h) as f32;
                     if t <= out.last_time() || t >= next_key {
                         continue;
                     }
-                    curve.eval_basis(seg, b, &mut scratch);
-                    out.push(t, &scratch, sign);
+                    match &fast {
+                        // The hot loop: no call, no dispatch, straight into the output.
+                        Some(segment) => {
+                            out.times.push(t);
+                            for c in 0..dim {
+                                out.values.push(segment.component(b, c) as f32);
+                            }
+                        }
+                        None => {
+                            curve.eval_basis(seg, b, &mut scratch);
+                            out.push(t, &scratch, sign);
+                        }
+                    }
                 }
                 out.push(next_key, key(seg + 1), 1.0);
             }

@@ -399,3 +399,31 @@ fn a_failed_run_keeps_an_existing_output() {
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(std::fs::read(&output).unwrap(), b"previous good output");
 }
+
+#[test]
+fn fuzz_regressions_end_cleanly() {
+    // timeout-16e4a88c.glb: a mutated Fox whose key times span 3413 s; at 30 fps that is
+    // ~100 000 samples for each of 60 channels: large but bounded work, which libFuzzer's
+    // instrumented build took over 10 s for. It must end in a result or a clean error.
+    let dir = out_dir("fuzz_regressions");
+    let input = testdata("fuzz-regressions/timeout-16e4a88c.glb");
+    let output = dir.join("out.glb");
+    let _ = contract(
+        &input,
+        &output,
+        &[
+            "--paths",
+            "all",
+            "--method",
+            "monotone",
+            "--fps",
+            "30",
+            "--skip-invalid",
+        ],
+    );
+    let _ = contract(
+        &input,
+        &dir.join("strict.glb"),
+        &["--paths", "all", "--method", "monotone", "--fps", "30"],
+    );
+}
