@@ -147,12 +147,26 @@ fn run_on(
     let mut skipped = Vec::new();
     let mut untouched = 0;
     let mut baked: Vec<(Location, Samples)> = Vec::new();
-    // Channels are independent: fit, sample and measure them in parallel, in document order.
+    // Channels are independent: read them, then fit, sample and measure them, in parallel and
+    // in document order. Between the two, the whole run's sample count is bounded before
+    // anything is sampled.
     let locations: Vec<Location> = track::channels(asset).collect();
-    let outcomes: Vec<Result<Outcome>> = locations
+    let prepared: Vec<Outcome> = locations
         .into_par_iter()
-        .map(|location| channel_outcome(asset, location, options))
-        .collect();
+        .map(|location| prepare(asset, location, options))
+        .collect::<Result<_>>()?;
+    let planned = prepared.iter().fold(0u64, |sum, p| {
+        sum.saturating_add(p.planned_samples(options.rule))
+    });
+    if planned > sampling::MAX_TOTAL_SAMPLES {
+        return Err(Error::request(format!(
+            "the channels would be baked to {planned} samples in all, over the limit of {}; \
+             use a larger --du, a lower --fps or fewer --paths",
+            sampling::MAX_TOTAL_SAMPLES
+        )));
+    }
+    let outcomes: Vec<Result<Outcome>> =
+        prepared.into_par_iter().map(|p| p.bake(options)).collect();
     for outcome in outcomes {
         match outcome? {
             Outcome::Untouched => untouched += 1,
@@ -162,6 +176,7 @@ fn run_on(
                 channels.push(row);
                 baked.push((location, samples));
             }
+            Outcome::Ready(_) => unreachable!("every ready channel was baked"),
         }
     }
 
@@ -216,15 +231,48 @@ fn run_on(
     Ok(Resampled { report, files })
 }
 
-/// What became of one channel.
+/// What becomes of one channel.
 enum Outcome {
     /// Outside `--paths`.
     Untouched,
     Skipped(SkippedChannel),
+    /// Read and checked, to be baked.
+    Ready(Box<Track>),
     Baked(Box<(ChannelReport, Location, Samples)>),
 }
 
-fn channel_outcome(asset: &Asset, location: Location, options: &Options) -> Result<Outcome> {
+impl Outcome {
+    /// How many samples baking this channel will write.
+    fn planned_samples(&self, rule: Rule) -> u64 {
+        match self {
+            Outcome::Ready(track) if track.interpolation == Interpolation::Step => {
+                2 * track.len() as u64
+            }
+            Outcome::Ready(track) => sampling::planned_samples(
+                rule,
+                track.len(),
+                track.times[0],
+                track.times[track.len() - 1],
+            ),
+            _ => 0,
+        }
+    }
+
+    fn bake(self, options: &Options) -> Result<Outcome> {
+        let Outcome::Ready(track) = self else {
+            return Ok(self);
+        };
+        let (row, samples) = if track.interpolation == Interpolation::Step {
+            bake_step_channel(&track)
+        } else {
+            resample_channel(&track, options)?
+        };
+        Ok(Outcome::Baked(Box::new((row, track.location, samples))))
+    }
+}
+
+/// Reads one channel and decides what to do with it.
+fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outcome> {
     if !options.paths.contains(&location.path) {
         return Ok(Outcome::Untouched);
     }
@@ -252,12 +300,7 @@ fn channel_outcome(asset: &Asset, location: Location, options: &Options) -> Resu
             reason: reason.to_string(),
         }));
     }
-    let (row, samples) = if stepped {
-        bake_step_channel(&track)
-    } else {
-        resample_channel(&track, options)?
-    };
-    Ok(Outcome::Baked(Box::new((row, track.location, samples))))
+    Ok(Outcome::Ready(Box::new(track)))
 }
 
 /// The interpolation a channel's sampler names, for reporting a channel that could not be read.

@@ -22,6 +22,9 @@ pub fn interior_parameters(du: f64) -> Vec<f64> {
 /// The most samples one channel (or point series) may produce: 100 million, 400 MB of f32
 /// per component. More is refused before anything is allocated.
 pub const MAX_SAMPLES: u64 = 100_000_000;
+/// The most samples one run may produce over all its channels (so that a small file with
+/// many channels over a huge time span cannot ask for unbounded memory either).
+pub const MAX_TOTAL_SAMPLES: u64 = 200_000_000;
 
 /// How many samples `rule` gives for keys spanning `first..=last` with `keys` keys, computed
 /// without sampling (an upper bound for `--fps`, exact for `--du` unless keys are closer

@@ -427,3 +427,29 @@ fn fuzz_regressions_end_cleanly() {
         &["--paths", "all", "--method", "monotone", "--fps", "30"],
     );
 }
+
+#[test]
+fn a_small_file_cannot_ask_for_unbounded_output() {
+    // 40 channels of 2 keys 10⁷ s apart: at 1 fps each is within the per-channel bound,
+    // but together they would be 4·10⁸ samples. Refused before anything is sampled.
+    let dir = out_dir("unbounded");
+    let input = dir.join("span.gltf");
+    let channels: Vec<(Vec<f32>, Vec<f32>, &str)> = (0..40)
+        .map(|_| (vec![0.0, 1e7], vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0], "LINEAR"))
+        .collect();
+    synthetic_gltf(&input, &channels);
+    let start = std::time::Instant::now();
+    refused_with(&input, "samples in all, over the limit", &["--fps", "1"]);
+    assert!(start.elapsed().as_secs() < 20, "refused without sampling");
+    // One such channel alone is fine.
+    let one = dir.join("one.gltf");
+    synthetic_gltf(
+        &one,
+        &[(
+            vec![0.0, 1000.0],
+            vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+            "LINEAR",
+        )],
+    );
+    assert!(contract(&one, &dir.join("one.glb"), &["--fps", "1"]));
+}
