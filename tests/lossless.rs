@@ -221,14 +221,7 @@ fn every_bundled_asset_keeps_what_was_not_resampled_in_both_containers() {
 fn extensions_known_and_unknown_and_extras_survive() {
     let dir = out_dir("lossless_extensions");
     let input = dir.join("ext.gltf");
-    synthetic_gltf(
-        &input,
-        &[(
-            vec![0.0, 1.0, 2.0],
-            vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0],
-            "LINEAR",
-        )],
-    );
+    one_channel_gltf(&input);
     let mut doc: Value = serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
     doc["extensionsUsed"] = json!([
         "KHR_lights_punctual",

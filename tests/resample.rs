@@ -417,14 +417,7 @@ fn external_images_are_embedded_so_the_output_loads_anywhere() {
     std::fs::write(src_dir.join("my texture.png"), &png).unwrap();
 
     let input = src_dir.join("scene.gltf");
-    synthetic_gltf(
-        &input,
-        &[(
-            vec![0.0, 1.0, 2.0],
-            vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 0.0],
-            "LINEAR",
-        )],
-    );
+    one_channel_gltf(&input);
     let mut doc: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
     doc["images"] =

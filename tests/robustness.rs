@@ -146,14 +146,7 @@ fn mutated(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
 /// A valid one-channel .gltf whose JSON is then edited by `edit`.
 fn edited(dir: &Path, name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
     let path = dir.join(name);
-    synthetic_gltf(
-        &path,
-        &[(
-            vec![0.0, 1.0, 2.0],
-            vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0],
-            "LINEAR",
-        )],
-    );
+    one_channel_gltf(&path);
     let mut doc: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
     edit(&mut doc);

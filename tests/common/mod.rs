@@ -79,6 +79,12 @@ pub fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::
     report
 }
 
+/// A valid `.gltf` with one translation channel of three keys, to edit in tests.
+pub fn one_channel_gltf(path: &Path) {
+    let values = vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0];
+    synthetic_gltf(path, &[(vec![0.0, 1.0, 2.0], values, "LINEAR")]);
+}
+
 /// Fox.glb laid out again as `.gltf` + `.bin` at `output` (`source` at ΔU = 1 writes exactly
 /// the keys, so nothing else changes).
 pub fn fox_as_gltf(output: &Path) {
