@@ -95,12 +95,7 @@ pub fn run_job(job: &Job, options: &pipeline::Options) -> Result<Report> {
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
         }
-        let mut bytes = serde_json::to_vec_pretty(&resampled.report).expect("reports serialize");
-        bytes.push(b'\n');
-        extra.push(OutputFile {
-            path: path.clone(),
-            bytes,
-        });
+        extra.push(OutputFile::json(path, &resampled.report));
     }
     resampled.commit(extra)
 }

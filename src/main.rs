@@ -303,12 +303,7 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
     let resampled = pipeline::run(&args.input[0], &args.output, &options)?;
     let mut extra = Vec::new();
     if let Some(path) = &args.report {
-        let mut bytes = serde_json::to_vec_pretty(&resampled.report).expect("reports serialize");
-        bytes.push(b'\n');
-        extra.push(OutputFile {
-            path: path.clone(),
-            bytes,
-        });
+        extra.push(OutputFile::json(path, &resampled.report));
     }
     let report = resampled.commit(extra)?;
     for skip in report
@@ -445,12 +440,7 @@ fn paper(args: PaperArgs) -> Result<(), Error> {
     println!("\n({:.1} s)", started.elapsed().as_secs_f64());
     let mut files = Vec::new();
     if let Some(path) = &args.json {
-        let mut bytes = serde_json::to_vec_pretty(&results).expect("results serialize");
-        bytes.push(b'\n');
-        files.push(OutputFile {
-            path: path.clone(),
-            bytes,
-        });
+        files.push(OutputFile::json(path, &results));
     }
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
@@ -495,12 +485,7 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
     print!("{}", result.table());
     let mut files = Vec::new();
     if let Some(path) = &args.json {
-        let mut bytes = serde_json::to_vec_pretty(&result).expect("rows serialize");
-        bytes.push(b'\n');
-        files.push(OutputFile {
-            path: path.clone(),
-            bytes,
-        });
+        files.push(OutputFile::json(path, &result));
     }
     if let Some(path) = &args.html {
         files.push(OutputFile {

@@ -51,6 +51,18 @@ pub struct OutputFile {
     pub bytes: Vec<u8>,
 }
 
+impl OutputFile {
+    /// `value` as pretty-printed JSON with a final newline.
+    pub fn json(path: &FsPath, value: &impl serde::Serialize) -> OutputFile {
+        let mut bytes = serde_json::to_vec_pretty(value).expect("reports serialize");
+        bytes.push(b'\n');
+        OutputFile {
+            path: path.to_path_buf(),
+            bytes,
+        }
+    }
+}
+
 /// The result of a run, not yet written.
 pub struct Resampled {
     pub report: Report,
