@@ -13,10 +13,11 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::curve::Curve;
 use crate::error::Result;
 use crate::load::Asset;
 use crate::measure::{self, Accumulator};
-use crate::methods::{Ends, Input, Method, SourceInterpolation};
+use crate::methods::{fitted_track, Ends, Input, Method, SourceInterpolation};
 use crate::plot::{Chart, Series, Style};
 use crate::sampling::{self, Rule};
 use crate::track::{self, Interpolation, Path, Tangents, Track};
@@ -115,29 +116,35 @@ fn applies(method: &dyn Method, track: &Track) -> bool {
 }
 
 /// The channel's curve from `kept` keys with `method`, as `resample` would fit it.
+/// One channel at one decimation: all its keys, their source curve, the keys kept and the
+/// indices of those dropped.
+struct Decimation<'a> {
+    full: &'a Track,
+    source: &'a Curve<'a>,
+    kept: Track,
+    dropped: Vec<usize>,
+}
+
 fn fit_and_measure(
     method: &dyn Method,
-    kept: &Track,
-    full: &Track,
-    dropped: &[usize],
+    decimation: &Decimation<'_>,
     ends: Ends,
     repetitions: usize,
     tally: &mut Tally,
 ) -> Result<()> {
+    let Decimation {
+        full,
+        source,
+        kept,
+        dropped,
+    } = decimation;
     let path = full.location.path;
-    let aligned;
-    let fitted = if path == Path::Rotation && !method.needs_source() {
-        aligned = kept.hemisphere_aligned();
-        &aligned
-    } else {
-        kept
-    };
-    let input = Input::from_track(fitted, ends);
+    let fitted = fitted_track(method, kept);
+    let input = Input::from_track(&fitted, ends);
     let curve = method.fit(&input)?;
-    let source = SourceInterpolation.fit(&Input::from_track(full, Ends::Paper))?;
     let dim = full.dim;
     let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
-    for &j in dropped {
+    for &j in dropped.iter() {
         curve.eval(full.times[j], &mut a);
         tally.dropped_sum += measure::difference(path, &a, full.value(j));
     }
@@ -186,13 +193,22 @@ pub fn compare(asset: &Asset, options: &Options) -> Result<Comparison> {
             ));
             continue;
         }
+        // The original animation every rebuilt curve is measured against.
+        let source = SourceInterpolation.fit(&Input::from_track(&full, Ends::Paper))?;
         for (ki, &k) in options.keep_every.iter().enumerate() {
             let kept_idx = kept_indices(full.len(), k);
-            let dropped: Vec<usize> = (0..full.len()).filter(|i| !kept_idx.contains(i)).collect();
+            let mut is_kept = vec![false; full.len()];
+            kept_idx.iter().for_each(|&i| is_kept[i] = true);
+            let dropped: Vec<usize> = (0..full.len()).filter(|&i| !is_kept[i]).collect();
             if dropped.is_empty() {
                 continue;
             }
-            let kept = subset(&full, &kept_idx);
+            let decimation = Decimation {
+                full: &full,
+                source: &source,
+                kept: subset(&full, &kept_idx),
+                dropped,
+            };
             for (mi, &method) in options.methods.iter().enumerate() {
                 if !applies(method, &full) {
                     continue;
@@ -200,9 +216,7 @@ pub fn compare(asset: &Asset, options: &Options) -> Result<Comparison> {
                 let tally = tallies.entry((full.location.path, ki, mi)).or_default();
                 fit_and_measure(
                     method,
-                    &kept,
-                    &full,
-                    &dropped,
+                    &decimation,
                     options.ends,
                     options.repetitions,
                     tally,
@@ -306,14 +320,8 @@ fn channel_plot(full: &Track, options: &Options) -> Result<String> {
         if !applies(method, full) {
             continue;
         }
-        let aligned;
-        let fitted = if full.location.path == Path::Rotation && !method.needs_source() {
-            aligned = kept.hemisphere_aligned();
-            &aligned
-        } else {
-            &kept
-        };
-        let curve = method.fit(&Input::from_track(fitted, options.ends))?;
+        let fitted = fitted_track(method, &kept);
+        let curve = method.fit(&Input::from_track(&fitted, options.ends))?;
         let steps = 400;
         let t0 = full.times[0];
         let points = (0..=steps)

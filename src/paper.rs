@@ -74,6 +74,24 @@ impl Settings {
     }
 }
 
+impl Settings {
+    /// Points kept when every `k`-th of the original points is kept (101, 51, 26).
+    pub fn kept_points(&self, k: usize) -> usize {
+        (self.original_points - 1) / k + 1
+    }
+
+    /// The paper's own Table 1 value for this cell, where it has one (bp, cm, cmp at its
+    /// three ΔU; the paper labels the rows 100, 50, 25).
+    pub fn paper_value(&self, k: usize, method: &str, du: f64) -> Option<f64> {
+        let m = ACCURACY_METHODS[..3].iter().position(|&x| x == method)?;
+        let d = self.accuracy_du.iter().take(3).position(|&x| x == du)?;
+        let (_, row) = PAPER_TABLE_1
+            .iter()
+            .find(|(p, _)| *p == (self.original_points - 1) / k)?;
+        Some(row[3 * m + d])
+    }
+}
+
 /// One cell of Table 1.
 #[derive(Clone, Debug, Serialize)]
 pub struct AccuracyRow {
@@ -236,7 +254,7 @@ pub fn accuracy(settings: &Settings) -> Vec<AccuracyRow> {
         for name in ACCURACY_METHODS {
             for &du in &settings.accuracy_du {
                 rows.push(AccuracyRow {
-                    points: (settings.original_points - 1) / k + 1,
+                    points: settings.kept_points(k),
                     keep_every: k,
                     method: name.to_string(),
                     du,
@@ -369,20 +387,17 @@ pub fn table1_markdown(results: &Results) -> String {
         s.accuracy_du.iter().map(|du| format!("ΔU={du}")),
     ));
     for &k in &s.keep_every {
-        for (m, name) in ACCURACY_METHODS.iter().enumerate() {
-            let points = (s.original_points - 1) / k + 1;
-            md.push_str(&format!("| {points} | {name} |"));
-            for (d, &du) in s.accuracy_du.iter().enumerate() {
+        for name in ACCURACY_METHODS {
+            md.push_str(&format!("| {} | {name} |", s.kept_points(k)));
+            for &du in &s.accuracy_du {
                 let row = results
                     .accuracy
                     .iter()
-                    .find(|r| r.keep_every == k && r.method == *name && r.du == du)
+                    .find(|r| r.keep_every == k && r.method == name && r.du == du)
                     .expect("every cell computed");
-                let paper = PAPER_TABLE_1
-                    .iter()
-                    .find(|(p, _)| *p == (s.original_points - 1) / k)
-                    .filter(|_| m < 3 && d < 3)
-                    .map(|(_, v)| format!(" ({:.2})", v[3 * m + d]))
+                let paper = s
+                    .paper_value(k, name, du)
+                    .map(|v| format!(" ({v:.2})"))
                     .unwrap_or_default();
                 md.push_str(&format!(" {:.2}{paper} |", row.error));
             }
@@ -396,21 +411,10 @@ pub fn table1_markdown(results: &Results) -> String {
 pub fn table1_csv(results: &Results) -> String {
     let mut csv = String::from("points,keep_every,method,du,error,error_other_reading,paper\n");
     for r in &results.accuracy {
-        let m = ACCURACY_METHODS
-            .iter()
-            .position(|m| *m == r.method)
-            .unwrap_or(9);
-        let d = results
+        let paper = results
             .settings
-            .accuracy_du
-            .iter()
-            .position(|&d| d == r.du)
-            .unwrap_or(9);
-        let paper = PAPER_TABLE_1
-            .iter()
-            .find(|(p, _)| *p == (results.settings.original_points - 1) / r.keep_every)
-            .filter(|_| m < 3 && d < 3)
-            .map(|(_, v)| v[3 * m + d].to_string())
+            .paper_value(r.keep_every, &r.method, r.du)
+            .map(|v| v.to_string())
             .unwrap_or_default();
         csv.push_str(&format!(
             "{},{},{},{},{},{},{}\n",
@@ -535,7 +539,7 @@ pub fn figures(results: &Results) -> Result<Vec<(String, String)>, String> {
                 style: Style::Line,
             });
         }
-        let points = (s.original_points - 1) / k + 1;
+        let points = s.kept_points(k);
         let title = format!(
             "Accuracy, {points} points (every {k}th of {}), first 20, ΔU = 0.1",
             s.original_points

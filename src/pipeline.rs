@@ -12,7 +12,7 @@ use crate::error::{Error, ErrorKind, Result};
 use crate::load::Asset;
 use crate::measure;
 use crate::measure::ErrorStats;
-use crate::methods::{Ends, Input, Method, SourceInterpolation};
+use crate::methods::{fitted_track, Ends, Input, Method, SourceInterpolation};
 use crate::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
@@ -117,34 +117,33 @@ fn percent_encode(name: &str) -> String {
 
 /// Resamples `input` as `options` say, into files for `output`, writing nothing yet.
 pub fn run(input: &FsPath, output: &FsPath, options: &Options) -> Result<Resampled> {
-    let container = container_for(output)?;
-    let bin_path = match &container {
-        Container::Glb => None,
-        Container::Gltf { .. } => Some(output.with_extension("bin")),
-    };
-    crate::atomic::refuse_overwriting_input(input, output)?;
-    if let Some(bin) = &bin_path {
-        crate::atomic::refuse_overwriting_input(input, bin)?;
-    }
+    let (container, bin_path) = outputs_for(output)?;
     let asset = Asset::open(input)?;
-    for resource in asset.external_files() {
+    // Neither the input nor any file it reads may be written over.
+    for protected in std::iter::once(input.to_path_buf()).chain(asset.external_files()) {
         for out in std::iter::once(output).chain(bin_path.as_deref()) {
-            crate::atomic::refuse_overwriting_input(&resource, out)
+            crate::atomic::refuse_overwriting_input(&protected, out)
                 .map_err(|e| e.in_file(input))?;
         }
     }
     run_on(&asset, output, bin_path, &container, options).map_err(|e| e.in_file(input))
 }
 
-/// Resamples an asset already loaded, for an output at `output` (which names the files and
-/// picks the container), writing nothing. The entry point for callers that hold the bytes
-/// themselves (the fuzz target, a server).
-pub fn run_asset(asset: &Asset, output: &FsPath, options: &Options) -> Result<Resampled> {
+/// The container `output` asks for, and the sibling `.bin` it writes (for `.gltf`).
+fn outputs_for(output: &FsPath) -> Result<(Container, Option<PathBuf>)> {
     let container = container_for(output)?;
     let bin_path = match &container {
         Container::Glb => None,
         Container::Gltf { .. } => Some(output.with_extension("bin")),
     };
+    Ok((container, bin_path))
+}
+
+/// Resamples an asset already loaded, for an output at `output` (which names the files and
+/// picks the container), writing nothing. The entry point for callers that hold the bytes
+/// themselves (the fuzz target, a server).
+pub fn run_asset(asset: &Asset, output: &FsPath, options: &Options) -> Result<Resampled> {
+    let (container, bin_path) = outputs_for(output)?;
     run_on(asset, output, bin_path, &container, options)
 }
 
@@ -202,7 +201,7 @@ fn run_on(
         })
         .collect();
     let document = write::build(asset, &replaced, container)?;
-    let (main, bin) = document.serialize(container);
+    let (main, bin) = document.into_files(container);
     let mut files = vec![OutputFile {
         path: output.to_path_buf(),
         bytes: main,
@@ -343,16 +342,8 @@ fn resample_channel(track: &Track, options: &Options) -> Result<(ChannelReport, 
         ))
         .at(&track.location));
     }
-    // Methods that derive tangents from the values work on hemisphere-aligned quaternions;
-    // `source` and `hermite` follow the file's own representation.
-    let aligned;
-    let fitted = if track.location.path == Path::Rotation && !method.needs_source() {
-        aligned = track.hemisphere_aligned();
-        &aligned
-    } else {
-        track
-    };
-    let input = Input::from_track(fitted, options.ends);
+    let fitted = fitted_track(method, track);
+    let input = Input::from_track(&fitted, options.ends);
     let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
     let source = SourceInterpolation.fit(&Input::from_track(track, Ends::Paper))?;
     let samples = sampling::bake(&curve, options.rule, &track.values);

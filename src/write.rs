@@ -51,7 +51,7 @@ pub struct Document {
 impl Document {
     /// The bytes of the main file (the `.glb`, or the `.gltf` text) and, for `.gltf`, of the
     /// sibling buffer.
-    pub fn serialize(&self, container: &Container) -> (Vec<u8>, Option<Vec<u8>>) {
+    pub fn into_files(self, container: &Container) -> (Vec<u8>, Option<Vec<u8>>) {
         match container {
             Container::Glb => {
                 let json = serde_json::to_vec(&self.json).expect("JSON values serialize");
@@ -62,7 +62,7 @@ impl Document {
                 let mut text =
                     serde_json::to_vec_pretty(&self.json).expect("JSON values serialize");
                 text.push(b'\n');
-                (text, (!self.bin.is_empty()).then(|| self.bin.clone()))
+                (text, (!self.bin.is_empty()).then_some(self.bin))
             }
         }
     }

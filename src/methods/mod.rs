@@ -138,6 +138,17 @@ pub static REGISTRY: &[&dyn Method] = &[
     &SourceInterpolation,
 ];
 
+/// The track `method` fits: rotations hemisphere-aligned for methods that derive tangents
+/// from the values, as stored for `source` and `hermite`, which follow the file's own
+/// representation; every other path as it is.
+pub fn fitted_track<'t>(method: &dyn Method, track: &'t Track) -> std::borrow::Cow<'t, Track> {
+    if track.location.path == Path::Rotation && !method.needs_source() {
+        std::borrow::Cow::Owned(track.hemisphere_aligned())
+    } else {
+        std::borrow::Cow::Borrowed(track)
+    }
+}
+
 /// The method called `name`.
 pub fn by_name(name: &str) -> Option<&'static dyn Method> {
     REGISTRY.iter().copied().find(|m| m.name() == name)
