@@ -1,85 +1,169 @@
-//! Each method's sampling kernel beside a memcpy of the same output bytes, in the same run:
-//! fit a 3-D track of N keys (uneven times) and bake it at ΔU = 0.1 into f32 samples; the
-//! baseline copies as many bytes as the samples occupy. Prints medians and the throughput
-//! ratio kernel / memcpy (issue 5 asks for >= 0.8).
+//! Each method's sampling kernel beside a memcpy of the same output bytes, in the same run
+//! (criterion). A 3-D track of N keys (uneven times) is fitted once per method; the kernel
+//! bakes it at ΔU = 0.1 into f32 times and values in buffers allocated beforehand (as the
+//! output buffer is), and the baseline copies as many bytes between two buffers allocated
+//! beforehand. After the measurements, the throughput ratio kernel / memcpy of each method
+//! is printed (issue 5 asks for >= 0.8).
 //!
-//!   cargo bench --bench kernels            # 100 000 keys, 1 000 001 samples a method
-//!   cargo bench --bench kernels -- --quick # 10 000 keys
+//!   cargo bench --bench kernels              # 100 000 keys, 1 000 001 samples a method
+//!   cargo bench --bench kernels -- --quick   # criterion's quick mode, same sizes
+//!   KERNEL_KEYS=10000 cargo bench --bench kernels -- --quick   # CI smoke run
 
-use std::time::Instant;
+use std::path::PathBuf;
+use std::time::Duration;
 
-use gltf_resample::curve::Keys;
-use gltf_resample::methods::{Input, REGISTRY};
+use std::hint::black_box;
+
+use criterion::{Criterion, Throughput};
+use gltf_resample::curve::{Keys, Space};
+use gltf_resample::kernel::bake_values;
+use gltf_resample::methods::{Ends, Input, Method, SourceTangents, REGISTRY};
 use gltf_resample::rng::SplitMix64;
-use gltf_resample::sampling::{bake, Rule};
+use gltf_resample::sampling::{sample_times_into, Rule};
+use gltf_resample::track::Interpolation;
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+const GROUP: &str = "kernels";
+
+struct Data {
+    times: Vec<f64>,
+    values: Vec<f64>,
+    quaternions: Vec<f64>,
+    tangents: Vec<f64>,
 }
 
-fn main() {
-    let quick = std::env::args().any(|a| a == "--quick");
-    let n = if quick { 10_000 } else { 100_000 };
-    let reps = if quick { 3 } else { 9 };
+fn data(n: usize) -> Data {
     let mut rng = SplitMix64::new(5);
     let mut t = 0.0;
-    let times: Vec<f64> = (0..n)
+    let times = (0..n)
         .map(|_| {
             t += 1.0 / 30.0 * (0.7 + 0.6 * rng.next_f64());
             t
         })
         .collect();
-    let values: Vec<f64> = (0..3 * n)
+    let values = (0..3 * n)
         .map(|k| ((k as f64) * 0.01).sin() + 0.1 * rng.next_f64())
         .collect();
-    let tangents = vec![0.5; 3 * n];
-    println!(
-        "{:<12} {:>12} {:>12} {:>10}",
-        "method", "ms (median)", "GB/s", "vs memcpy"
-    );
+    // A rotation about a wandering axis, for the slerp kernel.
+    let quaternions = (0..n)
+        .flat_map(|k| {
+            let a = 0.02 * k as f64;
+            let (x, y, z): (f64, f64, f64) = (a.sin(), (0.7 * a).cos(), 1.0);
+            let l: f64 = (x * x + y * y + z * z).sqrt();
+            let (s, c) = (0.5 * a).sin_cos();
+            [s * x / l, s * y / l, s * z / l, c]
+        })
+        .collect();
+    Data {
+        times,
+        values,
+        quaternions,
+        tangents: vec![0.5; 3 * n],
+    }
+}
+
+fn kernels(c: &mut Criterion, n: usize) {
+    let d = data(n);
+    let rule = Rule::Du(0.1);
+    let mut group = c.benchmark_group(GROUP);
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(2));
+    let mut times = Vec::new();
+    sample_times_into(&d.times, rule, &mut times);
+    let count = times.len();
+    let bytes_for = |dim: usize| count * (1 + dim) * 4;
+    let src = vec![7u8; bytes_for(3)];
+    let mut dst = vec![0u8; bytes_for(3)];
+    group.throughput(Throughput::Bytes(bytes_for(3) as u64));
+    group.bench_function("memcpy", |b| {
+        b.iter(|| dst.copy_from_slice(black_box(&src)))
+    });
+    let mut values = vec![0.0f32; count * 3];
     for method in REGISTRY {
         let input = Input {
-            keys: Keys::new(&times, &values, 3),
-            interpolation: gltf_resample::track::Interpolation::CubicSpline,
-            tangents: Some(gltf_resample::methods::SourceTangents {
-                incoming: &tangents,
-                outgoing: &tangents,
+            keys: Keys::new(&d.times, &d.values, 3),
+            interpolation: Interpolation::CubicSpline,
+            tangents: Some(SourceTangents {
+                incoming: &d.tangents,
+                outgoing: &d.tangents,
             }),
-            ends: gltf_resample::methods::Ends::Paper,
+            ends: Ends::Paper,
         };
         let curve = method.fit(&input).expect("fits");
-        let mut bytes = 0;
-        let kernel = median(
-            (0..reps)
-                .map(|_| {
-                    let start = Instant::now();
-                    let s = bake(&curve, Rule::Du(0.1), &values);
-                    let e = start.elapsed().as_secs_f64();
-                    bytes = (s.times.len() + s.values.len()) * 4;
-                    std::hint::black_box(s);
-                    e
-                })
-                .collect(),
-        );
-        let src = vec![7u8; bytes];
-        let mut dst = vec![0u8; bytes];
-        let copy = median(
-            (0..reps)
-                .map(|_| {
-                    let start = Instant::now();
-                    dst.copy_from_slice(std::hint::black_box(&src));
-                    std::hint::black_box(&dst);
-                    start.elapsed().as_secs_f64()
-                })
-                .collect(),
-        );
-        println!(
-            "{:<12} {:>12.2} {:>12.2} {:>9.3}x",
-            method.name(),
-            kernel * 1e3,
-            bytes as f64 / kernel / 1e9,
-            copy / kernel
-        );
+        group.bench_function(method.name(), |b| {
+            b.iter(|| {
+                sample_times_into(&d.times, rule, &mut times);
+                bake_values(&curve, rule, &d.values, &times, &mut values);
+                black_box((&times, &values));
+            })
+        });
+    }
+    // Rotation baked by slerp (LINEAR quaternions, `linear` and `source`).
+    let keys = Keys {
+        times: &d.times,
+        values: &d.quaternions,
+        dim: 4,
+        space: Space::Quaternion,
+    };
+    let input = Input {
+        keys,
+        interpolation: Interpolation::Linear,
+        tangents: None,
+        ends: Ends::Paper,
+    };
+    let curve = gltf_resample::methods::SourceInterpolation
+        .fit(&input)
+        .expect("fits");
+    let mut values4 = vec![0.0f32; count * 4];
+    group.throughput(Throughput::Bytes(bytes_for(4) as u64));
+    group.bench_function("slerp", |b| {
+        b.iter(|| {
+            sample_times_into(&d.times, rule, &mut times);
+            bake_values(&curve, rule, &d.quaternions, &times, &mut values4);
+            black_box((&times, &values4));
+        })
+    });
+    group.finish();
+}
+
+/// Criterion's point estimate of the mean time of `name`, in ns, from its saved estimates.
+fn mean_ns(dir: &std::path::Path, name: &str) -> Option<f64> {
+    let text = std::fs::read_to_string(dir.join(name).join("new/estimates.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v["mean"]["point_estimate"].as_f64()
+}
+
+fn main() {
+    let n = std::env::var("KERNEL_KEYS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100_000);
+    let mut c = Criterion::default().configure_from_args();
+    kernels(&mut c, n);
+    c.final_summary();
+    // target/<profile>/deps/kernels-<hash> -> target/criterion/kernels
+    let dir: PathBuf = std::env::current_exe()
+        .ok()
+        .and_then(|exe| {
+            Some(
+                exe.parent()?
+                    .parent()?
+                    .parent()?
+                    .join("criterion")
+                    .join(GROUP),
+            )
+        })
+        .unwrap_or_default();
+    let Some(copy) = mean_ns(&dir, "memcpy") else {
+        return; // --test or --list: nothing was measured
+    };
+    let copy_per_byte = copy / (3 * 4 + 4) as f64;
+    println!("\n{n} keys; kernel throughput / memcpy throughput, same run:");
+    let names = REGISTRY.iter().map(|m| (m.name(), 3)).chain([("slerp", 4)]);
+    for (name, dim) in names {
+        if let Some(t) = mean_ns(&dir, name) {
+            let per_byte = t / ((dim + 1) * 4) as f64;
+            println!("  {name:<12} {:>6.3}x", copy_per_byte / per_byte);
+        }
     }
 }

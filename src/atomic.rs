@@ -2,7 +2,8 @@
 //! each file goes to a temporary file in its target folder and is renamed into place only
 //! when all of them have been written.
 
-use std::io::Write;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
@@ -16,33 +17,65 @@ fn temp_path(target: &Path) -> PathBuf {
     target.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
+/// Files being written next to their targets, renamed into place together by
+/// [`Staged::commit`]; dropped uncommitted, they are removed.
+#[derive(Default)]
+pub struct Staged {
+    /// (target, temporary file)
+    files: Vec<(PathBuf, PathBuf)>,
+}
+
+impl Staged {
+    /// Starts writing `target`: a buffered writer to its temporary file.
+    pub fn create(&mut self, target: &Path) -> Result<BufWriter<File>> {
+        let temp = temp_path(target);
+        let file = File::create(&temp).map_err(|e| Error::io(target, e))?;
+        self.files.push((target.to_path_buf(), temp));
+        Ok(BufWriter::with_capacity(1 << 20, file))
+    }
+
+    /// Finishes a file started by [`Staged::create`]: everything flushed and on disk.
+    pub fn finish(&self, target: &Path, writer: BufWriter<File>) -> Result<()> {
+        let file = writer
+            .into_inner()
+            .map_err(|e| Error::io(target, e.into_error()))?;
+        file.sync_all().map_err(|e| Error::io(target, e))
+    }
+
+    /// Renames every file into place.
+    pub fn commit(mut self) -> Result<()> {
+        let files = std::mem::take(&mut self.files);
+        for (i, (target, temp)) in files.iter().enumerate() {
+            if let Err(e) = std::fs::rename(temp, target) {
+                for (_, t) in &files[i..] {
+                    let _ = std::fs::remove_file(t);
+                }
+                return Err(Error::io(target, e));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        for (_, temp) in &self.files {
+            let _ = std::fs::remove_file(temp);
+        }
+    }
+}
+
 /// Writes every file, or none of them.
 pub fn write_all(files: &[OutputFile]) -> Result<()> {
-    let mut temps: Vec<PathBuf> = Vec::new();
-    let cleanup = |temps: &[PathBuf]| {
-        for t in temps {
-            let _ = std::fs::remove_file(t);
-        }
-    };
+    let mut staged = Staged::default();
     for f in files {
-        let temp = temp_path(&f.path);
-        let written = std::fs::File::create(&temp).and_then(|mut file| {
-            file.write_all(&f.bytes)?;
-            file.sync_all()
-        });
-        temps.push(temp);
-        if let Err(e) = written {
-            cleanup(&temps);
-            return Err(Error::io(&f.path, e));
-        }
+        let mut writer = staged.create(&f.path)?;
+        writer
+            .write_all(&f.bytes)
+            .map_err(|e| Error::io(&f.path, e))?;
+        staged.finish(&f.path, writer)?;
     }
-    for (f, temp) in files.iter().zip(&temps) {
-        if let Err(e) = std::fs::rename(temp, &f.path) {
-            cleanup(&temps);
-            return Err(Error::io(&f.path, e));
-        }
-    }
-    Ok(())
+    staged.commit()
 }
 
 /// The absolute, symlink-free form of a path that may not exist yet.

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::pipeline::{self, OutputFile};
+use crate::pipeline;
 use crate::report::Report;
 
 /// One file to do: where it comes from, where it goes, where its report goes.
@@ -90,14 +90,10 @@ pub fn run_job(job: &Job, options: &pipeline::Options) -> Result<Report> {
         std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
     }
     let resampled = pipeline::run(&job.input, &job.output, options)?;
-    let mut extra = Vec::new();
-    if let Some(path) = &job.report {
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        }
-        extra.push(OutputFile::json(path, &resampled.report));
+    if let Some(parent) = job.report.as_deref().and_then(std::path::Path::parent) {
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
     }
-    resampled.commit(extra)
+    resampled.commit(job.report.as_deref())
 }
 
 /// Runs every job in parallel; `done` is called once per finished job (from any thread).

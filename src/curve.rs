@@ -94,6 +94,17 @@ impl Basis {
             h11: u3 - u2,
         }
     }
+
+    /// (h00, h01, h10, h11).
+    pub fn weights(&self) -> [f64; 4] {
+        [self.h00, self.h01, self.h10, self.h11]
+    }
+
+    /// h00·p0 + h01·p1 + h10·m0 + h11·m1: one component of eq. 7 at this u.
+    #[inline(always)]
+    pub fn combine(&self, p0: f64, p1: f64, m0: f64, m1: f64) -> f64 {
+        self.h00 * p0 + self.h01 * p1 + self.h10 * m0 + self.h11 * m1
+    }
 }
 
 /// One vector-space segment's data (see [`Curve::vector_segment`]).
@@ -116,9 +127,7 @@ impl VectorSegment<'_> {
     pub fn component(&self, b: &Basis, c: usize) -> f64 {
         match self {
             VectorSegment::Linear { p0, p1 } => p0[c] + b.u * (p1[c] - p0[c]),
-            VectorSegment::Hermite { p0, p1, m0, m1 } => {
-                b.h00 * p0[c] + b.h01 * p1[c] + b.h10 * m0[c] + b.h11 * m1[c]
-            }
+            VectorSegment::Hermite { p0, p1, m0, m1 } => b.combine(p0[c], p1[c], m0[c], m1[c]),
         }
     }
 }
@@ -201,7 +210,7 @@ impl<'a> Curve<'a> {
                 let m1 = &incoming[seg * dim..(seg + 1) * dim];
                 // The basis of eq. 7, applied column by column.
                 for c in 0..dim {
-                    out[c] = b.h00 * p0[c] + b.h01 * p1[c] + b.h10 * m0[c] + b.h11 * m1[c];
+                    out[c] = b.combine(p0[c], p1[c], m0[c], m1[c]);
                 }
                 if self.keys.space == Space::Quaternion {
                     normalize(out);

@@ -89,25 +89,40 @@ pub fn parse(bytes: &[u8]) -> Result<Chunks<'_>> {
     Ok(Chunks { json, bin })
 }
 
-/// Writes a GLB file: the JSON chunk padded with spaces, the BIN chunk (if any) padded with
-/// zeros, both to 4 bytes.
-pub fn write(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
+/// The start of a GLB holding `json` and a binary chunk of `bin_len` bytes (a multiple of
+/// 4): the header, the JSON chunk (padded with spaces) and the binary chunk's header, after
+/// which the binary chunk's bytes follow. Fails when the file would pass the 4 GiB a GLB's
+/// 32-bit length can say.
+pub fn header(json: &[u8], bin_len: Option<usize>) -> crate::Result<Vec<u8>> {
     let json_len = json.len().next_multiple_of(4);
-    let bin_len = bin.map_or(0, |b| b.len().next_multiple_of(4));
-    let total = 12 + 8 + json_len + if bin.is_some() { 8 + bin_len } else { 0 };
-    let mut out = Vec::with_capacity(total);
+    let total = 12 + 8 + json_len + bin_len.map_or(0, |b| 8 + b.next_multiple_of(4));
+    let Ok(total32) = u32::try_from(total) else {
+        return Err(crate::Error::request(format!(
+            "the output would be {total} bytes, more than a .glb can hold (4 GiB); \
+             write .gltf instead, or use a larger --du or a lower --fps"
+        )));
+    };
+    let mut out = Vec::with_capacity(12 + 8 + json_len + 8);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&total32.to_le_bytes());
     out.extend_from_slice(&(json_len as u32).to_le_bytes());
     out.extend_from_slice(&CHUNK_JSON.to_le_bytes());
     out.extend_from_slice(json);
     out.resize(12 + 8 + json_len, b' ');
-    if let Some(bin) = bin {
-        out.extend_from_slice(&(bin_len as u32).to_le_bytes());
+    if let Some(bin_len) = bin_len {
+        out.extend_from_slice(&(bin_len.next_multiple_of(4) as u32).to_le_bytes());
         out.extend_from_slice(&CHUNK_BIN.to_le_bytes());
+    }
+    Ok(out)
+}
+
+/// A whole GLB in memory: [`header`] and the binary chunk, padded with zeros.
+pub fn write(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
+    let mut out = header(json, bin.map(<[u8]>::len)).expect("small enough for a GLB");
+    if let Some(bin) = bin {
         out.extend_from_slice(bin);
-        out.resize(total, 0);
+        out.resize(out.len().next_multiple_of(4), 0);
     }
     out
 }

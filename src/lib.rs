@@ -29,6 +29,7 @@ pub mod curve;
 pub mod error;
 pub mod glb;
 pub mod inspect;
+pub mod kernel;
 pub mod load;
 pub mod measure;
 pub mod methods;

@@ -300,12 +300,8 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             &options,
         );
     }
-    let resampled = pipeline::run(&args.input[0], &args.output, &options)?;
-    let mut extra = Vec::new();
-    if let Some(path) = &args.report {
-        extra.push(OutputFile::json(path, &resampled.report));
-    }
-    let report = resampled.commit(extra)?;
+    let report =
+        pipeline::run(&args.input[0], &args.output, &options)?.commit(args.report.as_deref())?;
     for skip in report
         .skipped
         .iter()

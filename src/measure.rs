@@ -18,8 +18,9 @@
 
 use serde::Serialize;
 
+use crate::curve::{normalize, Shape};
 use crate::curve::{Arc, Curve, Space};
-use crate::sampling::Samples;
+use crate::sampling::SampleView;
 use crate::track::Path;
 
 /// Sub-intervals per key segment compared by [`deviation`] (even, for Simpson's rule).
@@ -85,6 +86,47 @@ impl Accumulator {
         self.max = self.max.max(golden_section_max(&mut err, lo, hi));
     }
 
+    /// Adds an interval of duration `dt` on which the error is `a`, `m` and `b` at its start,
+    /// middle and end and smooth in between: Simpson's rule for the integral, and for the
+    /// maximum the three values and, where they bend down, the vertex of their parabola.
+    pub fn add_three(&mut self, dt: f64, a: f64, m: f64, b: f64) {
+        let mut max = a.max(m).max(b);
+        // p(s) = a + B s + C s² through the three values.
+        let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
+        if quad < 0.0 {
+            let s = -lin / (2.0 * quad);
+            if s > 0.0 && s < 1.0 {
+                max = max.max(a + lin * s + quad * s * s);
+            }
+        }
+        self.max = self.max.max(max);
+        self.integral_sq += (a * a + 4.0 * m * m + b * b) * dt / 6.0;
+        self.duration += dt;
+    }
+
+    /// Adds an interval of duration `dt` on which the error is `e` at fractions 0, 1/4, 1/2,
+    /// 3/4 and 1 and smooth in between: Boole's rule for the integral (exact where the
+    /// squared error is a polynomial of degree up to five), and for the maximum the five
+    /// values and the vertex of the parabola through the largest and its neighbours.
+    pub fn add_five(&mut self, dt: f64, e: [f64; 5]) {
+        let j = (1..4).fold(1, |best, j| if e[j] > e[best] { j } else { best });
+        let (a, m, b) = (e[j - 1], e[j], e[j + 1]);
+        let mut max = e.iter().fold(0.0f64, |m, &x| m.max(x));
+        let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
+        if quad < 0.0 {
+            // p(s) through (0, a), (1/2, m), (1, b) over the two quarters around e[j].
+            let s = -lin / (2.0 * quad);
+            if s > 0.0 && s < 1.0 {
+                max = max.max(a + lin * s + quad * s * s);
+            }
+        }
+        self.max = self.max.max(max);
+        let w = [7.0, 32.0, 12.0, 32.0, 7.0];
+        let sum: f64 = e.iter().zip(w).map(|(x, w)| w * x * x).sum();
+        self.integral_sq += sum * dt / 90.0;
+        self.duration += dt;
+    }
+
     /// Adds an interval known only at its ends (trapezoid rule).
     pub fn add_endpoints(&mut self, dt: f64, e0: f64, e1: f64) {
         self.max = self.max.max(e0).max(e1);
@@ -134,6 +176,7 @@ fn golden_section_max(f: &mut impl FnMut(f64) -> f64, mut lo: f64, mut hi: f64) 
 ///   `2·acos(|q·r|)` loses half its digits);
 /// - scale: the largest relative difference of a component, `|v - r| / |r|` (a ratio);
 /// - weights: the largest absolute difference of a weight.
+#[inline]
 pub fn difference(path: Path, value: &[f64], reference: &[f64]) -> f64 {
     match path {
         Path::Translation => value
@@ -150,16 +193,16 @@ pub fn difference(path: Path, value: &[f64], reference: &[f64]) -> f64 {
                     .sqrt()
                     .max(f64::MIN_POSITIVE)
             };
-            let (na, nb) = (norm(value), norm(reference));
+            let (ia, ib) = (1.0 / norm(value), 1.0 / norm(reference));
             let d: f64 = value.iter().zip(reference).map(|(a, b)| a * b).sum();
-            let s = if d < 0.0 { -1.0 } else { 1.0 };
+            let s = if d < 0.0 { -ib } else { ib };
             let chord = value
                 .iter()
                 .zip(reference)
-                .map(|(a, b)| (a / na - s * b / nb).powi(2))
+                .map(|(a, b)| (a * ia - s * b).powi(2))
                 .sum::<f64>()
                 .sqrt();
-            (4.0 * (chord / 2.0).min(1.0).asin()).to_degrees()
+            (4.0 * asin((chord / 2.0).min(1.0))).to_degrees()
         }
         Path::Scale => value
             .iter()
@@ -178,6 +221,18 @@ pub fn difference(path: Path, value: &[f64], reference: &[f64]) -> f64 {
             .zip(reference)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max),
+    }
+}
+
+/// asin, by its series where the argument is small (errors are mostly tiny angles: five
+/// terms are exact to f64 below 0.01, and far cheaper than the library call).
+#[inline]
+fn asin(x: f64) -> f64 {
+    if x < 0.01 {
+        let x2 = x * x;
+        x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0)))))
+    } else {
+        x.asin()
     }
 }
 
@@ -211,7 +266,7 @@ fn refine_top(
 /// interval (its arc, its segment) so that each evaluation inside it is cheap.
 struct BakeProbe<'c, 's> {
     curve: &'c Curve<'c>,
-    samples: &'s Samples,
+    samples: SampleView<'s>,
     path: Path,
     interval: usize,
     ta: f64,
@@ -220,12 +275,13 @@ struct BakeProbe<'c, 's> {
     vb: Vec<f64>,
     arc: Option<Arc>,
     segment: (usize, f64, f64),
+    straddles: bool,
     on_curve: Vec<f64>,
     baked: Vec<f64>,
 }
 
 impl<'c, 's> BakeProbe<'c, 's> {
-    fn new(curve: &'c Curve<'c>, samples: &'s Samples, path: Path) -> Self {
+    fn new(curve: &'c Curve<'c>, samples: SampleView<'s>, path: Path) -> Self {
         let dim = samples.dim;
         BakeProbe {
             curve,
@@ -238,6 +294,7 @@ impl<'c, 's> BakeProbe<'c, 's> {
             vb: vec![0.0; dim],
             arc: None,
             segment: (0, 0.0, 1.0),
+            straddles: false,
             on_curve: vec![0.0; dim],
             baked: vec![0.0; dim],
         }
@@ -260,12 +317,15 @@ impl<'c, 's> BakeProbe<'c, 's> {
         let (seg, _) = self.curve.locate(0.5 * (self.ta + self.tb));
         let times = self.curve.keys.times;
         self.segment = (seg, times[seg], times[seg + 1] - times[seg]);
+        // An interval between samples may hold keys (sampling by frame rate): then each
+        // evaluation finds its own segment.
+        self.straddles = times[seg] > self.ta || times[seg + 1] < self.tb;
     }
 
     /// The error at fraction s of the current interval.
     fn err(&mut self, s: f64) -> f64 {
         let t = self.ta + s * (self.tb - self.ta);
-        if s == 0.0 || s == 1.0 {
+        if s == 0.0 || s == 1.0 || self.straddles {
             // At the ends of an interval, the value at that time (the key's own, where a
             // STEP curve jumps).
             self.curve.eval(t, &mut self.on_curve);
@@ -288,7 +348,21 @@ impl<'c, 's> BakeProbe<'c, 's> {
 
 /// How far the LINEAR playback of `samples` (lerp, or slerp for quaternions, as the glTF
 /// spec plays LINEAR) strays from `curve`, in the units of `path`.
-pub fn baking_error(curve: &Curve<'_>, samples: &Samples, path: Path) -> ErrorStats {
+///
+/// Where the curve itself is LINEAR (lerp or slerp segments) the two are piecewise linear
+/// with breaks only at the curve's keys and the samples' times, and [`piecewise_error`]
+/// measures them exactly between consecutive breaks; other curves are sampled densely
+/// ([`BAKING_SUBDIVISIONS`] per interval, refined).
+pub fn baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
+    if matches!(curve.shape, Shape::Linear) && curve.keys.len() >= 2 {
+        piecewise_error(curve, samples, path)
+    } else {
+        dense_baking_error(curve, samples, path)
+    }
+}
+
+/// [`baking_error`] by sampling every interval between samples densely.
+fn dense_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
     let mut acc = Accumulator::default();
     let mut probe = BakeProbe::new(curve, samples, path);
     let mut candidates = Vec::new();
@@ -310,6 +384,242 @@ pub fn baking_error(curve: &Curve<'_>, samples: &Samples, path: Path) -> ErrorSt
         probe.at(k);
         probe.err(s)
     });
+    acc.finish()
+}
+
+/// A point where the curve or the playback changes direction: its time, the value of each
+/// there, and the error between them.
+#[derive(Clone, Copy)]
+struct Break<const D: usize> {
+    t: f64,
+    curve: [f64; D],
+    played: [f64; D],
+    err: f64,
+}
+
+/// The halfway value of a LINEAR piece from `a` to `b`: the mean for vectors; for
+/// quaternions the slerp midpoint, which is the normalized sum of the two ends made unit
+/// (and taken in one hemisphere), since a slerp piece turns at constant speed. (Keys need
+/// not be unit: files store 0.707 for 1/√2, and an unnormalized sum would lean toward the
+/// longer end.)
+#[inline(always)]
+fn halfway<const D: usize>(quaternion: bool, a: &[f64; D], b: &[f64; D]) -> [f64; D] {
+    let mut out = [0.0; D];
+    if quaternion {
+        let norm = |q: &[f64; D]| (0..D).map(|c| q[c] * q[c]).sum::<f64>().sqrt();
+        let dot: f64 = (0..D).map(|c| a[c] * b[c]).sum();
+        let (ia, mut ib) = (1.0 / norm(a), 1.0 / norm(b));
+        if dot < 0.0 {
+            ib = -ib;
+        }
+        for c in 0..D {
+            out[c] = a[c] * ia + b[c] * ib;
+        }
+        normalize(&mut out);
+    } else {
+        for c in 0..D {
+            out[c] = 0.5 * (a[c] + b[c]);
+        }
+    }
+    out
+}
+
+/// Whether a quaternion is unit to f32 precision (so that slerp from it turns evenly).
+fn is_unit(q: &[f64]) -> bool {
+    (q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-6
+}
+
+/// The playback between two samples of a quaternion channel: the slerp from `va` at `ta`
+/// to `vb` at `tb`.
+#[derive(Clone, Copy)]
+struct PlayArc<'a, const D: usize> {
+    arc: &'a Arc,
+    va: &'a [f64; D],
+    vb: &'a [f64; D],
+    ta: f64,
+    tb: f64,
+}
+
+fn play<'a, const D: usize>(
+    arc: &'a Option<Arc>,
+    va: &'a [f64; D],
+    vb: &'a [f64; D],
+    ta: f64,
+    tb: f64,
+) -> Option<PlayArc<'a, D>> {
+    arc.as_ref().map(|arc| PlayArc {
+        arc,
+        va,
+        vb,
+        ta,
+        tb,
+    })
+}
+
+/// [`baking_error`] of a LINEAR curve. Between two consecutive breaks (keys of the curve
+/// and times of the samples, merged) both the curve and the playback are single lerp or
+/// slerp pieces, so each piece's error is known from its ends and its middle:
+///
+/// - vectors: the error is a linear function of time, so the largest difference (a
+///   distance, or the largest component) is at an end and the squared distance is a
+///   quadratic, which Simpson's rule on ends and middle integrates exactly;
+/// - quaternions: the angle between two slerp arcs, smooth and all but linear across a
+///   piece; it is taken at the ends and quarter points (the curve evaluated there, the
+///   playback's slerp found by halving its arc: the normalized sum of two ends), its
+///   largest value refined by the vertex of a parabola, and its square integrated by
+///   Boole's rule.
+///
+/// The cost is a few operations per break, against dozens of evaluations per interval for
+/// dense sampling.
+fn piecewise_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
+    match samples.dim {
+        1 => piecewise::<1>(curve, samples, path),
+        2 => piecewise::<2>(curve, samples, path),
+        3 => piecewise::<3>(curve, samples, path),
+        4 => piecewise::<4>(curve, samples, path),
+        _ => {
+            // Many morph weights: one target at a time, each a 1-component curve of its
+            // own; the channel's error (the largest weight difference) is then bounded by
+            // the largest of theirs, but its rms is not theirs: measure densely instead.
+            dense_baking_error(curve, samples, path)
+        }
+    }
+}
+
+fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
+    let quaternion = curve.keys.space == Space::Quaternion;
+    let key_times = curve.keys.times;
+    let last_seg = curve.segments() - 1;
+    let key_value = |k: usize| -> [f64; D] {
+        let mut v = [0.0; D];
+        v.copy_from_slice(curve.keys.value(k));
+        v
+    };
+    let sample = |k: usize| -> [f64; D] {
+        let mut v = [0.0; D];
+        for (o, s) in v.iter_mut().zip(samples.value(k)) {
+            *o = *s as f64;
+        }
+        v
+    };
+    let mut acc = Accumulator::default();
+    // A piece from x to y inside segment `seg`.
+    let piece = |x: &Break<D>,
+                 y: &Break<D>,
+                 seg: usize,
+                 playback: Option<PlayArc<'_, D>>,
+                 acc: &mut Accumulator| {
+        let dt = y.t - x.t;
+        if !quaternion {
+            let mid_curve = halfway(false, &x.curve, &y.curve);
+            let mid_played = halfway(false, &x.played, &y.played);
+            let em = difference(path, &mid_played, &mid_curve);
+            acc.add_three(dt, x.err, em, y.err);
+            return;
+        }
+        // A slerp between unit quaternions turns at constant speed, so the quarter points
+        // of both arcs are midpoints of halves (normalized sums, no sines). Keys that are
+        // not quite unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are
+        // measured densely on the arcs' own formulas.
+        let (t0, t1) = (key_times[seg], key_times[seg + 1]);
+        let PlayArc {
+            arc,
+            va,
+            vb,
+            ta,
+            tb,
+        } = playback.expect("quaternion pieces have an arc");
+        let even = is_unit(curve.keys.value(seg))
+            && is_unit(curve.keys.value(seg + 1))
+            && is_unit(va)
+            && is_unit(vb);
+        if !even {
+            let mut err = |s: f64| {
+                let t = x.t + s * dt;
+                let (mut on, mut played) = ([0.0; D], [0.0; D]);
+                curve.eval_segment(seg, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0), &mut on);
+                arc.eval(va, vb, ((t - ta) / (tb - ta)).clamp(0.0, 1.0), &mut played);
+                difference(path, &played, &on)
+            };
+            let (_, j) = acc.add_interval(dt, SUBDIVISIONS, &mut err);
+            acc.refine(j, SUBDIVISIONS, err);
+            return;
+        }
+        let quarters = |a: &[f64; D], b: &[f64; D]| {
+            let mid = halfway(true, a, b);
+            [halfway(true, a, &mid), mid, halfway(true, &mid, b)]
+        };
+        let (on, played) = (quarters(&x.curve, &y.curve), quarters(&x.played, &y.played));
+        let mut e = [x.err, 0.0, 0.0, 0.0, y.err];
+        for j in 0..3 {
+            e[j + 1] = difference(path, &played[j], &on[j]);
+        }
+        acc.add_five(dt, e);
+    };
+    // The next key strictly after the current break.
+    let mut key = 1;
+    let mut x = Break {
+        t: samples.times[0] as f64,
+        curve: [0.0; D],
+        played: [0.0; D],
+        err: 0.0,
+    };
+    for k in 0..samples.len() {
+        let t = samples.times[k] as f64;
+        let vb = sample(k);
+        // The playback from the previous sample to this one.
+        let (ta, va) = (x.t, x.played);
+        let arc = (quaternion && k > 0).then(|| Arc::between(&va, &vb));
+        if k > 0 {
+            // Keys strictly inside (t_{k-1}, t_k): breaks of the curve only.
+            while key < key_times.len() && key_times[key] < t {
+                let mut y = Break {
+                    t: key_times[key],
+                    curve: key_value(key),
+                    played: [0.0; D],
+                    err: 0.0,
+                };
+                let s = (y.t - ta) / (t - ta);
+                match &arc {
+                    Some(arc) => arc.eval(&va, &vb, s, &mut y.played),
+                    None => {
+                        for c in 0..D {
+                            y.played[c] = va[c] + s * (vb[c] - va[c]);
+                        }
+                    }
+                }
+                y.err = difference(path, &y.played, &y.curve);
+                piece(&x, &y, key - 1, play(&arc, &va, &vb, ta, t), &mut acc);
+                x = y;
+                key += 1;
+            }
+        }
+        // The sample itself.
+        let mut y = Break {
+            t,
+            curve: [0.0; D],
+            played: vb,
+            err: 0.0,
+        };
+        // `key` is the first key at or after t (or the last key): the piece ending at t lies
+        // in segment key - 1.
+        let seg = key.saturating_sub(1).min(last_seg);
+        if key < key_times.len() && key_times[key] == t {
+            y.curve = key_value(key);
+            key += 1;
+        } else {
+            let h = key_times[seg + 1] - key_times[seg];
+            let u = ((t - key_times[seg]) / h).clamp(0.0, 1.0);
+            curve.eval_segment(seg, u, &mut y.curve);
+        }
+        y.err = difference(path, &y.played, &y.curve);
+        if k > 0 {
+            piece(&x, &y, seg, play(&arc, &va, &vb, ta, t), &mut acc);
+        } else {
+            acc.max = acc.max.max(y.err);
+        }
+        x = y;
+    }
     acc.finish()
 }
 

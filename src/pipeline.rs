@@ -1,8 +1,14 @@
 //! The whole `resample` job: load → tracks → curve → samples → write and report.
 //!
-//! [`run`] does all the work in memory and writes nothing; [`Resampled::commit`] then puts
-//! every file in place atomically, so a failed run leaves no partial output.
+//! [`run`] reads and checks every channel and lays out the whole output (its JSON and where
+//! each byte of its buffer goes) without computing a sample value; [`Resampled::commit`]
+//! then fits, samples and measures the channels in parallel batches, streaming each batch's
+//! values straight into the output file, and renames the files into place only when all is
+//! written. So memory stays near the input's size plus one batch, and a failed run leaves
+//! no partial output.
 
+use std::collections::HashMap;
+use std::io::Write;
 use std::path::{Path as FsPath, PathBuf};
 
 use rayon::prelude::*;
@@ -16,9 +22,9 @@ use crate::methods::{fitted_track, Ends, Input, Method, SourceInterpolation};
 use crate::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
-use crate::sampling::{self, Rule, Samples};
+use crate::sampling::{self, Rule, SampleView};
 use crate::track::{self, Interpolation, Location, Path, Track};
-use crate::write::{self, BakedChannel, Container};
+use crate::write::{self, BakedChannel, Container, Layout};
 
 /// What to do with STEP channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -31,6 +37,7 @@ pub enum Steps {
 }
 
 /// What to do.
+#[derive(Clone)]
 pub struct Options {
     pub method: &'static dyn Method,
     /// Where to sample: `--du` or `--fps`.
@@ -63,18 +70,59 @@ impl OutputFile {
     }
 }
 
-/// The result of a run, not yet written.
+/// A run laid out and checked, nothing sampled or written yet.
 pub struct Resampled {
-    pub report: Report,
-    pub files: Vec<OutputFile>,
+    asset: Asset,
+    output: PathBuf,
+    bin_path: Option<PathBuf>,
+    options: Options,
+    plan: Plan,
 }
 
 impl Resampled {
-    /// Writes the output files (and `extra` ones, such as the report) atomically.
-    pub fn commit(self, extra: Vec<OutputFile>) -> Result<Report> {
-        let files: Vec<OutputFile> = self.files.into_iter().chain(extra).collect();
-        crate::atomic::write_all(&files)?;
-        Ok(self.report)
+    /// Bakes every channel into the output files (and writes the report to `report_path`,
+    /// if given), all atomically: on any error nothing is left behind.
+    pub fn commit(self, report_path: Option<&FsPath>) -> Result<Report> {
+        let mut staged = crate::atomic::Staged::default();
+        let mut main = staged.create(&self.output)?;
+        let in_input = |e: Error| e.in_file(&self.asset.path);
+        let rows = match &self.bin_path {
+            Some(bin_path) => {
+                let mut bin = staged.create(bin_path)?;
+                let rows = stream(
+                    &self.asset,
+                    &self.plan,
+                    &self.options,
+                    &mut main,
+                    Some(&mut bin),
+                )
+                .map_err(in_input)?;
+                staged.finish(bin_path, bin)?;
+                rows
+            }
+            None => {
+                stream(&self.asset, &self.plan, &self.options, &mut main, None).map_err(in_input)?
+            }
+        };
+        staged.finish(&self.output, main)?;
+        let report = self
+            .plan
+            .report(&self.asset, &self.output, &self.options, rows);
+        if let Some(path) = report_path {
+            let file = OutputFile::json(path, &report);
+            let mut writer = staged.create(path)?;
+            writer
+                .write_all(&file.bytes)
+                .map_err(|e| Error::io(path, e))?;
+            staged.finish(path, writer)?;
+        }
+        staged.commit()?;
+        Ok(report)
+    }
+
+    /// The report's numbers are only known once baked: [`Resampled::commit`] returns them.
+    pub fn output(&self) -> &FsPath {
+        &self.output
     }
 }
 
@@ -115,7 +163,8 @@ fn percent_encode(name: &str) -> String {
         .collect()
 }
 
-/// Resamples `input` as `options` say, into files for `output`, writing nothing yet.
+/// Reads and checks `input` and lays out the output files for `output`, writing nothing
+/// yet ([`Resampled::commit`] does).
 pub fn run(input: &FsPath, output: &FsPath, options: &Options) -> Result<Resampled> {
     let (container, bin_path) = outputs_for(output)?;
     let asset = Asset::open(input)?;
@@ -126,7 +175,14 @@ pub fn run(input: &FsPath, output: &FsPath, options: &Options) -> Result<Resampl
                 .map_err(|e| e.in_file(input))?;
         }
     }
-    run_on(&asset, output, bin_path, &container, options).map_err(|e| e.in_file(input))
+    let plan = Plan::new(&asset, &container, options).map_err(|e| e.in_file(input))?;
+    Ok(Resampled {
+        asset,
+        output: output.to_path_buf(),
+        bin_path,
+        options: options.clone(),
+        plan,
+    })
 }
 
 /// The container `output` asks for, and the sibling `.bin` it writes (for `.gltf`).
@@ -139,107 +195,234 @@ fn outputs_for(output: &FsPath) -> Result<(Container, Option<PathBuf>)> {
     Ok((container, bin_path))
 }
 
-/// Resamples an asset already loaded, for an output at `output` (which names the files and
-/// picks the container), writing nothing. The entry point for callers that hold the bytes
-/// themselves (the fuzz target, a server).
-pub fn run_asset(asset: &Asset, output: &FsPath, options: &Options) -> Result<Resampled> {
-    let (container, bin_path) = outputs_for(output)?;
-    run_on(asset, output, bin_path, &container, options)
-}
-
-fn run_on(
+/// Resamples an asset already loaded, in memory, for an output at `output` (which names the
+/// files and picks the container): the report and the files' bytes, nothing written. The
+/// entry point for callers that hold the bytes themselves (the fuzz target, a server).
+pub fn run_asset(
     asset: &Asset,
     output: &FsPath,
-    bin_path: Option<PathBuf>,
-    container: &Container,
     options: &Options,
-) -> Result<Resampled> {
-    let mut channels = Vec::new();
-    let mut skipped = Vec::new();
-    let mut untouched = 0;
-    let mut baked: Vec<(Location, Samples)> = Vec::new();
-    // Channels are independent: read them, then fit, sample and measure them, in parallel and
-    // in document order. Between the two, the whole run's sample count is bounded before
-    // anything is sampled.
-    let locations: Vec<Location> = track::channels(asset).collect();
-    let prepared: Vec<Outcome> = locations
-        .into_par_iter()
-        .map(|location| prepare(asset, location, options))
-        .collect::<Result<_>>()?;
-    let planned = prepared.iter().fold(0u64, |sum, p| {
-        sum.saturating_add(p.planned_samples(options.rule))
-    });
-    if planned > sampling::MAX_TOTAL_SAMPLES {
-        return Err(Error::request(format!(
-            "the channels would be baked to {planned} samples in all, over the limit of {}; \
-             use a larger --du, a lower --fps or fewer --paths",
-            sampling::MAX_TOTAL_SAMPLES
-        )));
-    }
-    let outcomes: Vec<Result<Outcome>> =
-        prepared.into_par_iter().map(|p| p.bake(options)).collect();
-    for outcome in outcomes {
-        match outcome? {
-            Outcome::Untouched => untouched += 1,
-            Outcome::Skipped(skip) => skipped.push(skip),
-            Outcome::Baked(baked_channel) => {
-                let (row, location, samples) = *baked_channel;
-                channels.push(row);
-                baked.push((location, samples));
-            }
-            Outcome::Ready(_) => unreachable!("every ready channel was baked"),
-        }
-    }
-
-    let replaced: Vec<BakedChannel<'_>> = baked
-        .iter()
-        .map(|(location, samples)| BakedChannel {
-            animation: location.animation,
-            channel: location.channel,
-            path: location.path,
-            samples,
-        })
-        .collect();
-    let document = write::build(asset, &replaced, container)?;
-    let (main, bin) = document.into_files(container);
+) -> Result<(Report, Vec<OutputFile>)> {
+    let (container, bin_path) = outputs_for(output)?;
+    let plan = Plan::new(asset, &container, options)?;
+    let (mut main, mut bin) = (Vec::new(), Vec::new());
+    let rows = match bin_path {
+        Some(_) => stream(asset, &plan, options, &mut main, Some(&mut bin))?,
+        None => stream(asset, &plan, options, &mut main, None)?,
+    };
+    let report = plan.report(asset, output, options, rows);
     let mut files = vec![OutputFile {
         path: output.to_path_buf(),
         bytes: main,
     }];
-    if let (Some(bytes), Some(path)) = (bin, bin_path) {
-        files.push(OutputFile { path, bytes });
+    if let Some(path) = bin_path {
+        files.push(OutputFile { path, bytes: bin });
     }
-    let output_bytes = files.iter().map(|f| f.bytes.len() as u64).sum();
-    let totals = Totals::new(&channels, skipped.len(), untouched);
-    let report = Report {
-        tool: report::Tool::this(),
-        input: FileSize {
-            path: asset.path.display().to_string(),
-            bytes: asset.input_bytes,
-        },
-        output: FileSize {
-            path: output.display().to_string(),
-            bytes: output_bytes,
-        },
-        options: Settings {
-            method: options.method.name().to_string(),
-            du: match options.rule {
-                Rule::Du(du) => Some(du),
-                Rule::Fps(_) => None,
+    Ok((report, files))
+}
+
+/// A channel to bake, read and checked.
+struct Planned {
+    location: Location,
+    keys: usize,
+    dim: usize,
+    /// Index into [`Plan::times`].
+    times: usize,
+}
+
+/// Everything decided before a sample value is computed.
+struct Plan {
+    baked: Vec<Planned>,
+    skipped: Vec<SkippedChannel>,
+    untouched: usize,
+    /// The distinct time series the baked channels are sampled at.
+    times: Vec<Vec<f32>>,
+    layout: Layout,
+    /// The main file's bytes before the buffer.
+    prefix: Vec<u8>,
+}
+
+impl Plan {
+    fn new(asset: &Asset, container: &Container, options: &Options) -> Result<Plan> {
+        // Channels are independent: read and check them in parallel, in document order.
+        let locations: Vec<Location> = track::channels(asset).collect();
+        let prepared: Vec<Outcome> = locations
+            .into_par_iter()
+            .map(|location| prepare(asset, location, options))
+            .collect::<Result<_>>()?;
+        // The whole run's sample count is bounded before any sample time is computed.
+        let planned = prepared.iter().fold(0u64, |sum, p| {
+            sum.saturating_add(p.planned_samples(options.rule))
+        });
+        if planned > sampling::MAX_TOTAL_SAMPLES {
+            return Err(Error::request(format!(
+                "the channels would be baked to {planned} samples in all, over the limit of {}; \
+                 use a larger --du, a lower --fps or fewer --paths",
+                sampling::MAX_TOTAL_SAMPLES
+            )));
+        }
+        let with_times: Vec<(Outcome, Vec<f32>)> = prepared
+            .into_par_iter()
+            .map(|p| {
+                let times = p.sample_times(options.rule);
+                (p, times)
+            })
+            .collect();
+        let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
+        let mut times: Vec<Vec<f32>> = Vec::new();
+        let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
+        for (outcome, t) in with_times {
+            match outcome {
+                Outcome::Untouched => untouched += 1,
+                Outcome::Skipped(skip) => skipped.push(skip),
+                Outcome::Ready(track) => {
+                    let index = intern(&mut times, &mut by_hash, t);
+                    baked.push(Planned {
+                        keys: track.len(),
+                        dim: track.dim,
+                        location: track.location,
+                        times: index,
+                    });
+                }
+            }
+        }
+        let channels: Vec<BakedChannel> = baked
+            .iter()
+            .map(|p| BakedChannel {
+                animation: p.location.animation,
+                channel: p.location.channel,
+                path: p.location.path,
+                times: p.times,
+                dim: p.dim,
+            })
+            .collect();
+        let layout = write::build(asset, &channels, &times, container)?;
+        let prefix = layout.main_prefix(container)?;
+        Ok(Plan {
+            baked,
+            skipped,
+            untouched,
+            times,
+            layout,
+            prefix,
+        })
+    }
+
+    fn output_bytes(&self) -> u64 {
+        (self.prefix.len() + self.layout.bin_len) as u64
+    }
+
+    fn report(
+        &self,
+        asset: &Asset,
+        output: &FsPath,
+        options: &Options,
+        channels: Vec<ChannelReport>,
+    ) -> Report {
+        let totals = Totals::new(&channels, self.skipped.len(), self.untouched);
+        Report {
+            tool: report::Tool::this(),
+            input: FileSize {
+                path: asset.path.display().to_string(),
+                bytes: asset.input_bytes,
             },
-            fps: match options.rule {
-                Rule::Fps(fps) => Some(fps),
-                Rule::Du(_) => None,
+            output: FileSize {
+                path: output.display().to_string(),
+                bytes: self.output_bytes(),
             },
-            paths: options.paths.clone(),
-            ends: options.ends,
-            steps: options.steps,
-        },
-        channels,
-        skipped,
-        totals,
+            options: Settings {
+                method: options.method.name().to_string(),
+                du: match options.rule {
+                    Rule::Du(du) => Some(du),
+                    Rule::Fps(_) => None,
+                },
+                fps: match options.rule {
+                    Rule::Fps(fps) => Some(fps),
+                    Rule::Du(_) => None,
+                },
+                paths: options.paths.clone(),
+                ends: options.ends,
+                steps: options.steps,
+            },
+            channels,
+            skipped: self.skipped.clone(),
+            totals,
+        }
+    }
+}
+
+/// The index of `t` among the distinct series `times`, added if new.
+fn intern(times: &mut Vec<Vec<f32>>, by_hash: &mut HashMap<u64, Vec<usize>>, t: Vec<f32>) -> usize {
+    // A multiplicative hash of the bits: only to find candidates, which are then compared.
+    let hash = t.iter().fold(t.len() as u64, |h, x| {
+        (h.rotate_left(5) ^ x.to_bits() as u64).wrapping_mul(0x517c_c1b7_2722_0a95)
+    });
+    let same = by_hash.entry(hash).or_default();
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
+    if let Some(&i) = same
+        .iter()
+        .find(|&&i| times[i].len() == t.len() && bits(&times[i]) == bits(&t))
+    {
+        return i;
+    }
+    times.push(t);
+    same.push(times.len() - 1);
+    times.len() - 1
+}
+
+/// Samples in flight at once: a batch of channels is baked in parallel, then written, so
+/// memory holds about this many f32 values besides the input.
+const BATCH_VALUES: usize = 4 << 20;
+
+/// Writes the main file's start into `main` and streams the buffer after it (or into `bin`,
+/// for `.gltf`), baking the channels batch by batch as the buffer reaches them; returns the
+/// report's rows, in document order.
+fn stream(
+    asset: &Asset,
+    plan: &Plan,
+    options: &Options,
+    main: &mut dyn Write,
+    bin: Option<&mut dyn Write>,
+) -> Result<Vec<ChannelReport>> {
+    main.write_all(&plan.prefix)
+        .map_err(|e| Error::io(&asset.path, e))?;
+    let out: &mut dyn Write = match bin {
+        Some(bin) => bin,
+        None => main,
     };
-    Ok(Resampled { report, files })
+    let mut rows = Vec::with_capacity(plan.baked.len());
+    let mut batch: Vec<Option<Vec<f32>>> = Vec::new();
+    let mut batch_start = 0;
+    let mut values = |i: usize, out: &mut dyn Write| -> Result<usize> {
+        if i >= batch_start + batch.len() {
+            let mut end = i;
+            let mut size = 0;
+            while end < plan.baked.len() && (end == i || size < BATCH_VALUES) {
+                let p = &plan.baked[end];
+                size += plan.times[p.times].len() * p.dim;
+                end += 1;
+            }
+            let done: Vec<(ChannelReport, Vec<f32>)> = plan.baked[i..end]
+                .par_iter()
+                .map(|p| bake_channel(asset, p, &plan.times[p.times], options))
+                .collect::<Result<_>>()?;
+            batch_start = i;
+            batch = done
+                .into_iter()
+                .map(|(row, v)| {
+                    rows.push(row);
+                    Some(v)
+                })
+                .collect();
+        }
+        let v = batch[i - batch_start]
+            .take()
+            .expect("each channel is written once");
+        write::write_f32s(out, &v).map_err(|e| Error::io(&asset.path, e))
+    };
+    plan.layout
+        .write_bin(asset, &plan.times, out, &mut values)?;
+    Ok(rows)
 }
 
 /// What becomes of one channel.
@@ -247,13 +430,14 @@ enum Outcome {
     /// Outside `--paths`.
     Untouched,
     Skipped(SkippedChannel),
-    /// Read and checked, to be baked.
+    /// Read and checked, to be baked. (Only a STEP track keeps its values here: its baked
+    /// times depend on them. The others are read again when baked, so that the values of
+    /// all channels are never in memory at once.)
     Ready(Box<Track>),
-    Baked(Box<(ChannelReport, Location, Samples)>),
 }
 
 impl Outcome {
-    /// How many samples baking this channel will write.
+    /// How many samples baking this channel will write, at most.
     fn planned_samples(&self, rule: Rule) -> u64 {
         match self {
             Outcome::Ready(track) if track.interpolation == Interpolation::Step => {
@@ -269,16 +453,15 @@ impl Outcome {
         }
     }
 
-    fn bake(self, options: &Options) -> Result<Outcome> {
-        let Outcome::Ready(track) = self else {
-            return Ok(self);
-        };
-        let (row, samples) = if track.interpolation == Interpolation::Step {
-            bake_step_channel(&track)
-        } else {
-            resample_channel(&track, options)?
-        };
-        Ok(Outcome::Baked(Box::new((row, track.location, samples))))
+    /// The times baking this channel will write.
+    fn sample_times(&self, rule: Rule) -> Vec<f32> {
+        match self {
+            Outcome::Ready(track) if track.interpolation == Interpolation::Step => {
+                sampling::bake_step(&Input::from_track(track, Ends::Paper).keys).times
+            }
+            Outcome::Ready(track) => sampling::sample_times(&track.times, rule),
+            _ => Vec::new(),
+        }
     }
 }
 
@@ -311,6 +494,25 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
             reason: reason.to_string(),
         }));
     }
+    let mut track = track;
+    if !stepped {
+        let planned = sampling::planned_samples(
+            options.rule,
+            track.len(),
+            track.times[0],
+            track.times[track.len() - 1],
+        );
+        if planned > sampling::MAX_SAMPLES {
+            return Err(Error::request(format!(
+                "{planned} samples over {} s exceed the limit of {} per channel; use a larger --du or a lower --fps",
+                track.duration(),
+                sampling::MAX_SAMPLES
+            ))
+            .at(&track.location));
+        }
+        track.values = Vec::new();
+        track.tangents = None;
+    }
     Ok(Outcome::Ready(Box::new(track)))
 }
 
@@ -325,38 +527,56 @@ fn invalid_interpolation(asset: &Asset, location: &Location) -> Interpolation {
     }
 }
 
-/// Fits the method to one channel, samples it and measures both errors.
-fn resample_channel(track: &Track, options: &Options) -> Result<(ChannelReport, Samples)> {
-    let method = options.method;
-    let planned = sampling::planned_samples(
-        options.rule,
-        track.len(),
-        track.times[0],
-        track.times[track.len() - 1],
-    );
-    if planned > sampling::MAX_SAMPLES {
-        return Err(Error::request(format!(
-            "{planned} samples over {} s exceed the limit of {} per channel; use a larger --du or a lower --fps",
-            track.duration(),
-            sampling::MAX_SAMPLES
-        ))
-        .at(&track.location));
+/// Bakes one planned channel at `times`: reads it again, fits the method, fills its values
+/// and measures both errors. Returns the report's row and the values.
+fn bake_channel(
+    asset: &Asset,
+    planned: &Planned,
+    times: &[f32],
+    options: &Options,
+) -> Result<(ChannelReport, Vec<f32>)> {
+    let track = track::read(asset, planned.location.clone())?;
+    debug_assert_eq!((track.len(), track.dim), (planned.keys, planned.dim));
+    if track.interpolation == Interpolation::Step {
+        // Whatever `--method` says, the curve is the source's own, so the report names
+        // `source`.
+        let input = Input::from_track(&track, Ends::Paper);
+        let samples = sampling::bake_step(&input.keys);
+        debug_assert_eq!(samples.times, times);
+        let curve = Curve::new(input.keys, Shape::Step);
+        let name = SourceInterpolation.name();
+        let row = report_row(
+            &track,
+            name,
+            None,
+            &curve,
+            samples.view(),
+            ErrorStats::default(),
+        );
+        return Ok((row, samples.values));
     }
-    let fitted = fitted_track(method, track);
+    let method = options.method;
+    let fitted = fitted_track(method, &track);
     let input = Input::from_track(&fitted, options.ends);
     let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
-    let source = SourceInterpolation.fit(&Input::from_track(track, Ends::Paper))?;
-    let samples = sampling::bake(&curve, options.rule, &track.values);
+    let mut values = vec![0.0; times.len() * track.dim];
+    crate::kernel::bake_values(&curve, options.rule, &track.values, times, &mut values);
+    let samples = SampleView {
+        times,
+        values: &values,
+        dim: track.dim,
+    };
     let path = track.location.path;
     // `source` is the reference itself.
     let deviation = if method.name() == SourceInterpolation.name() {
         ErrorStats::default()
     } else {
+        let source = SourceInterpolation.fit(&Input::from_track(&track, Ends::Paper))?;
         measure::deviation(&curve, &source, path)
     };
     let ends = method.uses_ends().then_some(input.ends);
-    let row = report_row(track, method.name(), ends, &curve, &samples, deviation);
-    Ok((row, samples))
+    let row = report_row(&track, method.name(), ends, &curve, samples, deviation);
+    Ok((row, values))
 }
 
 /// The report's row for a channel baked from `curve` into `samples`.
@@ -365,7 +585,7 @@ fn report_row(
     method: &str,
     ends: Option<Ends>,
     curve: &Curve<'_>,
-    samples: &Samples,
+    samples: SampleView<'_>,
     deviation: ErrorStats,
 ) -> ChannelReport {
     let path = track.location.path;
@@ -381,23 +601,6 @@ fn report_row(
         baking_error: measure::baking_error(curve, samples, path),
         deviation_from_source: deviation,
     }
-}
-
-/// Bakes a STEP channel with its jumps kept; whatever `--method` says, the curve is the
-/// source's own, so the report names `source`.
-fn bake_step_channel(track: &Track) -> (ChannelReport, Samples) {
-    let input = Input::from_track(track, Ends::Paper);
-    let samples = sampling::bake_step(&input.keys);
-    let curve = Curve::new(input.keys, Shape::Step);
-    let row = report_row(
-        track,
-        SourceInterpolation.name(),
-        None,
-        &curve,
-        &samples,
-        ErrorStats::default(),
-    );
-    (row, samples)
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! `1 + (n - 1)·steps` samples with `steps` = [`steps_per_segment`], and every key is a
 //! sample, unchanged.
 
-use crate::curve::{Basis, Curve, Keys, Space};
+use crate::curve::{Basis, Curve, Keys};
 
 /// Tolerance of the rule "while k·ΔU < 1 - 1e-9".
 const END_TOLERANCE: f64 = 1e-9;
@@ -69,7 +69,37 @@ pub struct Samples {
     pub dim: usize,
 }
 
+/// Samples borrowed from wherever they are kept (times may be shared between channels).
+#[derive(Clone, Copy, Debug)]
+pub struct SampleView<'a> {
+    pub times: &'a [f32],
+    pub values: &'a [f32],
+    pub dim: usize,
+}
+
+impl<'a> SampleView<'a> {
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    pub fn value(&self, k: usize) -> &'a [f32] {
+        &self.values[k * self.dim..(k + 1) * self.dim]
+    }
+}
+
 impl Samples {
+    pub fn view(&self) -> SampleView<'_> {
+        SampleView {
+            times: &self.times,
+            values: &self.values,
+            dim: self.dim,
+        }
+    }
+
     fn with_capacity(count: usize, dim: usize) -> Self {
         Samples {
             times: Vec::with_capacity(count),
@@ -101,98 +131,114 @@ impl Samples {
     }
 }
 
-/// The sign that takes the curve's (hemisphere-aligned) key `k` to the stored one: interior
-/// samples of segment k are written in the stored key's hemisphere, so the output reads like
-/// the input. Always 1 for vectors.
-fn stored_sign(curve: &Curve<'_>, stored: &[f64], k: usize) -> f64 {
-    if curve.keys.space != Space::Quaternion {
-        return 1.0;
-    }
-    let dim = curve.dim();
-    let d: f64 = curve
-        .keys
-        .value(k)
-        .iter()
-        .zip(&stored[k * dim..(k + 1) * dim])
-        .map(|(a, b)| a * b)
-        .sum();
-    if d < 0.0 {
-        -1.0
-    } else {
-        1.0
-    }
-}
-
 /// Samples a glTF curve by `rule`. `stored` holds the key values as the file stores them
 /// (the curve's keys may be hemisphere-aligned quaternions); keys are copied from it, not
 /// evaluated, so every key kept comes out bit for bit. Times are rounded to `f32`; a sample
 /// whose rounded time would not lie strictly between its neighbours (keys closer than f32
 /// resolves at that step) is left out, since glTF key times must increase.
 pub fn bake(curve: &Curve<'_>, rule: Rule, stored: &[f64]) -> Samples {
-    let keys = curve.keys;
-    let dim = keys.dim;
-    let n = keys.len();
-    let mut scratch = vec![0.0; dim];
-    let key = |k: usize| &stored[k * dim..(k + 1) * dim];
+    let times = sample_times(curve.keys.times, rule);
+    let mut values = vec![0.0; times.len() * curve.dim()];
+    crate::kernel::bake_values(curve, rule, stored, &times, &mut values);
+    Samples {
+        times,
+        values,
+        dim: curve.dim(),
+    }
+}
+
+/// The times [`bake`] samples at, computed without evaluating anything: the output's size
+/// is known before a single value is written.
+pub fn sample_times(key_times: &[f64], rule: Rule) -> Vec<f32> {
+    let planned = planned_samples(
+        rule,
+        key_times.len(),
+        key_times[0],
+        key_times[key_times.len() - 1],
+    );
+    let mut times = Vec::with_capacity(planned.min(MAX_SAMPLES) as usize);
+    sample_times_into(key_times, rule, &mut times);
+    times
+}
+
+/// [`sample_times`] into a buffer the caller keeps (cleared first).
+pub fn sample_times_into(key_times: &[f64], rule: Rule, out: &mut Vec<f32>) {
+    struct Times<'v>(&'v mut Vec<f32>);
+    impl Visit for Times<'_> {
+        #[inline]
+        fn key(&mut self, _: usize, t: f32) {
+            self.0.push(t);
+        }
+        #[inline]
+        fn inner(&mut self, _: usize, _: &Basis, t: f32) {
+            self.0.push(t);
+        }
+    }
+    out.clear();
+    walk(key_times, rule, &mut Times(out));
+}
+
+/// What a walk over the samples of a rule sees, in order.
+pub(crate) trait Visit {
+    /// A sample at key `k` (at time `t`, the key's own time rounded to f32).
+    fn key(&mut self, k: usize, t: f32);
+    /// A sample inside segment `seg`, at the basis `b` of its local parameter.
+    fn inner(&mut self, seg: usize, b: &Basis, t: f32);
+}
+
+/// Visits every sample `rule` takes over keys at `times`, in order. The one place that
+/// decides where samples go, shared by [`sample_times`] and the kernels
+/// ([`crate::kernel::bake_values`]).
+pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
+    let n = times.len();
     match rule {
         Rule::Du(du) => {
-            let us = interior_parameters(du);
-            let bases: Vec<Basis> = us.iter().map(|&u| Basis::at(u)).collect();
-            let mut out = Samples::with_capacity(1 + curve.segments() * (us.len() + 1), dim);
-            out.push(keys.times[0] as f32, key(0), 1.0);
-            for seg in 0..curve.segments() {
-                let (t0, h) = (keys.times[seg], keys.h(seg));
-                let next_key = keys.times[seg + 1] as f32;
-                let sign = stored_sign(curve, stored, seg);
-                let fast = curve.vector_segment(seg);
+            let bases: Vec<Basis> = interior_parameters(du).into_iter().map(Basis::at).collect();
+            let mut last = times[0] as f32;
+            visit.key(0, last);
+            for seg in 0..n - 1 {
+                let (t0, h) = (times[seg], times[seg + 1] - times[seg]);
+                let next_key = times[seg + 1] as f32;
                 for b in &bases {
                     let t = (t0 + b.u * h) as f32;
-                    if t <= out.last_time() || t >= next_key {
-                        continue;
-                    }
-                    match &fast {
-                        // The hot loop: no call, no dispatch, straight into the output.
-                        Some(segment) => {
-                            out.times.push(t);
-                            for c in 0..dim {
-                                out.values.push(segment.component(b, c) as f32);
-                            }
-                        }
-                        None => {
-                            curve.eval_basis(seg, b, &mut scratch);
-                            out.push(t, &scratch, sign);
-                        }
+                    if t > last && t < next_key {
+                        visit.inner(seg, b, t);
+                        last = t;
                     }
                 }
-                out.push(next_key, key(seg + 1), 1.0);
+                visit.key(seg + 1, next_key);
+                last = next_key;
             }
-            out
         }
         Rule::Fps(fps) => {
-            let (first, last) = (keys.times[0], keys.times[n - 1]);
-            let frames = ((last - first) * fps).ceil().max(0.0) as usize;
-            let mut out = Samples::with_capacity(frames + 2, dim);
+            let (first, end) = (times[0], times[n - 1]);
+            let end32 = end as f32;
+            let mut last = f32::NEG_INFINITY;
             let mut seg = 0;
+            let mut inv_h = 1.0 / (times[1] - times[0]);
             for k in 0.. {
                 let t = first + k as f64 / fps;
                 // Grid points within a millionth of a frame of the end are the end.
-                if t >= last - 1e-6 / fps {
+                if t >= end - 1e-6 / fps {
                     break;
                 }
                 let t32 = t as f32;
-                if t32 <= out.last_time() || t32 >= last as f32 {
+                if t32 <= last || t32 >= end32 {
                     continue;
                 }
-                while seg + 1 < curve.segments() && keys.times[seg + 1] <= t {
+                while seg + 2 < n && times[seg + 1] <= t {
                     seg += 1;
+                    inv_h = 1.0 / (times[seg + 1] - times[seg]);
                 }
-                let u = ((t - keys.times[seg]) / keys.h(seg)).clamp(0.0, 1.0);
-                curve.eval_segment(seg, u, &mut scratch);
-                let sign = stored_sign(curve, stored, seg);
-                out.push(t32, &scratch, sign);
+                if t == times[seg] {
+                    visit.key(seg, t32);
+                } else {
+                    let u = ((t - times[seg]) * inv_h).clamp(0.0, 1.0);
+                    visit.inner(seg, &Basis::at(u), t32);
+                }
+                last = t32;
             }
-            out.push(last as f32, key(n - 1), 1.0);
-            out
+            visit.key(n - 1, end32);
         }
     }
 }

@@ -16,21 +16,23 @@
 //! renumbered, so when the file uses such an extension nothing old is dropped and nothing
 //! is renumbered (the replaced samplers' data then stays in the file, unused).
 
-use std::collections::HashMap;
+use std::io::Write;
 
 use serde_json::{json, Map, Value};
 
 use crate::error::{Error, Result};
 use crate::load::Asset;
-use crate::sampling::Samples;
 use crate::track::Path;
 
-/// A channel to point at new baked samples.
-pub struct BakedChannel<'a> {
+/// A channel to point at new baked samples (known by their count before they exist).
+pub struct BakedChannel {
     pub animation: usize,
     pub channel: usize,
     pub path: Path,
-    pub samples: &'a Samples,
+    /// Which of the run's distinct time series ([`build`]'s `times`) the samples are at.
+    pub times: usize,
+    /// Components per sample.
+    pub dim: usize,
 }
 
 /// The container to write.
@@ -42,29 +44,115 @@ pub enum Container {
     Gltf { bin_uri: String },
 }
 
-/// The new document and its one buffer.
-pub struct Document {
-    pub json: Value,
-    pub bin: Vec<u8>,
+/// What goes at one place of the output buffer.
+#[derive(Debug)]
+pub enum Piece {
+    /// Bytes `start..end` of the input's buffer `buffer` (a kept buffer view).
+    Input {
+        buffer: usize,
+        start: usize,
+        end: usize,
+    },
+    /// Bytes read while building (an embedded image).
+    Owned(Vec<u8>),
+    /// The run's time series `i`, as f32.
+    Times(usize),
+    /// The values of baked channel `i`, as f32: produced while writing.
+    Values(usize),
 }
 
-impl Document {
-    /// The bytes of the main file (the `.glb`, or the `.gltf` text) and, for `.gltf`, of the
-    /// sibling buffer.
-    pub fn into_files(self, container: &Container) -> (Vec<u8>, Option<Vec<u8>>) {
+/// The new document, and where each piece of its one buffer goes: everything but the baked
+/// values, which [`Layout::write_bin`] asks for in order as it streams the buffer out.
+pub struct Layout {
+    pub json: Value,
+    /// (offset, piece), by increasing offset.
+    pub pieces: Vec<(usize, Piece)>,
+    /// The buffer's length, padded to 4.
+    pub bin_len: usize,
+}
+
+impl Layout {
+    /// The bytes of the main file before the buffer: for `.glb` the header, the JSON chunk
+    /// and the binary chunk's header (the buffer follows in the same file); for `.gltf` the
+    /// whole JSON text (the buffer goes to the sibling file).
+    pub fn main_prefix(&self, container: &Container) -> Result<Vec<u8>> {
         match container {
             Container::Glb => {
                 let json = serde_json::to_vec(&self.json).expect("JSON values serialize");
-                let bin = (!self.bin.is_empty()).then_some(self.bin.as_slice());
-                (crate::glb::write(&json, bin), None)
+                crate::glb::header(&json, (self.bin_len > 0).then_some(self.bin_len))
             }
             Container::Gltf { .. } => {
                 let mut text =
                     serde_json::to_vec_pretty(&self.json).expect("JSON values serialize");
                 text.push(b'\n');
-                (text, (!self.bin.is_empty()).then_some(self.bin))
+                Ok(text)
             }
         }
+    }
+
+    /// Streams the buffer into `out`: `values(i, out)` writes baked channel i's values and
+    /// returns how many bytes it wrote (it is called once per channel, in order).
+    pub fn write_bin(
+        &self,
+        asset: &Asset,
+        times: &[Vec<f32>],
+        out: &mut dyn Write,
+        values: &mut dyn FnMut(usize, &mut dyn Write) -> Result<usize>,
+    ) -> Result<()> {
+        let mut at = 0;
+        let io = |e| Error::io(&asset.path, e);
+        for (offset, piece) in &self.pieces {
+            out.write_all(&ZEROS[..offset - at]).map_err(io)?;
+            at = *offset;
+            at += match piece {
+                Piece::Input { buffer, start, end } => {
+                    out.write_all(&asset.buffers[*buffer][*start..*end])
+                        .map_err(io)?;
+                    end - start
+                }
+                Piece::Owned(bytes) => {
+                    out.write_all(bytes).map_err(io)?;
+                    bytes.len()
+                }
+                Piece::Times(i) => write_f32s(out, &times[*i]).map_err(io)?,
+                Piece::Values(i) => values(*i, out)?,
+            };
+        }
+        out.write_all(&ZEROS[..self.bin_len - at]).map_err(io)?;
+        Ok(())
+    }
+}
+
+const ZEROS: [u8; 16] = [0; 16];
+
+/// Writes f32s little-endian, a block at a time; returns the bytes written.
+pub fn write_f32s(out: &mut dyn Write, values: &[f32]) -> std::io::Result<usize> {
+    let mut block = [0u8; 4096];
+    for chunk in values.chunks(1024) {
+        for (b, v) in block.chunks_exact_mut(4).zip(chunk) {
+            b.copy_from_slice(&v.to_le_bytes());
+        }
+        out.write_all(&block[..4 * chunk.len()])?;
+    }
+    Ok(4 * values.len())
+}
+
+/// The output buffer being laid out: where each piece will go, nothing copied yet.
+#[derive(Default)]
+struct BinLayout {
+    len: usize,
+    pieces: Vec<(usize, Piece)>,
+}
+
+impl BinLayout {
+    /// Places `len` bytes of `piece` at an offset congruent to `align_like` modulo 16, so
+    /// data keeps whatever alignment it had; returns the offset.
+    fn place(&mut self, len: usize, align_like: usize, piece: Piece) -> usize {
+        self.len += (align_like % 16 + 16 - self.len % 16) % 16;
+        let at = self.len;
+        self.pieces.push((at, piece));
+        self.len += len;
+        at
     }
 }
 
@@ -232,18 +320,6 @@ fn array_len(root: &Value, key: &str) -> usize {
     root.get(key).and_then(Value::as_array).map_or(0, Vec::len)
 }
 
-/// Appends `bytes` to `bin` at an offset congruent to `align_like` modulo 16, so data keeps
-/// whatever alignment it had; returns the offset.
-fn append_aligned(bin: &mut Vec<u8>, bytes: &[u8], align_like: usize) -> usize {
-    let want = align_like % 16;
-    while bin.len() % 16 != want {
-        bin.push(0);
-    }
-    let at = bin.len();
-    bin.extend_from_slice(bytes);
-    at
-}
-
 /// The top-level array `key`, created if absent.
 fn top_level_array<'a>(root: &'a mut Value, key: &str) -> &'a mut Vec<Value> {
     root.as_object_mut()
@@ -254,11 +330,12 @@ fn top_level_array<'a>(root: &'a mut Value, key: &str) -> &'a mut Vec<Value> {
         .expect("validated: top-level members are arrays")
 }
 
-/// Appends `bytes` to the output buffer as a new buffer view; returns its index.
-fn push_view(root: &mut Value, bin: &mut Vec<u8>, bytes: &[u8]) -> usize {
-    let at = append_aligned(bin, bytes, 0);
+/// Places a piece of `len` bytes in the output buffer as a new buffer view; returns its
+/// index.
+fn push_view(root: &mut Value, bin: &mut BinLayout, len: usize, piece: Piece) -> usize {
+    let at = bin.place(len, 0, piece);
     let views = top_level_array(root, "bufferViews");
-    views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": bytes.len()}));
+    views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": len}));
     views.len() - 1
 }
 
@@ -280,8 +357,14 @@ fn sniff_image_mime(bytes: &[u8], uri: &str) -> Option<&'static str> {
     }
 }
 
-/// Builds the new document from `asset` with `baked` channels replaced.
-pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -> Result<Document> {
+/// Lays out the new document from `asset` with `baked` channels replaced; `times` are the
+/// run's distinct time series, which the channels point into.
+pub fn build(
+    asset: &Asset,
+    baked: &[BakedChannel],
+    times: &[Vec<f32>],
+    container: &Container,
+) -> Result<Layout> {
     let mut root = asset.json.clone();
     let extensions_used: Vec<String> = root
         .get("extensionsUsed")
@@ -353,37 +436,42 @@ pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -
         .collect();
     compact(&mut root, "accessors", ACCESSOR_REFS, &keep_accessor);
 
-    // 4. Append the new accessors (times shared between channels with equal times).
-    let mut bin = Vec::new();
+    // 4. Append the new accessors (each time series once, before its first channel's
+    // values). Their data follows in one new buffer view, laid out in this order.
     let mut new_data = Vec::new();
+    let mut new_len = 0;
     let mut new_accessors = Vec::new();
     let first_new = array_len(&root, "accessors");
-    let mut times_accessor: HashMap<Vec<u32>, usize> = HashMap::new();
-    for (b, &sampler) in baked.iter().zip(&new_samplers) {
-        let s = b.samples;
-        let bits: Vec<u32> = s.times.iter().map(|t| t.to_bits()).collect();
-        let input = *times_accessor.entry(bits).or_insert_with(|| {
-            let offset = new_data.len();
-            new_data.extend(s.times.iter().flat_map(|t| t.to_le_bytes()));
-            new_accessors.push(json!({
-                "bufferView": null, "byteOffset": offset, "componentType": 5126,
-                "count": s.len(), "type": "SCALAR",
-                "min": [s.times[0]], "max": [s.times[s.len() - 1]],
-            }));
-            first_new + new_accessors.len() - 1
-        });
-        let offset = new_data.len();
-        new_data.extend(s.values.iter().flat_map(|v| v.to_le_bytes()));
+    let mut times_accessor: Vec<Option<usize>> = vec![None; times.len()];
+    for (i, (b, &sampler)) in baked.iter().zip(&new_samplers).enumerate() {
+        let t = &times[b.times];
+        let input = match times_accessor[b.times] {
+            Some(index) => index,
+            None => {
+                new_accessors.push(json!({
+                    "bufferView": null, "byteOffset": new_len, "componentType": 5126,
+                    "count": t.len(), "type": "SCALAR",
+                    "min": [t[0]], "max": [t[t.len() - 1]],
+                }));
+                new_data.push((4 * t.len(), Piece::Times(b.times)));
+                new_len += 4 * t.len();
+                let index = first_new + new_accessors.len() - 1;
+                times_accessor[b.times] = Some(index);
+                index
+            }
+        };
         // Weights are SCALAR, one element per morph target per key (spec 3.11).
         let (ty, count) = match b.path {
-            Path::Translation | Path::Scale => ("VEC3", s.len()),
-            Path::Rotation => ("VEC4", s.len()),
-            Path::Weights => ("SCALAR", s.len() * s.dim),
+            Path::Translation | Path::Scale => ("VEC3", t.len()),
+            Path::Rotation => ("VEC4", t.len()),
+            Path::Weights => ("SCALAR", t.len() * b.dim),
         };
         new_accessors.push(json!({
-            "bufferView": null, "byteOffset": offset, "componentType": 5126,
+            "bufferView": null, "byteOffset": new_len, "componentType": 5126,
             "count": count, "type": ty,
         }));
+        new_data.push((4 * t.len() * b.dim, Piece::Values(i)));
+        new_len += 4 * t.len() * b.dim;
         let output = first_new + new_accessors.len() - 1;
         let sampler = &mut root["animations"][b.animation]["samplers"][sampler];
         sampler["input"] = json!(input);
@@ -400,54 +488,65 @@ pub fn build(asset: &Asset, baked: &[BakedChannel<'_>], container: &Container) -
     compact(&mut root, "bufferViews", VIEW_REFS, &keep_view);
 
     // 6. Lay out the one output buffer: kept views, embedded images, then the new data.
+    let mut bin = BinLayout::default();
     let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
     if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
         for (view, &old) in views.iter_mut().zip(&kept_views) {
             let source = &asset.root.buffer_views[old];
-            let data = &asset.buffers[source.buffer.value()];
+            let buffer = source.buffer.value();
             let start = source.byte_offset.map_or(0, |o| o.0) as usize;
             let end = start + source.byte_length.0 as usize;
-            let bytes = data.get(start..end).ok_or_else(|| {
-                Error::invalid(format!(
-                    "buffer view {old}: bytes {start}..{end} run past the end of buffer {}",
-                    source.buffer.value()
-                ))
-            })?;
-            let at = append_aligned(&mut bin, bytes, start);
+            if asset.buffers[buffer].get(start..end).is_none() {
+                return Err(Error::invalid(format!(
+                    "buffer view {old}: bytes {start}..{end} run past the end of buffer {buffer}"
+                )));
+            }
+            let at = bin.place(end - start, start, Piece::Input { buffer, start, end });
             view["buffer"] = json!(0);
             view["byteOffset"] = json!(at);
         }
     }
     embed_external_images(asset, &mut root, &mut bin)?;
     if !new_accessors.is_empty() {
-        let view = push_view(&mut root, &mut bin, &new_data);
+        // One view over all the new data, its pieces back to back (f32s: 4-aligned).
+        let view = top_level_array(&mut root, "bufferViews").len();
+        bin.len = bin.len.next_multiple_of(16);
+        let start = bin.len;
+        for (len, piece) in new_data {
+            bin.pieces.push((bin.len, piece));
+            bin.len += len;
+        }
+        top_level_array(&mut root, "bufferViews")
+            .push(json!({"buffer": 0, "byteOffset": start, "byteLength": new_len}));
         let accessors = top_level_array(&mut root, "accessors");
         for mut a in new_accessors {
             a["bufferView"] = json!(view);
             accessors.push(a);
         }
     }
-    while bin.len() % 4 != 0 {
-        bin.push(0);
-    }
+    let bin_len = bin.len.next_multiple_of(4);
 
     let object = root.as_object_mut().expect("validated: object");
-    if bin.is_empty() {
+    if bin_len == 0 {
         object.remove("buffers");
         object.remove("bufferViews");
     } else {
         let mut buffer = Map::new();
-        buffer.insert("byteLength".into(), json!(bin.len()));
+        buffer.insert("byteLength".into(), json!(bin_len));
         if let Container::Gltf { bin_uri } = container {
             buffer.insert("uri".into(), json!(bin_uri));
         }
         object.insert("buffers".into(), json!([buffer]));
     }
-    Ok(Document { json: root, bin })
+    Ok(Layout {
+        json: root,
+        pieces: bin.pieces,
+        bin_len,
+    })
 }
 
 /// Moves images stored in external files into the buffer, as buffer views with a MIME type.
-fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut Vec<u8>) -> Result<()> {
+fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -> Result<()> {
     let count = array_len(root, "images");
     for i in 0..count {
         let Some(uri) = root["images"][i]["uri"].as_str().map(String::from) else {
@@ -469,7 +568,7 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut Vec<u8>) -> 
             ))
             .at(format!("image {i}")));
         };
-        let view = push_view(root, bin, &bytes);
+        let view = push_view(root, bin, bytes.len(), Piece::Owned(bytes));
         let image = root["images"][i]
             .as_object_mut()
             .expect("validated: image object");
@@ -508,9 +607,13 @@ mod tests {
     }
 
     #[test]
-    fn aligned_append_keeps_alignment_class() {
-        let mut bin = vec![1, 2, 3];
-        assert_eq!(append_aligned(&mut bin, &[9], 20), 4);
-        assert_eq!(append_aligned(&mut bin, &[9], 0), 16);
+    fn placing_keeps_alignment_class() {
+        let mut bin = BinLayout {
+            len: 3,
+            pieces: Vec::new(),
+        };
+        assert_eq!(bin.place(1, 20, Piece::Owned(vec![9])), 4);
+        assert_eq!(bin.place(1, 0, Piece::Owned(vec![9])), 16);
+        assert_eq!(bin.len, 17);
     }
 }

@@ -31,7 +31,7 @@ fn reported_errors_match_brute_force() {
         let curve = method.fit(&input).unwrap();
         let source = by_name("source").unwrap().fit(&input).unwrap();
         let samples = sampling::bake(&curve, Rule::Du(0.5), &track.values);
-        let bake = measure::baking_error(&curve, &samples, Path::Translation);
+        let bake = measure::baking_error(&curve, samples.view(), Path::Translation);
         let dev = measure::deviation(&curve, &source, Path::Translation);
 
         // Brute force: 4000 points per sample interval, plain Riemann sums.
@@ -85,5 +85,85 @@ fn reported_errors_match_brute_force() {
             "{name}: deviation rms {} vs {drms}",
             dev.rms
         );
+    }
+}
+
+/// Brute force of the baking error: `n` points per sample interval, the curve against the
+/// spec's LINEAR playback (lerp, or slerp for rotations), plain Riemann sums.
+fn brute_baking_error(
+    curve: &gltf_resample::curve::Curve<'_>,
+    samples: &sampling::Samples,
+    path: Path,
+    n: usize,
+) -> (f64, f64) {
+    let dim = samples.dim;
+    let (mut max, mut sum, mut total) = (0.0f64, 0.0, 0.0);
+    let (mut on, mut off) = (vec![0.0; dim], vec![0.0; dim]);
+    for k in 0..samples.len() - 1 {
+        let (ta, tb) = (samples.times[k] as f64, samples.times[k + 1] as f64);
+        let a: Vec<f64> = samples.value(k).iter().map(|&v| v as f64).collect();
+        let b: Vec<f64> = samples.value(k + 1).iter().map(|&v| v as f64).collect();
+        for j in 0..=n {
+            let s = j as f64 / n as f64;
+            curve.eval(ta + s * (tb - ta), &mut on);
+            if path == Path::Rotation {
+                gltf_resample::curve::slerp(&a, &b, s, &mut off);
+            } else {
+                for c in 0..dim {
+                    off[c] = a[c] + s * (b[c] - a[c]);
+                }
+            }
+            let e = measure::difference(path, &off, &on);
+            max = max.max(e);
+            if j < n {
+                sum += e * e * (tb - ta) / n as f64;
+            }
+        }
+        total += tb - ta;
+    }
+    (max, (sum / total).sqrt())
+}
+
+#[test]
+fn baking_error_matches_brute_force_by_frame_rate_and_by_du() {
+    // Small steps between keys (jittered mocap-like motion) and large ones (a quarter turn
+    // a key).
+    for file in ["linear_jitter.glb", "AnimatedTriangle.gltf"] {
+        let asset = Asset::open(&testdata(file)).unwrap();
+        for location in track::channels(&asset) {
+            let track = track::read(&asset, location.clone()).unwrap();
+            let input = Input::from_track(&track, Ends::Paper);
+            // source and linear are measured piecewise, cm and bp densely.
+            for name in ["source", "linear", "cm", "bp"] {
+                let curve = by_name(name).unwrap().fit(&input).unwrap();
+                // At 47 fps the samples fall between the keys: every key is a kink to find.
+                for rule in [Rule::Fps(47.0), Rule::Du(0.3)] {
+                    let samples = sampling::bake(&curve, rule, &track.values);
+                    let got = measure::baking_error(&curve, samples.view(), location.path);
+                    let (max, rms) = brute_baking_error(&curve, &samples, location.path, 2000);
+                    let what = format!("{file} {name} {:?} {rule:?}", location.path);
+                    assert!(max > 0.0, "{what}: nothing to measure");
+                    // Exact for vectors; for rotations the angle between two slerp arcs is
+                    // all but a parabola across a piece, found to within 0.1 %.
+                    let under = if location.path == Path::Rotation {
+                        1e-3
+                    } else {
+                        1e-9
+                    };
+                    assert!(
+                        got.max >= max * (1.0 - under) && got.max <= max * (1.0 + 1e-3),
+                        "{what}: max {} vs brute {max}",
+                        got.max
+                    );
+                    // (Under ΔU a LINEAR curve's samples are exact but for f32 rounding: the
+                    // absolute term is for that noise.)
+                    assert!(
+                        (got.rms - rms).abs() <= 2e-3 * rms + 1e-9,
+                        "{what}: rms {} vs brute {rms}",
+                        got.rms
+                    );
+                }
+            }
+        }
     }
 }

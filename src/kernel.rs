@@ -1,0 +1,363 @@
+//! Stage 4b: the sampling kernels, which fill the output buffer with a curve's values at the
+//! samples of a rule ([`crate::sampling`] decides where the samples go; this file only
+//! evaluates there).
+//!
+//! The hot loops are monomorphised over the number of components (1 to 4: weights of one
+//! target, translation and scale, rotation), so that a sample is a handful of
+//! multiply-adds into a fixed-size array with no call, dispatch or allocation. Under ΔU every
+//! segment has the same interior parameters, so the Hermite basis of eq. 7 is computed once
+//! per parameter and each segment is one block of samples; the rare segment where f32 times
+//! collide (and samples were left out) takes the general path.
+
+use crate::curve::{Basis, Curve, Shape, Space};
+use crate::sampling::{interior_parameters, walk, Rule, Visit};
+
+/// A curve's value on one segment at one basis, as `D` components.
+trait Kernel<const D: usize> {
+    fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D];
+
+    /// The values at every basis of `bases` on segment `seg`, into `out` (`bases.len() * D`
+    /// floats): one block of a ΔU bake.
+    #[inline(always)]
+    fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
+        for (slot, b) in out.chunks_exact_mut(D).zip(bases) {
+            let v = self.eval(seg, b);
+            for c in 0..D {
+                slot[c] = v[c] as f32;
+            }
+        }
+    }
+}
+
+/// A block of a vector segment as `Σ_i w_i(u)·V_i` over four vectors of up to four
+/// components, in f32 lanes: four multiply-adds a sample whatever D is, which is what lets
+/// a ΔU bake run near memory speed. (Accurate to a few f32 ulps of the largest |V_i|; the
+/// baking error in the report is measured on these very samples.)
+#[inline(always)]
+fn weighted_block<const D: usize>(weights: &[[f32; 4]], v: &[[f32; 4]; 4], out: &mut [f32]) {
+    for (slot, w) in out.chunks_exact_mut(D).zip(weights) {
+        let mut r = [0.0f32; 4];
+        for c in 0..4 {
+            r[c] = w[0] * v[0][c] + w[1] * v[1][c] + w[2] * v[2][c] + w[3] * v[3][c];
+        }
+        slot.copy_from_slice(&r[..D]);
+    }
+}
+
+/// Up to four components of `values` from `at`, in f32 lanes (the rest zero).
+#[inline(always)]
+fn lanes<const D: usize>(values: &[f64], at: usize) -> [f32; 4] {
+    let mut r = [0.0f32; 4];
+    for c in 0..D {
+        r[c] = values[at + c] as f32;
+    }
+    r
+}
+
+/// Eq. 1 on vector keys.
+struct LinearVector<'a> {
+    values: &'a [f64],
+    /// (1 - u, u, 0, 0) at each ΔU parameter.
+    weights: Vec<[f32; 4]>,
+}
+
+impl<const D: usize> Kernel<D> for LinearVector<'_> {
+    #[inline(always)]
+    fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
+        let p = &self.values[seg * D..(seg + 2) * D];
+        let mut v = [0.0; D];
+        for c in 0..D {
+            v[c] = p[c] + b.u * (p[D + c] - p[c]);
+        }
+        v
+    }
+
+    #[inline(always)]
+    fn block(&mut self, seg: usize, _: &[Basis], out: &mut [f32]) {
+        let z = [0.0; 4];
+        let v = [
+            lanes::<D>(self.values, seg * D),
+            lanes::<D>(self.values, (seg + 1) * D),
+            z,
+            z,
+        ];
+        weighted_block::<D>(&self.weights, &v, out);
+    }
+}
+
+/// Eq. 5-8 on vector keys.
+struct HermiteVector<'a> {
+    values: &'a [f64],
+    outgoing: &'a [f64],
+    incoming: &'a [f64],
+    /// (h00, h01, h10, h11) of eq. 7 at each ΔU parameter.
+    weights: Vec<[f32; 4]>,
+}
+
+impl<const D: usize> Kernel<D> for HermiteVector<'_> {
+    #[inline(always)]
+    fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
+        let p = &self.values[seg * D..(seg + 2) * D];
+        let m0 = &self.outgoing[seg * D..(seg + 1) * D];
+        let m1 = &self.incoming[seg * D..(seg + 1) * D];
+        let mut v = [0.0; D];
+        for c in 0..D {
+            v[c] = b.combine(p[c], p[D + c], m0[c], m1[c]);
+        }
+        v
+    }
+
+    #[inline(always)]
+    fn block(&mut self, seg: usize, _: &[Basis], out: &mut [f32]) {
+        let v = [
+            lanes::<D>(self.values, seg * D),
+            lanes::<D>(self.values, (seg + 1) * D),
+            lanes::<D>(self.outgoing, seg * D),
+            lanes::<D>(self.incoming, seg * D),
+        ];
+        weighted_block::<D>(&self.weights, &v, out);
+    }
+}
+
+/// Anything else (quaternions: slerp or normalized Hermite; STEP) through the curve's own
+/// evaluator, each segment's samples turned to the stored key's hemisphere.
+struct ThroughCurve<'c> {
+    curve: &'c Curve<'c>,
+    stored: &'c [f64],
+    sign: (usize, f64),
+}
+
+impl<const D: usize> Kernel<D> for ThroughCurve<'_> {
+    #[inline]
+    fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
+        if self.sign.0 != seg {
+            self.sign = (seg, stored_sign(self.curve, self.stored, seg));
+        }
+        let mut v = [0.0; D];
+        self.curve.eval_basis(seg, b, &mut v);
+        for x in &mut v {
+            *x *= self.sign.1;
+        }
+        v
+    }
+}
+
+/// The sign that takes the curve's (hemisphere-aligned) key `k` to the stored one: interior
+/// samples of segment k are written in the stored key's hemisphere, so the output reads like
+/// the input. Always 1 for vectors.
+fn stored_sign(curve: &Curve<'_>, stored: &[f64], k: usize) -> f64 {
+    if curve.keys.space != Space::Quaternion {
+        return 1.0;
+    }
+    let dim = curve.dim();
+    let d: f64 = curve
+        .keys
+        .value(k)
+        .iter()
+        .zip(&stored[k * dim..(k + 1) * dim])
+        .map(|(a, b)| a * b)
+        .sum();
+    if d < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// Writes the values at the samples `rule` takes into `out`: `times` are those samples'
+/// times ([`crate::sampling::sample_times`]), `out` holds `times.len() * dim` floats. Keys
+/// are copied from `stored` (the values as the file stores them), not evaluated.
+pub fn bake_values(curve: &Curve<'_>, rule: Rule, stored: &[f64], times: &[f32], out: &mut [f32]) {
+    assert_eq!(
+        out.len(),
+        times.len() * curve.dim(),
+        "one value per sample and component"
+    );
+    match curve.dim() {
+        1 => by_shape::<1>(curve, rule, stored, times, out),
+        2 => by_shape::<2>(curve, rule, stored, times, out),
+        3 => by_shape::<3>(curve, rule, stored, times, out),
+        4 => by_shape::<4>(curve, rule, stored, times, out),
+        _ => {
+            // Weights of many morph targets: one target at a time would need the keys
+            // regrouped, so go component-generic (the curve's evaluator, one sample at a time).
+            let mut scratch = vec![0.0; curve.dim()];
+            let mut writer = DynamicWriter {
+                curve,
+                stored,
+                out,
+                at: 0,
+                scratch: &mut scratch,
+            };
+            walk(curve.keys.times, rule, &mut writer);
+        }
+    }
+}
+
+fn by_shape<const D: usize>(
+    curve: &Curve<'_>,
+    rule: Rule,
+    stored: &[f64],
+    times: &[f32],
+    out: &mut [f32],
+) {
+    let values = curve.keys.values;
+    let bases = match rule {
+        Rule::Du(du) => interior_parameters(du).into_iter().map(Basis::at).collect(),
+        Rule::Fps(_) => Vec::new(),
+    };
+    match (&curve.shape, curve.keys.space) {
+        (Shape::Linear, Space::Vector) => {
+            let weights = bases
+                .iter()
+                .map(|b| [1.0 - b.u, b.u, 0.0, 0.0].map(|x| x as f32))
+                .collect();
+            fill::<D>(
+                &mut LinearVector { values, weights },
+                curve,
+                rule,
+                stored,
+                times,
+                out,
+            )
+        }
+        (Shape::Hermite { outgoing, incoming }, Space::Vector) => fill::<D>(
+            &mut HermiteVector {
+                values,
+                outgoing,
+                incoming,
+                weights: bases
+                    .iter()
+                    .map(|b| b.weights().map(|x| x as f32))
+                    .collect(),
+            },
+            curve,
+            rule,
+            stored,
+            times,
+            out,
+        ),
+        _ => fill::<D>(
+            &mut ThroughCurve {
+                curve,
+                stored,
+                sign: (usize::MAX, 1.0),
+            },
+            curve,
+            rule,
+            stored,
+            times,
+            out,
+        ),
+    }
+}
+
+#[inline(always)]
+fn put<const D: usize>(out: &mut [f32], at: usize, v: [f64; D]) {
+    let slot: &mut [f32; D] = (&mut out[at * D..(at + 1) * D])
+        .try_into()
+        .expect("D floats");
+    for c in 0..D {
+        slot[c] = v[c] as f32;
+    }
+}
+
+#[inline(always)]
+fn key<const D: usize>(stored: &[f64], k: usize) -> [f64; D] {
+    let mut v = [0.0; D];
+    v.copy_from_slice(&stored[k * D..(k + 1) * D]);
+    v
+}
+
+fn fill<const D: usize>(
+    kernel: &mut impl Kernel<D>,
+    curve: &Curve<'_>,
+    rule: Rule,
+    stored: &[f64],
+    times: &[f32],
+    out: &mut [f32],
+) {
+    let key_times = curve.keys.times;
+    match rule {
+        Rule::Du(du) => {
+            let bases: Vec<Basis> = interior_parameters(du).into_iter().map(Basis::at).collect();
+            let nb = bases.len();
+            put::<D>(out, 0, key::<D>(stored, 0));
+            let mut at = 1;
+            for seg in 0..key_times.len() - 1 {
+                let next_key = key_times[seg + 1] as f32;
+                if times.get(at + nb) == Some(&next_key) {
+                    // Every interior sample was kept: one block.
+                    kernel.block(seg, &bases, &mut out[at * D..(at + nb) * D]);
+                    at += nb;
+                } else {
+                    // Some f32 times collided: keep exactly the samples the rule kept.
+                    let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
+                    for b in &bases {
+                        if times.get(at) == Some(&((t0 + b.u * h) as f32)) && times[at] < next_key {
+                            put::<D>(out, at, kernel.eval(seg, b));
+                            at += 1;
+                        }
+                    }
+                }
+                put::<D>(out, at, key::<D>(stored, seg + 1));
+                at += 1;
+            }
+            debug_assert_eq!(at, times.len());
+        }
+        Rule::Fps(_) => {
+            struct Fixed<'o, 'k, K, const D: usize> {
+                kernel: &'k mut K,
+                stored: &'o [f64],
+                out: &'o mut [f32],
+                at: usize,
+            }
+            impl<K: Kernel<D>, const D: usize> Visit for Fixed<'_, '_, K, D> {
+                #[inline(always)]
+                fn key(&mut self, k: usize, _: f32) {
+                    put::<D>(self.out, self.at, key::<D>(self.stored, k));
+                    self.at += 1;
+                }
+                #[inline(always)]
+                fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
+                    put::<D>(self.out, self.at, self.kernel.eval(seg, b));
+                    self.at += 1;
+                }
+            }
+            let mut fixed = Fixed {
+                kernel,
+                stored,
+                out,
+                at: 0,
+            };
+            walk(key_times, rule, &mut fixed);
+        }
+    }
+}
+
+/// Any number of components, one sample at a time through the curve.
+struct DynamicWriter<'o> {
+    curve: &'o Curve<'o>,
+    stored: &'o [f64],
+    out: &'o mut [f32],
+    at: usize,
+    scratch: &'o mut [f64],
+}
+
+impl Visit for DynamicWriter<'_> {
+    fn key(&mut self, k: usize, _: f32) {
+        let d = self.scratch.len();
+        for c in 0..d {
+            self.out[self.at + c] = self.stored[k * d + c] as f32;
+        }
+        self.at += d;
+    }
+
+    fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
+        self.curve.eval_basis(seg, b, self.scratch);
+        for (o, v) in self.out[self.at..].iter_mut().zip(self.scratch.iter()) {
+            *o = *v as f32;
+        }
+        self.at += self.scratch.len();
+    }
+}
