@@ -268,7 +268,8 @@ impl<'a> Curve<'a> {
 pub fn normalize(q: &mut [f64]) {
     let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
     if len > 0.0 {
-        q.iter_mut().for_each(|x| *x /= len);
+        let inv = 1.0 / len;
+        q.iter_mut().for_each(|x| *x *= inv);
     }
 }
 

@@ -33,22 +33,38 @@ impl Asset {
     /// Loads and validates the asset at `path`.
     pub fn open(path: &Path) -> Result<Asset> {
         let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        Self::from_bytes(path, &bytes).map_err(|e| e.in_file(path))
+        Self::from_vec(path, bytes).map_err(|e| e.in_file(path))
     }
 
     /// Loads an asset from bytes already read; `path` names it and locates its resources.
     pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Asset> {
+        Self::from_vec(path, bytes.to_vec())
+    }
+
+    /// [`Asset::from_bytes`] taking the bytes over: a GLB's binary chunk becomes buffer 0 in
+    /// place, not copied (a big file is held once).
+    fn from_vec(path: &Path, mut bytes: Vec<u8>) -> Result<Asset> {
         let base_dir = path
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
-        let (json_bytes, bin) = if glb::is_glb(bytes) {
-            let chunks = glb::parse(bytes)?;
-            (chunks.json, chunks.bin)
+        let input_bytes = bytes.len() as u64;
+        let offset_in =
+            |part: &[u8], whole: &[u8]| part.as_ptr() as usize - whole.as_ptr() as usize;
+        let (json_range, bin_range) = if glb::is_glb(&bytes) {
+            let chunks = glb::parse(&bytes)?;
+            let json_at = offset_in(chunks.json, &bytes);
+            let bin = chunks.bin.map(|b| {
+                let at = offset_in(b, &bytes);
+                at..at + b.len()
+            });
+            (json_at..json_at + chunks.json.len(), bin)
         } else {
-            (strip_bom(bytes), None)
+            let json = strip_bom(&bytes);
+            let at = offset_in(json, &bytes);
+            (at..at + json.len(), None)
         };
-        let json: Value = serde_json::from_slice(json_bytes)
+        let json: Value = serde_json::from_slice(&bytes[json_range])
             .map_err(|e| Error::format(format!("not glTF JSON: {e}")))?;
         if !json.is_object() {
             return Err(Error::format(
@@ -58,25 +74,30 @@ impl Asset {
         let root: Root = serde_json::from_value(json.clone())
             .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?;
         validate(&root)?;
+        let bin = bin_range.map(|range| {
+            bytes.truncate(range.end);
+            bytes.drain(..range.start);
+            bytes
+        });
         let mut asset = Asset {
             path: path.to_path_buf(),
             base_dir,
             json,
             root,
             buffers: Vec::new(),
-            input_bytes: bytes.len() as u64,
+            input_bytes,
         };
         asset.buffers = asset.resolve_buffers(bin)?;
         Ok(asset)
     }
 
-    fn resolve_buffers(&mut self, bin: Option<&[u8]>) -> Result<Vec<Vec<u8>>> {
+    fn resolve_buffers(&mut self, mut bin: Option<Vec<u8>>) -> Result<Vec<Vec<u8>>> {
         let mut out = Vec::with_capacity(self.root.buffers.len());
         for (i, buffer) in self.root.buffers.iter().enumerate() {
             let place = format!("buffer {i}");
             let declared = buffer.byte_length.0;
             let mut data = match &buffer.uri {
-                None if i == 0 && bin.is_some() => bin.unwrap_or_default().to_vec(),
+                None if i == 0 && bin.is_some() => bin.take().unwrap_or_default(),
                 None => return Err(Error::invalid(
                     "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
                 )

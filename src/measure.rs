@@ -9,16 +9,20 @@
 //!   over the channel's whole time range.
 //!
 //! Each is given as the maximum and the root mean square over time,
-//! `rms = sqrt((1/T) ∫ |a(t) - b(t)|² dt)`. The integral uses Simpson's rule on
+//! `rms = sqrt((1/T) ∫ |a(t) - b(t)|² dt)`.
+//!
+//! Where the curve is LINEAR (lerp or slerp segments), the baking error is computed between
+//! the breaks of curve and playback (keys and sample times, merged), where both are single
+//! pieces ([`baking_error`] says how). Elsewhere, the integral uses Simpson's rule on
 //! [`SUBDIVISIONS`] sub-intervals of every key segment ([`BAKING_SUBDIVISIONS`] of every
-//! interval between written samples); the maximum is taken over the
-//! same points and then refined, in the intervals whose coarse maximum comes within 2 % of
-//! the largest, by a golden-section search around their largest point, so that it is not
-//! underestimated (tests check it against brute force).
+//! interval between written samples); the maximum is taken over the same points and then
+//! refined, in the intervals whose coarse maximum comes within 2 % of the largest, by a
+//! golden-section search around their largest point, so that it is not underestimated
+//! (tests check both against brute force).
 
 use serde::Serialize;
 
-use crate::curve::{normalize, Shape};
+use crate::curve::Shape;
 use crate::curve::{Arc, Curve, Space};
 use crate::sampling::SampleView;
 use crate::track::Path;
@@ -41,6 +45,8 @@ pub struct ErrorStats {
 #[derive(Default)]
 pub struct Accumulator {
     max: f64,
+    /// The largest squared error added by [`Accumulator::add_three_squared`].
+    max_sq: f64,
     integral_sq: f64,
     duration: f64,
 }
@@ -86,12 +92,14 @@ impl Accumulator {
         self.max = self.max.max(golden_section_max(&mut err, lo, hi));
     }
 
-    /// Adds an interval of duration `dt` on which the error is `a`, `m` and `b` at its start,
-    /// middle and end and smooth in between: Simpson's rule for the integral, and for the
-    /// maximum the three values and, where they bend down, the vertex of their parabola.
-    pub fn add_three(&mut self, dt: f64, a: f64, m: f64, b: f64) {
+    /// Adds an interval of duration `dt` on which the squared error is `a`, `m` and `b` at
+    /// its start, middle and end and smooth in between: Simpson's rule for its integral
+    /// (exact where it is a polynomial of degree up to three), and for the maximum the three
+    /// values and, where they bend down, the vertex of their parabola.
+    #[inline]
+    pub fn add_three_squared(&mut self, dt: f64, a: f64, m: f64, b: f64) {
         let mut max = a.max(m).max(b);
-        // p(s) = a + B s + C s² through the three values.
+        // p(s) = a + lin·s + quad·s² through the three values.
         let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
         if quad < 0.0 {
             let s = -lin / (2.0 * quad);
@@ -99,31 +107,8 @@ impl Accumulator {
                 max = max.max(a + lin * s + quad * s * s);
             }
         }
-        self.max = self.max.max(max);
-        self.integral_sq += (a * a + 4.0 * m * m + b * b) * dt / 6.0;
-        self.duration += dt;
-    }
-
-    /// Adds an interval of duration `dt` on which the error is `e` at fractions 0, 1/4, 1/2,
-    /// 3/4 and 1 and smooth in between: Boole's rule for the integral (exact where the
-    /// squared error is a polynomial of degree up to five), and for the maximum the five
-    /// values and the vertex of the parabola through the largest and its neighbours.
-    pub fn add_five(&mut self, dt: f64, e: [f64; 5]) {
-        let j = (1..4).fold(1, |best, j| if e[j] > e[best] { j } else { best });
-        let (a, m, b) = (e[j - 1], e[j], e[j + 1]);
-        let mut max = e.iter().fold(0.0f64, |m, &x| m.max(x));
-        let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
-        if quad < 0.0 {
-            // p(s) through (0, a), (1/2, m), (1, b) over the two quarters around e[j].
-            let s = -lin / (2.0 * quad);
-            if s > 0.0 && s < 1.0 {
-                max = max.max(a + lin * s + quad * s * s);
-            }
-        }
-        self.max = self.max.max(max);
-        let w = [7.0, 32.0, 12.0, 32.0, 7.0];
-        let sum: f64 = e.iter().zip(w).map(|(x, w)| w * x * x).sum();
-        self.integral_sq += sum * dt / 90.0;
+        self.max_sq = self.max_sq.max(max);
+        self.integral_sq += (a + 4.0 * m + b) * dt * (1.0 / 6.0);
         self.duration += dt;
     }
 
@@ -140,7 +125,10 @@ impl Accumulator {
         } else {
             0.0
         };
-        ErrorStats { max: self.max, rms }
+        ErrorStats {
+            max: self.max.max(self.max_sq.sqrt()),
+            rms,
+        }
     }
 }
 
@@ -172,68 +160,67 @@ fn golden_section_max(f: &mut impl FnMut(f64) -> f64, mut lo: f64, mut hi: f64) 
 ///
 /// - translation: Euclidean distance, scene units;
 /// - rotation: the angle of the rotation between the two quaternions, in degrees,
-///   `4·asin(|q - s·r| / 2)` for unit q, r and s = sign(q·r) (exact near zero, where
-///   `2·acos(|q·r|)` loses half its digits);
+///   `2·atan2(|q∧r|, |q·r|)` (exact near zero, where `2·acos(|q·r|)` loses half its
+///   digits, and for quaternions that are not quite unit);
 /// - scale: the largest relative difference of a component, `|v - r| / |r|` (a ratio);
 /// - weights: the largest absolute difference of a weight.
-#[inline]
+#[inline(always)]
 pub fn difference(path: Path, value: &[f64], reference: &[f64]) -> f64 {
+    difference_squared(path, value, reference).sqrt()
+}
+
+/// The square of [`difference`], without its square root (and, for small angles, without
+/// an inverse sine): what integrals of squared error and comparisons need.
+#[inline(always)]
+pub fn difference_squared(path: Path, value: &[f64], reference: &[f64]) -> f64 {
+    let pairs = || value.iter().zip(reference);
     match path {
-        Path::Translation => value
-            .iter()
-            .zip(reference)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt(),
+        Path::Translation => pairs().map(|(a, b)| (a - b) * (a - b)).sum(),
         Path::Rotation => {
-            let norm = |q: &[f64]| {
-                q.iter()
-                    .map(|x| x * x)
-                    .sum::<f64>()
-                    .sqrt()
-                    .max(f64::MIN_POSITIVE)
+            // The rotation between them turns by 2φ, φ = atan2(|q∧r|, |q·r|): exact for
+            // any norms and, through the wedge's own components (Lagrange's identity), with
+            // no cancellation at small angles, where 1 - (q·r)² would lose half the digits.
+            let (q, r) = (value, reference);
+            let mut wedge_sq = 0.0;
+            for i in 0..q.len() {
+                for j in i + 1..q.len() {
+                    let w = q[i] * r[j] - q[j] * r[i];
+                    wedge_sq += w * w;
+                }
+            }
+            let norms_sq =
+                q.iter().map(|x| x * x).sum::<f64>() * r.iter().map(|x| x * x).sum::<f64>();
+            let sin_sq = wedge_sq / norms_sq.max(f64::MIN_POSITIVE);
+            let phi_sq = if sin_sq < 1e-4 {
+                asin_squared(sin_sq)
+            } else {
+                let dot: f64 = pairs().map(|(a, b)| a * b).sum();
+                wedge_sq.sqrt().atan2(dot.abs()).powi(2)
             };
-            let (ia, ib) = (1.0 / norm(value), 1.0 / norm(reference));
-            let d: f64 = value.iter().zip(reference).map(|(a, b)| a * b).sum();
-            let s = if d < 0.0 { -ib } else { ib };
-            let chord = value
-                .iter()
-                .zip(reference)
-                .map(|(a, b)| (a * ia - s * b).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            (4.0 * asin((chord / 2.0).min(1.0))).to_degrees()
+            const DEGREES_SQ: f64 =
+                (2.0 * 180.0 / std::f64::consts::PI) * (2.0 * 180.0 / std::f64::consts::PI);
+            DEGREES_SQ * phi_sq
         }
-        Path::Scale => value
-            .iter()
-            .zip(reference)
+        Path::Scale => pairs()
             .map(|(a, b)| {
-                let d = (a - b).abs();
+                let d = (a - b) * (a - b);
                 if *b == 0.0 {
                     d
                 } else {
-                    d / b.abs()
+                    d / (b * b)
                 }
             })
             .fold(0.0, f64::max),
-        Path::Weights => value
-            .iter()
-            .zip(reference)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max),
+        Path::Weights => pairs().map(|(a, b)| (a - b) * (a - b)).fold(0.0, f64::max),
     }
 }
 
-/// asin, by its series where the argument is small (errors are mostly tiny angles: five
-/// terms are exact to f64 below 0.01, and far cheaper than the library call).
-#[inline]
-fn asin(x: f64) -> f64 {
-    if x < 0.01 {
-        let x2 = x * x;
-        x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0)))))
-    } else {
-        x.asin()
-    }
+/// asin(x)² from x² < 1e-4, by its series (errors are mostly tiny angles: four terms are
+/// exact to f64 there, and need neither a square root nor an inverse sine).
+#[inline(always)]
+fn asin_squared(x_sq: f64) -> f64 {
+    // asin²(x) = x² + x⁴/3 + 8x⁶/45 + 4x⁸/35 + ...
+    x_sq * (1.0 + x_sq * (1.0 / 3.0 + x_sq * (8.0 / 45.0 + x_sq * (4.0 / 35.0))))
 }
 
 /// Intervals whose coarse maximum is within this fraction of the largest one are refined:
@@ -388,7 +375,7 @@ fn dense_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) ->
 }
 
 /// A point where the curve or the playback changes direction: its time, the value of each
-/// there, and the error between them.
+/// there, and the squared error between them.
 #[derive(Clone, Copy)]
 struct Break<const D: usize> {
     t: f64,
@@ -397,29 +384,25 @@ struct Break<const D: usize> {
     err: f64,
 }
 
-/// The halfway value of a LINEAR piece from `a` to `b`: the mean for vectors; for
-/// quaternions the slerp midpoint, which is the normalized sum of the two ends made unit
-/// (and taken in one hemisphere), since a slerp piece turns at constant speed. (Keys need
-/// not be unit: files store 0.707 for 1/√2, and an unnormalized sum would lean toward the
-/// longer end.)
+/// The middle of a lerp piece from `a` to `b`.
 #[inline(always)]
-fn halfway<const D: usize>(quaternion: bool, a: &[f64; D], b: &[f64; D]) -> [f64; D] {
+fn mean<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; D] {
     let mut out = [0.0; D];
-    if quaternion {
-        let norm = |q: &[f64; D]| (0..D).map(|c| q[c] * q[c]).sum::<f64>().sqrt();
-        let dot: f64 = (0..D).map(|c| a[c] * b[c]).sum();
-        let (ia, mut ib) = (1.0 / norm(a), 1.0 / norm(b));
-        if dot < 0.0 {
-            ib = -ib;
-        }
-        for c in 0..D {
-            out[c] = a[c] * ia + b[c] * ib;
-        }
-        normalize(&mut out);
-    } else {
-        for c in 0..D {
-            out[c] = 0.5 * (a[c] + b[c]);
-        }
+    for c in 0..D {
+        out[c] = 0.5 * (a[c] + b[c]);
+    }
+    out
+}
+
+/// The direction of the middle of a slerp piece between unit quaternions `a` and `b`
+/// (which turns at constant speed): their sum, taken in one hemisphere.
+#[inline(always)]
+fn arc_middle<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; D] {
+    let dot: f64 = (0..D).map(|c| a[c] * b[c]).sum();
+    let sign = if dot < 0.0 { -1.0 } else { 1.0 };
+    let mut out = [0.0; D];
+    for c in 0..D {
+        out[c] = a[c] + sign * b[c];
     }
     out
 }
@@ -433,7 +416,7 @@ fn is_unit(q: &[f64]) -> bool {
 /// to `vb` at `tb`.
 #[derive(Clone, Copy)]
 struct PlayArc<'a, const D: usize> {
-    arc: &'a Arc,
+    arc: &'a LazyArc<'a, D>,
     va: &'a [f64; D],
     vb: &'a [f64; D],
     ta: f64,
@@ -441,19 +424,45 @@ struct PlayArc<'a, const D: usize> {
 }
 
 fn play<'a, const D: usize>(
-    arc: &'a Option<Arc>,
+    arc: &'a LazyArc<'a, D>,
     va: &'a [f64; D],
     vb: &'a [f64; D],
     ta: f64,
     tb: f64,
 ) -> Option<PlayArc<'a, D>> {
-    arc.as_ref().map(|arc| PlayArc {
+    arc.quaternion.then_some(PlayArc {
         arc,
         va,
         vb,
         ta,
         tb,
     })
+}
+
+/// The arc between two samples, computed the first time it is needed.
+struct LazyArc<'a, const D: usize> {
+    quaternion: bool,
+    va: &'a [f64; D],
+    vb: &'a [f64; D],
+    arc: std::cell::OnceCell<Arc>,
+}
+
+impl<'a, const D: usize> LazyArc<'a, D> {
+    fn new(quaternion: bool, va: &'a [f64; D], vb: &'a [f64; D]) -> Self {
+        LazyArc {
+            quaternion,
+            va,
+            vb,
+            arc: std::cell::OnceCell::new(),
+        }
+    }
+
+    /// slerp(va, vb, s).
+    fn eval(&self, s: f64, out: &mut [f64]) {
+        self.arc
+            .get_or_init(|| Arc::between(self.va, self.vb))
+            .eval(self.va, self.vb, s, out);
+    }
 }
 
 /// [`baking_error`] of a LINEAR curve. Between two consecutive breaks (keys of the curve
@@ -463,11 +472,11 @@ fn play<'a, const D: usize>(
 /// - vectors: the error is a linear function of time, so the largest difference (a
 ///   distance, or the largest component) is at an end and the squared distance is a
 ///   quadratic, which Simpson's rule on ends and middle integrates exactly;
-/// - quaternions: the angle between two slerp arcs, smooth and all but linear across a
-///   piece; it is taken at the ends and quarter points (the curve evaluated there, the
-///   playback's slerp found by halving its arc: the normalized sum of two ends), its
-///   largest value refined by the vertex of a parabola, and its square integrated by
-///   Boole's rule.
+/// - quaternions: the angle between two slerp arcs between unit quaternions, smooth and
+///   all but linear across a piece; it is taken at the ends and the middle (each arc's
+///   middle is the normalized sum of its ends), its largest value refined by the vertex
+///   of the parabola through the three, and its square integrated by Simpson's rule.
+///   Pieces of slerp from keys that are not unit are measured densely instead.
 ///
 /// The cost is a few operations per break, against dozens of evaluations per interval for
 /// dense sampling.
@@ -511,16 +520,16 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
                  acc: &mut Accumulator| {
         let dt = y.t - x.t;
         if !quaternion {
-            let mid_curve = halfway(false, &x.curve, &y.curve);
-            let mid_played = halfway(false, &x.played, &y.played);
-            let em = difference(path, &mid_played, &mid_curve);
-            acc.add_three(dt, x.err, em, y.err);
+            let mid_curve = mean(&x.curve, &y.curve);
+            let mid_played = mean(&x.played, &y.played);
+            let em = difference_squared(path, &mid_played, &mid_curve);
+            acc.add_three_squared(dt, x.err, em, y.err);
             return;
         }
-        // A slerp between unit quaternions turns at constant speed, so the quarter points
-        // of both arcs are midpoints of halves (normalized sums, no sines). Keys that are
-        // not quite unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are
-        // measured densely on the arcs' own formulas.
+        // A slerp between unit quaternions turns at constant speed, so the middles of both
+        // arcs are the normalized sums of their ends (no sines). Keys that are not quite
+        // unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are measured densely
+        // on the arcs' own formulas.
         let (t0, t1) = (key_times[seg], key_times[seg + 1]);
         let PlayArc {
             arc,
@@ -538,23 +547,21 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
                 let t = x.t + s * dt;
                 let (mut on, mut played) = ([0.0; D], [0.0; D]);
                 curve.eval_segment(seg, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0), &mut on);
-                arc.eval(va, vb, ((t - ta) / (tb - ta)).clamp(0.0, 1.0), &mut played);
+                arc.eval(((t - ta) / (tb - ta)).clamp(0.0, 1.0), &mut played);
                 difference(path, &played, &on)
             };
             let (_, j) = acc.add_interval(dt, SUBDIVISIONS, &mut err);
             acc.refine(j, SUBDIVISIONS, err);
             return;
         }
-        let quarters = |a: &[f64; D], b: &[f64; D]| {
-            let mid = halfway(true, a, b);
-            [halfway(true, a, &mid), mid, halfway(true, &mid, b)]
-        };
-        let (on, played) = (quarters(&x.curve, &y.curve), quarters(&x.played, &y.played));
-        let mut e = [x.err, 0.0, 0.0, 0.0, y.err];
-        for j in 0..3 {
-            e[j + 1] = difference(path, &played[j], &on[j]);
-        }
-        acc.add_five(dt, e);
+        // (Ends unit to 1e-6 tilt the sum by under 1e-6 of the piece's angle; `difference`
+        // normalizes, so the sums serve as they are.)
+        let (mid_played, mid_curve) = (
+            arc_middle(&x.played, &y.played),
+            arc_middle(&x.curve, &y.curve),
+        );
+        let em = difference_squared(path, &mid_played, &mid_curve);
+        acc.add_three_squared(dt, x.err, em, y.err);
     };
     // The next key strictly after the current break.
     let mut key = 1;
@@ -569,7 +576,9 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
         let vb = sample(k);
         // The playback from the previous sample to this one.
         let (ta, va) = (x.t, x.played);
-        let arc = (quaternion && k > 0).then(|| Arc::between(&va, &vb));
+        // (Its arc costs an inverse cosine: computed only where it is evaluated, at keys
+        // inside the interval or on pieces from keys that are not unit.)
+        let arc = LazyArc::new(quaternion && k > 0, &va, &vb);
         if k > 0 {
             // Keys strictly inside (t_{k-1}, t_k): breaks of the curve only.
             while key < key_times.len() && key_times[key] < t {
@@ -580,15 +589,14 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
                     err: 0.0,
                 };
                 let s = (y.t - ta) / (t - ta);
-                match &arc {
-                    Some(arc) => arc.eval(&va, &vb, s, &mut y.played),
-                    None => {
-                        for c in 0..D {
-                            y.played[c] = va[c] + s * (vb[c] - va[c]);
-                        }
+                if quaternion {
+                    arc.eval(s, &mut y.played);
+                } else {
+                    for c in 0..D {
+                        y.played[c] = va[c] + s * (vb[c] - va[c]);
                     }
                 }
-                y.err = difference(path, &y.played, &y.curve);
+                y.err = difference_squared(path, &y.played, &y.curve);
                 piece(&x, &y, key - 1, play(&arc, &va, &vb, ta, t), &mut acc);
                 x = y;
                 key += 1;
@@ -610,13 +618,21 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
         } else {
             let h = key_times[seg + 1] - key_times[seg];
             let u = ((t - key_times[seg]) / h).clamp(0.0, 1.0);
-            curve.eval_segment(seg, u, &mut y.curve);
+            if quaternion {
+                curve.eval_segment(seg, u, &mut y.curve);
+            } else {
+                // Eq. 1, as the curve evaluates it.
+                let (p0, p1) = (key_value(seg), key_value(seg + 1));
+                for c in 0..D {
+                    y.curve[c] = p0[c] + u * (p1[c] - p0[c]);
+                }
+            }
         }
-        y.err = difference(path, &y.played, &y.curve);
+        y.err = difference_squared(path, &y.played, &y.curve);
         if k > 0 {
             piece(&x, &y, seg, play(&arc, &va, &vb, ta, t), &mut acc);
         } else {
-            acc.max = acc.max.max(y.err);
+            acc.max_sq = acc.max_sq.max(y.err);
         }
         x = y;
     }
