@@ -13,6 +13,7 @@ runs=${RUNS:-5}
 sizes=${SIZES:-"3000 30000"}
 if [ "${1:-}" = "--quick" ]; then runs=2; sizes="300"; fi
 command -v gltfpack >/dev/null || { echo "gltfpack not found: apt-get install gltfpack" >&2; exit 2; }
+[ -x /usr/bin/time ] || { echo "GNU time not found at /usr/bin/time: apt-get install time" >&2; exit 2; }
 cargo build --release --quiet
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -34,10 +35,11 @@ for keys in $sizes; do
   for tool in ours gltfpack; do
     wall=$(cut -d' ' -f1 "$tmp/$tool" | median)
     mem=$(cut -d' ' -f2 "$tmp/$tool" | median)
-    printf '%-8s %-10s %12.2f %12.1f\n' "$keys" "$tool" "$wall" "$(echo "$mem / 1024" | bc -l)"
+    printf '%-8s %-10s %12.2f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
     eval "${tool}_wall=$wall ${tool}_mem=$mem"
   done
   printf '%-8s %-10s %12.2fx %11.2fx   (input %s MB)\n' "$keys" "ratio" \
-    "$(echo "$ours_wall / $gltfpack_wall" | bc -l)" "$(echo "$ours_mem / $gltfpack_mem" | bc -l)" \
+    "$(awk -v a="$ours_wall" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" \
+    "$(awk -v a="$ours_mem" -v b="$gltfpack_mem" 'BEGIN {print a / b}')" \
     "$(($(stat -c %s "$in") / 1000000))"
 done
