@@ -273,6 +273,31 @@ pub fn normalize(q: &mut [f64]) {
     }
 }
 
+/// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
+/// where the terms through x¹⁵ leave a remainder under 1e-19 (adjacent keys are rarely that
+/// far apart, and this is several times cheaper than the library call), by the library
+/// above.
+#[inline(always)]
+fn sin(x: f64) -> f64 {
+    if x.abs() <= 0.5 {
+        let x2 = x * x;
+        let mut p = -1.0 / 1_307_674_368_000.0;
+        for c in [
+            1.0 / 6_227_020_800.0,
+            -1.0 / 39_916_800.0,
+            1.0 / 362_880.0,
+            -1.0 / 5_040.0,
+            1.0 / 120.0,
+            -1.0 / 6.0,
+        ] {
+            p = p * x2 + c;
+        }
+        x + x * x2 * p
+    } else {
+        x.sin()
+    }
+}
+
 /// Spherical linear interpolation along the shorter arc, as glTF 2.0 Appendix C defines it:
 /// with a = acos(|q0·q1|) and s = sign(q0·q1),
 /// `slerp = sin(a(1-u))/sin(a)·q0 + s·sin(a·u)/sin(a)·q1`; the result is normalized.
@@ -306,7 +331,7 @@ impl Arc {
             let angle = cos.acos();
             Arc {
                 angle,
-                inv_sin: 1.0 / angle.sin(),
+                inv_sin: 1.0 / sin(angle),
                 sign,
             }
         }
@@ -319,8 +344,8 @@ impl Arc {
             (1.0 - u, u) // nearly equal: the limit of the formula
         } else {
             (
-                ((1.0 - u) * self.angle).sin() * self.inv_sin,
-                (u * self.angle).sin() * self.inv_sin,
+                sin((1.0 - u) * self.angle) * self.inv_sin,
+                sin(u * self.angle) * self.inv_sin,
             )
         };
         for c in 0..q0.len() {
@@ -389,6 +414,18 @@ mod tests {
         assert_eq!(v[0], 10.0);
         s.eval(3.0, &mut v);
         assert_eq!(v[0], 30.0);
+    }
+
+    #[test]
+    fn series_sine_matches_the_library() {
+        for k in 0..=2000 {
+            let x = k as f64 * (std::f64::consts::FRAC_PI_2 / 2000.0);
+            let (got, want) = (sin(x), x.sin());
+            assert!(
+                (got - want).abs() <= 2.0 * f64::EPSILON * want.max(1e-300),
+                "{x}: {got} vs {want}"
+            );
+        }
     }
 
     #[test]

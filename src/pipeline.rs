@@ -261,22 +261,52 @@ impl Plan {
                 sampling::MAX_TOTAL_SAMPLES
             )));
         }
-        let with_times: Vec<(Outcome, Vec<f32>)> = prepared
-            .into_par_iter()
-            .map(|p| {
-                let times = p.sample_times(options.rule);
-                (p, times)
-            })
+        // Channels whose samples fall at the same times share one series, computed once: by
+        // frame rate, those spanning the same first and last key; by ΔU, those reading the
+        // same key-time accessor. (STEP's baked times depend on its values: its own.)
+        let key_of = |i: usize, p: &Outcome| match p {
+            Outcome::Ready(t) if t.interpolation == Interpolation::Step => TimesKey::Own(i),
+            Outcome::Ready(t) => match options.rule {
+                Rule::Fps(_) => {
+                    TimesKey::Span(t.times[0].to_bits(), t.times[t.len() - 1].to_bits())
+                }
+                Rule::Du(_) => {
+                    let l = &t.location;
+                    TimesKey::Input(
+                        asset.root.animations[l.animation].samplers[l.sampler]
+                            .input
+                            .value(),
+                    )
+                }
+            },
+            _ => TimesKey::Own(i),
+        };
+        let mut first_of: HashMap<TimesKey, usize> = HashMap::new();
+        let source_of: Vec<usize> = prepared
+            .iter()
+            .enumerate()
+            .map(|(i, p)| *first_of.entry(key_of(i, p)).or_insert(i))
+            .collect();
+        let computed: Vec<Option<Vec<f32>>> = prepared
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| (source_of[i] == i).then(|| p.sample_times(options.rule)))
             .collect();
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
         let mut times: Vec<Vec<f32>> = Vec::new();
         let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
-        for (outcome, t) in with_times {
+        let mut series_of: Vec<Option<usize>> = vec![None; prepared.len()];
+        for ((i, outcome), t) in prepared.into_iter().enumerate().zip(computed) {
             match outcome {
                 Outcome::Untouched => untouched += 1,
                 Outcome::Skipped(skip) => skipped.push(skip),
                 Outcome::Ready(track) => {
-                    let index = intern(&mut times, &mut by_hash, t);
+                    let index = match (t, series_of[source_of[i]]) {
+                        (Some(t), _) => intern(&mut times, &mut by_hash, t),
+                        (None, Some(index)) => index,
+                        (None, None) => unreachable!("a series is computed at its first channel"),
+                    };
+                    series_of[i] = Some(index);
                     baked.push(Planned {
                         keys: track.len(),
                         dim: track.dim,
@@ -351,6 +381,17 @@ impl Plan {
     }
 }
 
+/// What a channel's sample times are determined by.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum TimesKey {
+    /// Sampling by frame rate: the first and last key times (their bits).
+    Span(u64, u64),
+    /// Sampling by ΔU: the key-time accessor.
+    Input(usize),
+    /// Its own (the channel's position).
+    Own(usize),
+}
+
 /// The index of `t` among the distinct series `times`, added if new.
 fn intern(times: &mut Vec<Vec<f32>>, by_hash: &mut HashMap<u64, Vec<usize>>, t: Vec<f32>) -> usize {
     // A multiplicative hash of the bits: only to find candidates, which are then compared.
@@ -370,13 +411,33 @@ fn intern(times: &mut Vec<Vec<f32>>, by_hash: &mut HashMap<u64, Vec<usize>>, t: 
     times.len() - 1
 }
 
-/// Samples in flight at once: a batch of channels is baked in parallel, then written, so
-/// memory holds about this many f32 values besides the input.
-const BATCH_VALUES: usize = 4 << 20;
+/// Values in one batch: channels are baked a batch at a time, in parallel, and the next
+/// batch is baked while this one is written, so memory holds about three batches of f32
+/// values besides the input.
+const BATCH_VALUES: usize = 2 << 20;
+
+/// The baked channels in batches of about [`BATCH_VALUES`] values, in order.
+fn batches(plan: &Plan) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let (mut start, mut size) = (0, 0);
+    for (i, p) in plan.baked.iter().enumerate() {
+        size += plan.times[p.times].len() * p.dim;
+        if size >= BATCH_VALUES {
+            out.push(start..i + 1);
+            (start, size) = (i + 1, 0);
+        }
+    }
+    if start < plan.baked.len() {
+        out.push(start..plan.baked.len());
+    }
+    out
+}
+
+type Baked = Result<Vec<(ChannelReport, Vec<f32>)>>;
 
 /// Writes the main file's start into `main` and streams the buffer after it (or into `bin`,
-/// for `.gltf`), baking the channels batch by batch as the buffer reaches them; returns the
-/// report's rows, in document order.
+/// for `.gltf`), the channels' values baked batch by batch one batch ahead of the writing;
+/// returns the report's rows, in document order.
 fn stream(
     asset: &Asset,
     plan: &Plan,
@@ -390,39 +451,57 @@ fn stream(
         Some(bin) => bin,
         None => main,
     };
-    let mut rows = Vec::with_capacity(plan.baked.len());
-    let mut batch: Vec<Option<Vec<f32>>> = Vec::new();
-    let mut batch_start = 0;
-    let mut values = |i: usize, out: &mut dyn Write| -> Result<usize> {
-        if i >= batch_start + batch.len() {
-            let mut end = i;
-            let mut size = 0;
-            while end < plan.baked.len() && (end == i || size < BATCH_VALUES) {
-                let p = &plan.baked[end];
-                size += plan.times[p.times].len() * p.dim;
-                end += 1;
-            }
-            let done: Vec<(ChannelReport, Vec<f32>)> = plan.baked[i..end]
-                .par_iter()
-                .map(|p| bake_channel(asset, p, &plan.times[p.times], options))
-                .collect::<Result<_>>()?;
-            batch_start = i;
-            batch = done
-                .into_iter()
-                .map(|(row, v)| {
-                    rows.push(row);
-                    Some(v)
-                })
-                .collect();
-        }
-        let v = batch[i - batch_start]
-            .take()
-            .expect("each channel is written once");
-        write::write_f32s(out, &v).map_err(|e| Error::io(&asset.path, e))
+    let bake = |range: std::ops::Range<usize>| -> Baked {
+        plan.baked[range]
+            .par_iter()
+            .map(|p| bake_channel(asset, p, &plan.times[p.times], options))
+            .collect()
     };
-    plan.layout
-        .write_bin(asset, &plan.times, out, &mut values)?;
-    Ok(rows)
+    let mut ranges = batches(plan).into_iter();
+    // On a thread of rayon's pool (batch mode runs files in parallel) waiting for a batch
+    // would hold a worker that the batch needs: bake in turn there instead of ahead.
+    let ahead = rayon::current_thread_index().is_none();
+    std::thread::scope(|scope| {
+        let baked = ahead.then(|| {
+            let (ready, baked) = std::sync::mpsc::sync_channel::<Baked>(1);
+            let ranges = std::mem::replace(&mut ranges, Vec::new().into_iter());
+            scope.spawn(move || {
+                for range in ranges {
+                    let batch = bake(range);
+                    let failed = batch.is_err();
+                    // A closed channel: the writer stopped (and says why).
+                    if ready.send(batch).is_err() || failed {
+                        break;
+                    }
+                }
+            });
+            baked
+        });
+        let mut next_batch = || -> Baked {
+            match &baked {
+                Some(baked) => baked
+                    .recv()
+                    .expect("batches come until every channel is baked or one failed"),
+                None => bake(ranges.next().expect("a batch for every channel")),
+            }
+        };
+        let mut rows = Vec::with_capacity(plan.baked.len());
+        let mut pending = std::collections::VecDeque::new();
+        let mut values = |_: usize, out: &mut dyn Write| -> Result<usize> {
+            if pending.is_empty() {
+                let batch = next_batch()?;
+                for (row, v) in batch {
+                    rows.push(row);
+                    pending.push_back(v);
+                }
+            }
+            let v = pending.pop_front().expect("a batch holds a channel");
+            write::write_f32s(out, &v).map_err(|e| Error::io(&asset.path, e))
+        };
+        plan.layout
+            .write_bin(asset, &plan.times, out, &mut values)?;
+        Ok(rows)
+    })
 }
 
 /// What becomes of one channel.
