@@ -265,12 +265,20 @@ impl<'a> Curve<'a> {
 }
 
 /// Scales `q` to unit length (left alone if it is zero).
+#[inline]
 pub fn normalize(q: &mut [f64]) {
-    let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if len > 0.0 {
-        let inv = 1.0 / len;
-        q.iter_mut().for_each(|x| *x *= inv);
-    }
+    let len_sq: f64 = q.iter().map(|x| x * x).sum();
+    // Slerp between stored (f32, all but unit) keys lands within 1e-6 of unit length: there
+    // 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64, with no root or division.
+    let r = 1.0 - len_sq;
+    let inv = if r.abs() < 1e-6 {
+        1.0 + r * (0.5 + 0.375 * r)
+    } else if len_sq > 0.0 {
+        1.0 / len_sq.sqrt()
+    } else {
+        return;
+    };
+    q.iter_mut().for_each(|x| *x *= inv);
 }
 
 /// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
@@ -414,6 +422,18 @@ mod tests {
         assert_eq!(v[0], 10.0);
         s.eval(3.0, &mut v);
         assert_eq!(v[0], 30.0);
+    }
+
+    #[test]
+    fn normalizing_near_and_far_from_unit_length() {
+        for scale in [1.0 + 9e-7, 1.0 - 3e-7, 1.0, 0.707, 2.5, 1e-3] {
+            let mut q = [0.1 * scale, -0.7 * scale, 0.3 * scale, 0.2 * scale];
+            let l = (0.01f64 + 0.49 + 0.09 + 0.04).sqrt();
+            q.iter_mut().for_each(|x| *x /= l);
+            normalize(&mut q);
+            let len: f64 = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((len - 1.0).abs() < 4.0 * f64::EPSILON, "{scale}: {len}");
+        }
     }
 
     #[test]
