@@ -101,3 +101,42 @@ pub fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
         _ => Ok(()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn staged_files_appear_together_or_not_at_all() {
+        let dir = std::env::temp_dir().join(format!("gltf-resample-staged-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("a.gltf"), dir.join("a.bin"));
+        let listing = || {
+            let mut names: Vec<String> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            names
+        };
+        // Dropped half-written (an error mid-stream): nothing is left, not even temporaries.
+        {
+            let mut staged = Staged::default();
+            let mut w = staged.create(&a).unwrap();
+            w.write_all(b"{").unwrap();
+            let _unfinished = staged.create(&b).unwrap();
+        }
+        assert!(listing().is_empty(), "{:?}", listing());
+        // Committed: both in place with their contents, no temporaries.
+        let mut staged = Staged::default();
+        for (path, text) in [(&a, "json"), (&b, "bin")] {
+            let mut w = staged.create(path).unwrap();
+            w.write_all(text.as_bytes()).unwrap();
+            staged.finish(path, w).unwrap();
+        }
+        staged.commit().unwrap();
+        assert_eq!(listing(), vec!["a.bin".to_string(), "a.gltf".to_string()]);
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "bin");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

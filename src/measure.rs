@@ -520,9 +520,18 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
                  acc: &mut Accumulator| {
         let dt = y.t - x.t;
         if !quaternion {
-            let mid_curve = mean(&x.curve, &y.curve);
-            let mid_played = mean(&x.played, &y.played);
-            let em = difference_squared(path, &mid_played, &mid_curve);
+            let em = if path == Path::Translation {
+                // The error vector is linear across the piece: its square at the middle is
+                // (|e_x|² + 2·e_x·e_y + |e_y|²) / 4, with no value to evaluate.
+                let dot: f64 = (0..D)
+                    .map(|c| (x.played[c] - x.curve[c]) * (y.played[c] - y.curve[c]))
+                    .sum();
+                0.25 * (x.err + y.err + 2.0 * dot)
+            } else {
+                let (mid_curve, mid_played) =
+                    (mean(&x.curve, &y.curve), mean(&x.played, &y.played));
+                difference_squared(path, &mid_played, &mid_curve)
+            };
             acc.add_three_squared(dt, x.err, em, y.err);
             return;
         }

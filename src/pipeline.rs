@@ -119,11 +119,6 @@ impl Resampled {
         staged.commit()?;
         Ok(report)
     }
-
-    /// The report's numbers are only known once baked: [`Resampled::commit`] returns them.
-    pub fn output(&self) -> &FsPath {
-        &self.output
-    }
 }
 
 const STEP_REASON: &str = "STEP holds each key until the next; re-interpolating it would smear \
