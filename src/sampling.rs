@@ -175,6 +175,37 @@ pub fn sample_times_into(key_times: &[f64], rule: Rule, out: &mut Vec<f32>) {
         }
     }
     out.clear();
+    if let Rule::Du(du) = rule {
+        // Each segment's interior times as one block (a loop the compiler vectorizes), kept
+        // when they increase strictly between the two keys, as `walk` would keep them all;
+        // otherwise (f32 times colliding) the segment is redone sample by sample.
+        let us = interior_parameters(du);
+        let mut last = key_times[0] as f32;
+        out.push(last);
+        for seg in 0..key_times.len() - 1 {
+            let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
+            let next_key = key_times[seg + 1] as f32;
+            let start = out.len();
+            out.extend(us.iter().map(|u| (t0 + u * h) as f32));
+            let block = &out[start..];
+            let increasing = block.first().is_none_or(|&t| t > last)
+                && block.last().is_none_or(|&t| t < next_key)
+                && block.windows(2).all(|w| w[0] < w[1]);
+            if !increasing {
+                out.truncate(start);
+                for u in &us {
+                    let t = (t0 + u * h) as f32;
+                    if t > last && t < next_key {
+                        out.push(t);
+                        last = t;
+                    }
+                }
+            }
+            out.push(next_key);
+            last = next_key;
+        }
+        return;
+    }
     walk(key_times, rule, &mut Times(out));
 }
 
@@ -329,6 +360,38 @@ mod tests {
         assert!(s.times.windows(2).all(|w| w[1] > w[0]));
         assert!(s.times.contains(&((1000.0 + 1e-4) as f32)));
         assert!(s.len() < 1 + 2 * 100);
+    }
+
+    #[test]
+    fn block_times_are_the_walks_times() {
+        // Uneven keys, some closer than f32 resolves at the step: both paths of the block
+        // pass, against the one walk that defines where samples go.
+        struct Times(Vec<f32>);
+        impl Visit for Times {
+            fn key(&mut self, _: usize, t: f32) {
+                self.0.push(t);
+            }
+            fn inner(&mut self, _: usize, _: &Basis, t: f32) {
+                self.0.push(t);
+            }
+        }
+        let mut rng = crate::rng::SplitMix64::new(3);
+        let mut t = 1000.0;
+        let times: Vec<f64> = (0..500)
+            .map(|k| {
+                t += if k % 7 == 3 {
+                    1e-4
+                } else {
+                    0.03 * (0.5 + rng.next_f64())
+                };
+                t as f32 as f64
+            })
+            .collect();
+        for du in [1.0, 0.5, 0.3, 0.1, 0.01] {
+            let mut walked = Times(Vec::new());
+            walk(&times, Rule::Du(du), &mut walked);
+            assert_eq!(sample_times(&times, Rule::Du(du)), walked.0, "ΔU {du}");
+        }
     }
 
     #[test]
