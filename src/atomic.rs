@@ -42,6 +42,13 @@ impl Staged {
         file.sync_all().map_err(|e| Error::io(target, e))
     }
 
+    /// Writes all of `target` at once ([`Staged::create`] and [`Staged::finish`]).
+    pub fn write(&mut self, target: &Path, bytes: &[u8]) -> Result<()> {
+        let mut writer = self.create(target)?;
+        writer.write_all(bytes).map_err(|e| Error::io(target, e))?;
+        self.finish(target, writer)
+    }
+
     /// Renames every file into place.
     pub fn commit(mut self) -> Result<()> {
         let files = std::mem::take(&mut self.files);
@@ -69,11 +76,7 @@ impl Drop for Staged {
 pub fn write_all(files: &[OutputFile]) -> Result<()> {
     let mut staged = Staged::default();
     for f in files {
-        let mut writer = staged.create(&f.path)?;
-        writer
-            .write_all(&f.bytes)
-            .map_err(|e| Error::io(&f.path, e))?;
-        staged.finish(&f.path, writer)?;
+        staged.write(&f.path, &f.bytes)?;
     }
     staged.commit()
 }

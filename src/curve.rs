@@ -107,31 +107,6 @@ impl Basis {
     }
 }
 
-/// One vector-space segment's data (see [`Curve::vector_segment`]).
-pub enum VectorSegment<'c> {
-    Linear {
-        p0: &'c [f64],
-        p1: &'c [f64],
-    },
-    Hermite {
-        p0: &'c [f64],
-        p1: &'c [f64],
-        m0: &'c [f64],
-        m1: &'c [f64],
-    },
-}
-
-impl VectorSegment<'_> {
-    /// P(u) at the basis `b`, component `c`: exactly what [`Curve::eval_basis`] computes.
-    #[inline(always)]
-    pub fn component(&self, b: &Basis, c: usize) -> f64 {
-        match self {
-            VectorSegment::Linear { p0, p1 } => p0[c] + b.u * (p1[c] - p0[c]),
-            VectorSegment::Hermite { p0, p1, m0, m1 } => b.combine(p0[c], p1[c], m0[c], m1[c]),
-        }
-    }
-}
-
 /// How the segments between keys are shaped.
 #[derive(Clone, Debug)]
 pub enum Shape {
@@ -216,27 +191,6 @@ impl<'a> Curve<'a> {
                     normalize(out);
                 }
             }
-        }
-    }
-
-    /// Segment `seg`'s data, for sampling loops that evaluate many u on one segment: `None`
-    /// for quaternion and STEP segments, which take the general path ([`Curve::eval_basis`]).
-    pub fn vector_segment(&self, seg: usize) -> Option<VectorSegment<'_>> {
-        if self.keys.space != Space::Vector {
-            return None;
-        }
-        let dim = self.keys.dim;
-        let p0 = &self.keys.values[seg * dim..(seg + 1) * dim];
-        let p1 = &self.keys.values[(seg + 1) * dim..(seg + 2) * dim];
-        match &self.shape {
-            Shape::Step => None,
-            Shape::Linear => Some(VectorSegment::Linear { p0, p1 }),
-            Shape::Hermite { outgoing, incoming } => Some(VectorSegment::Hermite {
-                p0,
-                p1,
-                m0: &outgoing[seg * dim..(seg + 1) * dim],
-                m1: &incoming[seg * dim..(seg + 1) * dim],
-            }),
         }
     }
 

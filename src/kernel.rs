@@ -10,7 +10,7 @@
 //! collide (and samples were left out) takes the general path.
 
 use crate::curve::{Basis, Curve, Shape, Space};
-use crate::sampling::{interior_parameters, walk, Rule, Visit};
+use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 
 /// A curve's value on one segment at one basis, as `D` components.
 trait Kernel<const D: usize> {
@@ -202,8 +202,9 @@ fn by_shape<const D: usize>(
     out: &mut [f32],
 ) {
     let values = curve.keys.values;
+    // Under ΔU, the basis at each interior parameter (the same on every segment).
     let bases = match rule {
-        Rule::Du(du) => interior_parameters(du).into_iter().map(Basis::at).collect(),
+        Rule::Du(du) => du_bases(du),
         Rule::Fps(_) => Vec::new(),
     };
     match (&curve.shape, curve.keys.space) {
@@ -216,6 +217,7 @@ fn by_shape<const D: usize>(
                 &mut LinearVector { values, weights },
                 curve,
                 rule,
+                &bases,
                 stored,
                 times,
                 out,
@@ -233,6 +235,7 @@ fn by_shape<const D: usize>(
             },
             curve,
             rule,
+            &bases,
             stored,
             times,
             out,
@@ -245,6 +248,7 @@ fn by_shape<const D: usize>(
             },
             curve,
             rule,
+            &bases,
             stored,
             times,
             out,
@@ -269,18 +273,19 @@ fn key<const D: usize>(stored: &[f64], k: usize) -> [f64; D] {
     v
 }
 
+/// Fills `out` by `kernel`; `bases` are [`du_bases`] under ΔU (empty by frame rate).
 fn fill<const D: usize>(
     kernel: &mut impl Kernel<D>,
     curve: &Curve<'_>,
     rule: Rule,
+    bases: &[Basis],
     stored: &[f64],
     times: &[f32],
     out: &mut [f32],
 ) {
     let key_times = curve.keys.times;
     match rule {
-        Rule::Du(du) => {
-            let bases: Vec<Basis> = interior_parameters(du).into_iter().map(Basis::at).collect();
+        Rule::Du(_) => {
             let nb = bases.len();
             put::<D>(out, 0, key::<D>(stored, 0));
             let mut at = 1;
@@ -288,17 +293,15 @@ fn fill<const D: usize>(
                 let next_key = key_times[seg + 1] as f32;
                 if times.get(at + nb) == Some(&next_key) {
                     // Every interior sample was kept: one block.
-                    kernel.block(seg, &bases, &mut out[at * D..(at + nb) * D]);
+                    kernel.block(seg, bases, &mut out[at * D..(at + nb) * D]);
                     at += nb;
                 } else {
-                    // Some f32 times collided: keep exactly the samples the rule kept.
+                    // Some f32 times collided: the samples the rule kept, one by one.
                     let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
-                    for b in &bases {
-                        if times.get(at) == Some(&((t0 + b.u * h) as f32)) && times[at] < next_key {
-                            put::<D>(out, at, kernel.eval(seg, b));
-                            at += 1;
-                        }
-                    }
+                    du_interior(bases, t0, h, next_key, times[at - 1], |b, _| {
+                        put::<D>(out, at, kernel.eval(seg, b));
+                        at += 1;
+                    });
                 }
                 put::<D>(out, at, key::<D>(stored, seg + 1));
                 at += 1;

@@ -412,56 +412,31 @@ fn is_unit(q: &[f64]) -> bool {
     (q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-6
 }
 
-/// The playback between two samples of a quaternion channel: the slerp from `va` at `ta`
-/// to `vb` at `tb`.
-#[derive(Clone, Copy)]
-struct PlayArc<'a, const D: usize> {
-    arc: &'a LazyArc<'a, D>,
-    va: &'a [f64; D],
-    vb: &'a [f64; D],
-    ta: f64,
-    tb: f64,
-}
-
-fn play<'a, const D: usize>(
-    arc: &'a LazyArc<'a, D>,
-    va: &'a [f64; D],
-    vb: &'a [f64; D],
-    ta: f64,
-    tb: f64,
-) -> Option<PlayArc<'a, D>> {
-    arc.quaternion.then_some(PlayArc {
-        arc,
-        va,
-        vb,
-        ta,
-        tb,
-    })
-}
-
-/// The arc between two samples, computed the first time it is needed.
-struct LazyArc<'a, const D: usize> {
+/// The LINEAR playback between two samples, from `va` at `ta` to `vb` at `tb`: lerp, or
+/// slerp for quaternions, whose arc (an inverse cosine) is computed only if evaluated.
+struct Playback<const D: usize> {
     quaternion: bool,
-    va: &'a [f64; D],
-    vb: &'a [f64; D],
+    ta: f64,
+    tb: f64,
+    va: [f64; D],
+    vb: [f64; D],
     arc: std::cell::OnceCell<Arc>,
 }
 
-impl<'a, const D: usize> LazyArc<'a, D> {
-    fn new(quaternion: bool, va: &'a [f64; D], vb: &'a [f64; D]) -> Self {
-        LazyArc {
-            quaternion,
-            va,
-            vb,
-            arc: std::cell::OnceCell::new(),
+impl<const D: usize> Playback<D> {
+    /// The played value at time `t`, into `out`.
+    fn at(&self, t: f64, out: &mut [f64; D]) {
+        let s = ((t - self.ta) / (self.tb - self.ta)).clamp(0.0, 1.0);
+        let (va, vb) = (&self.va, &self.vb);
+        if self.quaternion {
+            self.arc
+                .get_or_init(|| Arc::between(va, vb))
+                .eval(va, vb, s, out);
+        } else {
+            for c in 0..D {
+                out[c] = va[c] + s * (vb[c] - va[c]);
+            }
         }
-    }
-
-    /// slerp(va, vb, s).
-    fn eval(&self, s: f64, out: &mut [f64]) {
-        self.arc
-            .get_or_init(|| Arc::between(self.va, self.vb))
-            .eval(self.va, self.vb, s, out);
     }
 }
 
@@ -511,67 +486,61 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
         }
         v
     };
-    let mut acc = Accumulator::default();
-    // A piece from x to y inside segment `seg`.
-    let piece = |x: &Break<D>,
-                 y: &Break<D>,
-                 seg: usize,
-                 playback: Option<PlayArc<'_, D>>,
-                 acc: &mut Accumulator| {
-        let dt = y.t - x.t;
-        if !quaternion {
-            let em = if path == Path::Translation {
-                // The error vector is linear across the piece: its square at the middle is
-                // (|e_x|² + 2·e_x·e_y + |e_y|²) / 4, with no value to evaluate.
-                let dot: f64 = (0..D)
-                    .map(|c| (x.played[c] - x.curve[c]) * (y.played[c] - y.curve[c]))
-                    .sum();
-                0.25 * (x.err + y.err + 2.0 * dot)
-            } else {
-                let (mid_curve, mid_played) =
-                    (mean(&x.curve, &y.curve), mean(&x.played, &y.played));
-                difference_squared(path, &mid_played, &mid_curve)
-            };
-            acc.add_three_squared(dt, x.err, em, y.err);
-            return;
-        }
-        // A slerp between unit quaternions turns at constant speed, so the middles of both
-        // arcs are the normalized sums of their ends (no sines). Keys that are not quite
-        // unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are measured densely
-        // on the arcs' own formulas.
+    // The curve at time t, on segment `seg`.
+    let curve_at = |seg: usize, t: f64, out: &mut [f64; D]| {
         let (t0, t1) = (key_times[seg], key_times[seg + 1]);
-        let PlayArc {
-            arc,
-            va,
-            vb,
-            ta,
-            tb,
-        } = playback.expect("quaternion pieces have an arc");
-        let even = is_unit(curve.keys.value(seg))
-            && is_unit(curve.keys.value(seg + 1))
-            && is_unit(va)
-            && is_unit(vb);
-        if !even {
-            let mut err = |s: f64| {
-                let t = x.t + s * dt;
-                let (mut on, mut played) = ([0.0; D], [0.0; D]);
-                curve.eval_segment(seg, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0), &mut on);
-                arc.eval(((t - ta) / (tb - ta)).clamp(0.0, 1.0), &mut played);
-                difference(path, &played, &on)
-            };
-            let (_, j) = acc.add_interval(dt, SUBDIVISIONS, &mut err);
-            acc.refine(j, SUBDIVISIONS, err);
-            return;
-        }
-        // (Ends unit to 1e-6 tilt the sum by under 1e-6 of the piece's angle; `difference`
-        // normalizes, so the sums serve as they are.)
-        let (mid_played, mid_curve) = (
-            arc_middle(&x.played, &y.played),
-            arc_middle(&x.curve, &y.curve),
-        );
-        let em = difference_squared(path, &mid_played, &mid_curve);
-        acc.add_three_squared(dt, x.err, em, y.err);
+        curve.eval_segment(seg, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0), out);
     };
+    let mut acc = Accumulator::default();
+    // A piece from x to y inside segment `seg`, played by `playback`.
+    let piece =
+        |x: &Break<D>, y: &Break<D>, seg: usize, playback: &Playback<D>, acc: &mut Accumulator| {
+            let dt = y.t - x.t;
+            if !quaternion {
+                let em = if path == Path::Translation {
+                    // The error vector is linear across the piece: its square at the middle is
+                    // (|e_x|² + 2·e_x·e_y + |e_y|²) / 4, with no value to evaluate.
+                    let dot: f64 = (0..D)
+                        .map(|c| (x.played[c] - x.curve[c]) * (y.played[c] - y.curve[c]))
+                        .sum();
+                    0.25 * (x.err + y.err + 2.0 * dot)
+                } else {
+                    let (mid_curve, mid_played) =
+                        (mean(&x.curve, &y.curve), mean(&x.played, &y.played));
+                    difference_squared(path, &mid_played, &mid_curve)
+                };
+                acc.add_three_squared(dt, x.err, em, y.err);
+                return;
+            }
+            // A slerp between unit quaternions turns at constant speed, so the middles of both
+            // arcs are the normalized sums of their ends (no sines). Keys that are not quite
+            // unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are measured densely
+            // on the arcs' own formulas.
+            let even = is_unit(curve.keys.value(seg))
+                && is_unit(curve.keys.value(seg + 1))
+                && is_unit(&playback.va)
+                && is_unit(&playback.vb);
+            if !even {
+                let mut err = |s: f64| {
+                    let t = x.t + s * dt;
+                    let (mut on, mut played) = ([0.0; D], [0.0; D]);
+                    curve_at(seg, t, &mut on);
+                    playback.at(t, &mut played);
+                    difference(path, &played, &on)
+                };
+                let (_, j) = acc.add_interval(dt, SUBDIVISIONS, &mut err);
+                acc.refine(j, SUBDIVISIONS, err);
+                return;
+            }
+            // (Ends unit to 1e-6 tilt the sum by under 1e-6 of the piece's angle; `difference`
+            // normalizes, so the sums serve as they are.)
+            let (mid_played, mid_curve) = (
+                arc_middle(&x.played, &y.played),
+                arc_middle(&x.curve, &y.curve),
+            );
+            let em = difference_squared(path, &mid_played, &mid_curve);
+            acc.add_three_squared(dt, x.err, em, y.err);
+        };
     // The next key strictly after the current break.
     let mut key = 1;
     let mut x = Break {
@@ -582,12 +551,15 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
     };
     for k in 0..samples.len() {
         let t = samples.times[k] as f64;
-        let vb = sample(k);
-        // The playback from the previous sample to this one.
-        let (ta, va) = (x.t, x.played);
-        // (Its arc costs an inverse cosine: computed only where it is evaluated, at keys
-        // inside the interval or on pieces from keys that are not unit.)
-        let arc = LazyArc::new(quaternion && k > 0, &va, &vb);
+        // The playback from the previous sample to this one (for k > 0).
+        let playback = Playback {
+            quaternion,
+            ta: x.t,
+            tb: t,
+            va: x.played,
+            vb: sample(k),
+            arc: std::cell::OnceCell::new(),
+        };
         if k > 0 {
             // Keys strictly inside (t_{k-1}, t_k): breaks of the curve only.
             while key < key_times.len() && key_times[key] < t {
@@ -597,16 +569,9 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
                     played: [0.0; D],
                     err: 0.0,
                 };
-                let s = (y.t - ta) / (t - ta);
-                if quaternion {
-                    arc.eval(s, &mut y.played);
-                } else {
-                    for c in 0..D {
-                        y.played[c] = va[c] + s * (vb[c] - va[c]);
-                    }
-                }
+                playback.at(y.t, &mut y.played);
                 y.err = difference_squared(path, &y.played, &y.curve);
-                piece(&x, &y, key - 1, play(&arc, &va, &vb, ta, t), &mut acc);
+                piece(&x, &y, key - 1, &playback, &mut acc);
                 x = y;
                 key += 1;
             }
@@ -615,7 +580,7 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
         let mut y = Break {
             t,
             curve: [0.0; D],
-            played: vb,
+            played: playback.vb,
             err: 0.0,
         };
         // `key` is the first key at or after t (or the last key): the piece ending at t lies
@@ -625,21 +590,11 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
             y.curve = key_value(key);
             key += 1;
         } else {
-            let h = key_times[seg + 1] - key_times[seg];
-            let u = ((t - key_times[seg]) / h).clamp(0.0, 1.0);
-            if quaternion {
-                curve.eval_segment(seg, u, &mut y.curve);
-            } else {
-                // Eq. 1, as the curve evaluates it.
-                let (p0, p1) = (key_value(seg), key_value(seg + 1));
-                for c in 0..D {
-                    y.curve[c] = p0[c] + u * (p1[c] - p0[c]);
-                }
-            }
+            curve_at(seg, t, &mut y.curve);
         }
         y.err = difference_squared(path, &y.played, &y.curve);
         if k > 0 {
-            piece(&x, &y, seg, play(&arc, &va, &vb, ta, t), &mut acc);
+            piece(&x, &y, seg, &playback, &mut acc);
         } else {
             acc.max_sq = acc.max_sq.max(y.err);
         }

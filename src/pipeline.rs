@@ -85,36 +85,23 @@ impl Resampled {
     pub fn commit(self, report_path: Option<&FsPath>) -> Result<Report> {
         let mut staged = crate::atomic::Staged::default();
         let mut main = staged.create(&self.output)?;
-        let in_input = |e: Error| e.in_file(&self.asset.path);
-        let rows = match &self.bin_path {
-            Some(bin_path) => {
-                let mut bin = staged.create(bin_path)?;
-                let rows = stream(
-                    &self.asset,
-                    &self.plan,
-                    &self.options,
-                    &mut main,
-                    Some(&mut bin),
-                )
-                .map_err(in_input)?;
-                staged.finish(bin_path, bin)?;
-                rows
-            }
-            None => {
-                stream(&self.asset, &self.plan, &self.options, &mut main, None).map_err(in_input)?
-            }
-        };
+        let mut bin = self
+            .bin_path
+            .as_deref()
+            .map(|p| staged.create(p))
+            .transpose()?;
+        let bin_out = bin.as_mut().map(|w| w as &mut dyn Write);
+        let rows = stream(&self.asset, &self.plan, &self.options, &mut main, bin_out)
+            .map_err(|e| e.in_file(&self.asset.path))?;
+        if let (Some(path), Some(writer)) = (&self.bin_path, bin) {
+            staged.finish(path, writer)?;
+        }
         staged.finish(&self.output, main)?;
         let report = self
             .plan
             .report(&self.asset, &self.output, &self.options, rows);
         if let Some(path) = report_path {
-            let file = OutputFile::json(path, &report);
-            let mut writer = staged.create(path)?;
-            writer
-                .write_all(&file.bytes)
-                .map_err(|e| Error::io(path, e))?;
-            staged.finish(path, writer)?;
+            staged.write(path, &OutputFile::json(path, &report).bytes)?;
         }
         staged.commit()?;
         Ok(report)
@@ -200,18 +187,17 @@ pub fn run_asset(
 ) -> Result<(Report, Vec<OutputFile>)> {
     let (container, bin_path) = outputs_for(output)?;
     let plan = Plan::new(asset, &container, options)?;
-    let (mut main, mut bin) = (Vec::new(), Vec::new());
-    let rows = match bin_path {
-        Some(_) => stream(asset, &plan, options, &mut main, Some(&mut bin))?,
-        None => stream(asset, &plan, options, &mut main, None)?,
-    };
+    let mut main = Vec::new();
+    let mut bin = bin_path.as_ref().map(|_| Vec::new());
+    let bin_out = bin.as_mut().map(|b| b as &mut dyn Write);
+    let rows = stream(asset, &plan, options, &mut main, bin_out)?;
     let report = plan.report(asset, output, options, rows);
     let mut files = vec![OutputFile {
         path: output.to_path_buf(),
         bytes: main,
     }];
-    if let Some(path) = bin_path {
-        files.push(OutputFile { path, bytes: bin });
+    if let (Some(path), Some(bytes)) = (bin_path, bin) {
+        files.push(OutputFile { path, bytes });
     }
     Ok((report, files))
 }
@@ -394,11 +380,12 @@ fn intern(times: &mut Vec<Vec<f32>>, by_hash: &mut HashMap<u64, Vec<usize>>, t: 
         (h.rotate_left(5) ^ x.to_bits() as u64).wrapping_mul(0x517c_c1b7_2722_0a95)
     });
     let same = by_hash.entry(hash).or_default();
-    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
-    if let Some(&i) = same
-        .iter()
-        .find(|&&i| times[i].len() == t.len() && bits(&times[i]) == bits(&t))
-    {
+    let equal = |a: &[f32], b: &[f32]| {
+        a.iter()
+            .map(|x| x.to_bits())
+            .eq(b.iter().map(|x| x.to_bits()))
+    };
+    if let Some(&i) = same.iter().find(|&&i| equal(&times[i], &t)) {
         return i;
     }
     times.push(t);
@@ -514,15 +501,7 @@ impl Outcome {
     /// How many samples baking this channel will write, at most.
     fn planned_samples(&self, rule: Rule) -> u64 {
         match self {
-            Outcome::Ready(track) if track.interpolation == Interpolation::Step => {
-                2 * track.len() as u64
-            }
-            Outcome::Ready(track) => sampling::planned_samples(
-                rule,
-                track.len(),
-                track.times[0],
-                track.times[track.len() - 1],
-            ),
+            Outcome::Ready(track) => planned_samples(track, rule),
             _ => 0,
         }
     }
@@ -537,6 +516,15 @@ impl Outcome {
             _ => Vec::new(),
         }
     }
+}
+
+/// How many samples baking `track` by `rule` will write, at most.
+fn planned_samples(track: &Track, rule: Rule) -> u64 {
+    if track.interpolation == Interpolation::Step {
+        return 2 * track.len() as u64;
+    }
+    let (first, last) = (track.times[0], track.times[track.len() - 1]);
+    sampling::planned_samples(rule, track.len(), first, last)
 }
 
 /// Reads one channel and decides what to do with it.
@@ -570,12 +558,7 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
     }
     let mut track = track;
     if !stepped {
-        let planned = sampling::planned_samples(
-            options.rule,
-            track.len(),
-            track.times[0],
-            track.times[track.len() - 1],
-        );
+        let planned = planned_samples(&track, options.rule);
         if planned > sampling::MAX_SAMPLES {
             return Err(Error::request(format!(
                 "{planned} samples over {} s exceed the limit of {} per channel; use a larger --du or a lower --fps",

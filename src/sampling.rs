@@ -117,17 +117,16 @@ impl Samples {
     }
 
     pub fn value(&self, k: usize) -> &[f32] {
-        &self.values[k * self.dim..(k + 1) * self.dim]
+        self.view().value(k)
     }
 
     fn last_time(&self) -> f32 {
         *self.times.last().unwrap_or(&f32::NEG_INFINITY)
     }
 
-    /// Appends a sample, times `sign` (±1: a quaternion's hemisphere).
-    fn push(&mut self, t: f32, value: &[f64], sign: f64) {
+    fn push(&mut self, t: f32, value: &[f64]) {
         self.times.push(t);
-        self.values.extend(value.iter().map(|&v| (sign * v) as f32));
+        self.values.extend(value.iter().map(|&v| v as f32));
     }
 }
 
@@ -163,50 +162,73 @@ pub fn sample_times(key_times: &[f64], rule: Rule) -> Vec<f32> {
 
 /// [`sample_times`] into a buffer the caller keeps (cleared first).
 pub fn sample_times_into(key_times: &[f64], rule: Rule, out: &mut Vec<f32>) {
-    struct Times<'v>(&'v mut Vec<f32>);
-    impl Visit for Times<'_> {
-        #[inline]
-        fn key(&mut self, _: usize, t: f32) {
-            self.0.push(t);
-        }
-        #[inline]
-        fn inner(&mut self, _: usize, _: &Basis, t: f32) {
-            self.0.push(t);
-        }
-    }
     out.clear();
-    if let Rule::Du(du) = rule {
-        // Each segment's interior times as one block (a loop the compiler vectorizes), kept
-        // when they increase strictly between the two keys, as `walk` would keep them all;
-        // otherwise (f32 times colliding) the segment is redone sample by sample.
-        let us = interior_parameters(du);
-        let mut last = key_times[0] as f32;
-        out.push(last);
-        for seg in 0..key_times.len() - 1 {
-            let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
-            let next_key = key_times[seg + 1] as f32;
-            let start = out.len();
-            out.extend(us.iter().map(|u| (t0 + u * h) as f32));
-            let block = &out[start..];
-            let increasing = block.first().is_none_or(|&t| t > last)
-                && block.last().is_none_or(|&t| t < next_key)
-                && block.windows(2).all(|w| w[0] < w[1]);
-            if !increasing {
-                out.truncate(start);
-                for u in &us {
-                    let t = (t0 + u * h) as f32;
-                    if t > last && t < next_key {
-                        out.push(t);
-                        last = t;
-                    }
-                }
-            }
-            out.push(next_key);
-            last = next_key;
-        }
+    let Rule::Du(du) = rule else {
+        walk(key_times, rule, out);
         return;
+    };
+    // Each segment's interior times as one block (a loop the compiler vectorizes), kept
+    // when they increase strictly between the two keys, as the rule then keeps them all;
+    // otherwise (f32 times colliding) the segment is redone by the rule, sample by sample.
+    let bases = du_bases(du);
+    let mut last = key_times[0] as f32;
+    out.push(last);
+    for seg in 0..key_times.len() - 1 {
+        let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
+        let next_key = key_times[seg + 1] as f32;
+        let start = out.len();
+        out.extend(bases.iter().map(|b| (t0 + b.u * h) as f32));
+        let block = &out[start..];
+        let increasing = block.first().is_none_or(|&t| t > last)
+            && block.last().is_none_or(|&t| t < next_key)
+            && block.windows(2).all(|w| w[0] < w[1]);
+        if !increasing {
+            out.truncate(start);
+            du_interior(&bases, t0, h, next_key, last, |_, t| out.push(t));
+        }
+        out.push(next_key);
+        last = next_key;
     }
-    walk(key_times, rule, &mut Times(out));
+}
+
+/// The basis at each interior parameter of a ΔU segment.
+pub(crate) fn du_bases(du: f64) -> Vec<Basis> {
+    interior_parameters(du).into_iter().map(Basis::at).collect()
+}
+
+/// The interior samples the ΔU rule keeps on the segment from `t0` (duration `h`) to the
+/// key at f32 time `next_key`, after a sample at f32 time `last`: those whose f32 time lies
+/// strictly between the previous kept sample and the next key. Calls `keep` with each one's
+/// basis and time, in order.
+#[inline(always)]
+pub(crate) fn du_interior(
+    bases: &[Basis],
+    t0: f64,
+    h: f64,
+    next_key: f32,
+    mut last: f32,
+    mut keep: impl FnMut(&Basis, f32),
+) {
+    for b in bases {
+        let t = (t0 + b.u * h) as f32;
+        if t > last && t < next_key {
+            keep(b, t);
+            last = t;
+        }
+    }
+}
+
+/// A walk that only collects the sample times.
+impl Visit for Vec<f32> {
+    #[inline]
+    fn key(&mut self, _: usize, t: f32) {
+        self.push(t);
+    }
+
+    #[inline]
+    fn inner(&mut self, _: usize, _: &Basis, t: f32) {
+        self.push(t);
+    }
 }
 
 /// What a walk over the samples of a rule sees, in order.
@@ -224,21 +246,15 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
     let n = times.len();
     match rule {
         Rule::Du(du) => {
-            let bases: Vec<Basis> = interior_parameters(du).into_iter().map(Basis::at).collect();
-            let mut last = times[0] as f32;
-            visit.key(0, last);
+            let bases = du_bases(du);
+            visit.key(0, times[0] as f32);
             for seg in 0..n - 1 {
                 let (t0, h) = (times[seg], times[seg + 1] - times[seg]);
                 let next_key = times[seg + 1] as f32;
-                for b in &bases {
-                    let t = (t0 + b.u * h) as f32;
-                    if t > last && t < next_key {
-                        visit.inner(seg, b, t);
-                        last = t;
-                    }
-                }
+                du_interior(&bases, t0, h, next_key, times[seg] as f32, |b, t| {
+                    visit.inner(seg, b, t)
+                });
                 visit.key(seg + 1, next_key);
-                last = next_key;
             }
         }
         Rule::Fps(fps) => {
@@ -286,10 +302,10 @@ pub fn bake_step(keys: &Keys<'_>) -> Samples {
         if k > 0 {
             let hold = t.next_down();
             if hold > out.last_time() && keys.value(k) != keys.value(k - 1) {
-                out.push(hold, keys.value(k - 1), 1.0);
+                out.push(hold, keys.value(k - 1));
             }
         }
-        out.push(t, keys.value(k), 1.0);
+        out.push(t, keys.value(k));
     }
     out
 }
@@ -298,7 +314,7 @@ pub fn bake_step(keys: &Keys<'_>) -> Samples {
 /// order (the paper's setting: keys at u = 0, 1, 2, ...).
 pub fn for_each_series_sample(curve: &Curve<'_>, du: f64, mut emit: impl FnMut(&[f64])) {
     let keys = curve.keys;
-    let bases: Vec<Basis> = interior_parameters(du).into_iter().map(Basis::at).collect();
+    let bases = du_bases(du);
     let mut scratch = vec![0.0; keys.dim];
     emit(keys.value(0));
     for seg in 0..curve.segments() {
@@ -366,15 +382,6 @@ mod tests {
     fn block_times_are_the_walks_times() {
         // Uneven keys, some closer than f32 resolves at the step: both paths of the block
         // pass, against the one walk that defines where samples go.
-        struct Times(Vec<f32>);
-        impl Visit for Times {
-            fn key(&mut self, _: usize, t: f32) {
-                self.0.push(t);
-            }
-            fn inner(&mut self, _: usize, _: &Basis, t: f32) {
-                self.0.push(t);
-            }
-        }
         let mut rng = crate::rng::SplitMix64::new(3);
         let mut t = 1000.0;
         let times: Vec<f64> = (0..500)
@@ -388,9 +395,9 @@ mod tests {
             })
             .collect();
         for du in [1.0, 0.5, 0.3, 0.1, 0.01] {
-            let mut walked = Times(Vec::new());
+            let mut walked = Vec::new();
             walk(&times, Rule::Du(du), &mut walked);
-            assert_eq!(sample_times(&times, Rule::Du(du)), walked.0, "ΔU {du}");
+            assert_eq!(sample_times(&times, Rule::Du(du)), walked, "ΔU {du}");
         }
     }
 
