@@ -45,6 +45,26 @@ fn decode(ct: ComponentType, normalized: bool, b: &[u8]) -> f32 {
     }
 }
 
+/// Decodes elements of `components` components of type `ct`, `stride` bytes apart, from
+/// `bytes` (which hold every element, checked) onto `values`.
+fn decode_strided(
+    values: &mut Vec<f32>,
+    bytes: &[u8],
+    ct: ComponentType,
+    normalized: bool,
+    stride: u64,
+    components: usize,
+) {
+    let size = component_size(ct);
+    let elem = size * components;
+    for at in (0..bytes.len().saturating_sub(elem - 1)).step_by(stride as usize) {
+        for c in 0..components {
+            let b = at + c * size;
+            values.push(decode(ct, normalized, &bytes[b..b + size]));
+        }
+    }
+}
+
 /// The bytes of buffer view `view` from `offset` on, checked to hold `need` bytes.
 fn view_bytes<'a>(
     root: &Root,
@@ -126,12 +146,16 @@ fn read_inner(root: &Root, buffers: &[Vec<u8>], index: usize) -> Result<Decoded>
             let offset = acc.byte_offset.map_or(0, |o| o.0);
             let bytes = view_bytes(root, buffers, view.value(), offset, need)?;
             let mut values = Vec::with_capacity(floats as usize);
-            for e in 0..count as usize {
-                let at = e * stride as usize;
-                for c in 0..components {
-                    let b = at + c * size as usize;
-                    values.push(decode(ct, acc.normalized, &bytes[b..b + size as usize]));
-                }
+            if ct == ComponentType::F32 && stride == elem {
+                // Tightly packed floats (nearly all animation data): one pass over the
+                // bytes, with no per-component dispatch.
+                values.extend(
+                    bytes
+                        .chunks_exact(4)
+                        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+                );
+            } else {
+                decode_strided(&mut values, bytes, ct, acc.normalized, stride, components);
             }
             values
         }

@@ -194,6 +194,18 @@ impl<'a> Curve<'a> {
         }
     }
 
+    /// [`Curve::eval_segment`] of a slerp curve (Linear, in quaternion space) of `D`
+    /// components, without the general evaluator's dispatch.
+    #[inline(always)]
+    pub fn slerp_segment<const D: usize>(&self, seg: usize, u: f64) -> [f64; D] {
+        debug_assert!(self.keys.space == Space::Quaternion && matches!(self.shape, Shape::Linear));
+        let q = &self.keys.values[seg * D..(seg + 2) * D];
+        let (q0, q1) = q.split_at(D);
+        let q0: &[f64; D] = q0.try_into().expect("D components");
+        let q1: &[f64; D] = q1.try_into().expect("D components");
+        self.arcs[seg].eval_fixed(q0, q1, u)
+    }
+
     /// The segment holding time `t` and the local parameter there. Times before the first
     /// key map to u = 0 of segment 0, after the last to u = 1 of the last segment.
     pub fn locate(&self, t: f64) -> (usize, f64) {
@@ -219,7 +231,7 @@ impl<'a> Curve<'a> {
 }
 
 /// Scales `q` to unit length (left alone if it is zero).
-#[inline]
+#[inline(always)]
 pub fn normalize(q: &mut [f64]) {
     let len_sq: f64 = q.iter().map(|x| x * x).sum();
     // Slerp between stored (f32, all but unit) keys lands within 1e-6 of unit length: there
@@ -236,11 +248,18 @@ pub fn normalize(q: &mut [f64]) {
 }
 
 /// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
-/// where the terms through x¹⁵ leave a remainder under 1e-19 (adjacent keys are rarely that
-/// far apart, and this is several times cheaper than the library call), by the library
-/// above.
+/// through x⁹ below 0.125 rad and through x¹⁵ above, each leaving a remainder below f64's
+/// rounding (adjacent keys are rarely further apart, and this is several times cheaper
+/// than the library call), by the library above.
 #[inline(always)]
 fn sin(x: f64) -> f64 {
+    if x.abs() <= 0.125 {
+        // The usual case (keys a few degrees apart): through x⁹ the remainder,
+        // under x¹¹/11! < 3e-17·x, is below f64's rounding.
+        let x2 = x * x;
+        let p = -1.0 / 5_040.0 + x2 * (1.0 / 362_880.0);
+        return x + x * x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * p));
+    }
     if x.abs() <= 0.5 {
         let x2 = x * x;
         let mut p = -1.0 / 1_307_674_368_000.0;
@@ -299,21 +318,36 @@ impl Arc {
         }
     }
 
-    /// slerp(q0, q1, u), normalized.
-    #[inline]
-    pub fn eval(&self, q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
-        let (w0, w1) = if self.angle == 0.0 {
-            (1.0 - u, u) // nearly equal: the limit of the formula
+    /// The weights of q0 and q1 at u, the second with the arc's sign.
+    #[inline(always)]
+    fn weights(&self, u: f64) -> (f64, f64) {
+        if self.angle == 0.0 {
+            (1.0 - u, self.sign * u) // nearly equal: the limit of the formula
         } else {
             (
                 sin((1.0 - u) * self.angle) * self.inv_sin,
-                sin(u * self.angle) * self.inv_sin,
+                self.sign * sin(u * self.angle) * self.inv_sin,
             )
-        };
+        }
+    }
+
+    /// slerp(q0, q1, u), normalized.
+    #[inline]
+    pub fn eval(&self, q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
+        let (w0, w1) = self.weights(u);
         for c in 0..q0.len() {
-            out[c] = w0 * q0[c] + self.sign * w1 * q1[c];
+            out[c] = w0 * q0[c] + w1 * q1[c];
         }
         normalize(out);
+    }
+
+    /// [`Arc::eval`] on quaternions of a size known at compile time (the hot loops').
+    #[inline(always)]
+    pub fn eval_fixed<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
+        let (w0, w1) = self.weights(u);
+        let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
+        normalize(&mut out);
+        out
     }
 }
 

@@ -119,7 +119,27 @@ impl<const D: usize> Kernel<D> for HermiteVector<'_> {
     }
 }
 
-/// Anything else (quaternions: slerp or normalized Hermite; STEP) through the curve's own
+/// Slerp between quaternion keys (glTF LINEAR rotations), each segment's samples turned to
+/// the stored key's hemisphere.
+struct Slerp<'c> {
+    curve: &'c Curve<'c>,
+    stored: &'c [f64],
+    sign: (usize, f64),
+}
+
+impl<const D: usize> Kernel<D> for Slerp<'_> {
+    #[inline(always)]
+    fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
+        if self.sign.0 != seg {
+            self.sign = (seg, stored_sign(self.curve, self.stored, seg));
+        }
+        self.curve
+            .slerp_segment::<D>(seg, b.u)
+            .map(|x| x * self.sign.1)
+    }
+}
+
+/// Anything else (quaternions: normalized Hermite; STEP) through the curve's own
 /// evaluator, each segment's samples turned to the stored key's hemisphere.
 struct ThroughCurve<'c> {
     curve: &'c Curve<'c>,
@@ -232,6 +252,19 @@ fn by_shape<const D: usize>(
                     .iter()
                     .map(|b| b.weights().map(|x| x as f32))
                     .collect(),
+            },
+            curve,
+            rule,
+            &bases,
+            stored,
+            times,
+            out,
+        ),
+        (Shape::Linear, Space::Quaternion) => fill::<D>(
+            &mut Slerp {
+                curve,
+                stored,
+                sign: (usize::MAX, 1.0),
             },
             curve,
             rule,

@@ -98,16 +98,16 @@ impl Accumulator {
     /// values and, where they bend down, the vertex of their parabola.
     #[inline]
     pub fn add_three_squared(&mut self, dt: f64, a: f64, m: f64, b: f64) {
-        let mut max = a.max(m).max(b);
+        let mut max = larger(larger(a, m), b);
         // p(s) = a + lin·s + quad·s² through the three values.
         let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
         if quad < 0.0 {
             let s = -lin / (2.0 * quad);
             if s > 0.0 && s < 1.0 {
-                max = max.max(a + lin * s + quad * s * s);
+                max = larger(max, a + lin * s + quad * s * s);
             }
         }
-        self.max_sq = self.max_sq.max(max);
+        self.max_sq = larger(self.max_sq, max);
         self.integral_sq += (a + 4.0 * m + b) * dt * (1.0 / 6.0);
         self.duration += dt;
     }
@@ -129,6 +129,17 @@ impl Accumulator {
             max: self.max.max(self.max_sq.sqrt()),
             rms,
         }
+    }
+}
+
+/// The larger of two errors, as one comparison (`f64::max` also orders NaN, which the
+/// errors of finite keys never are, at several instructions a call in the hottest loop).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
     }
 }
 
@@ -384,14 +395,29 @@ struct Break<const D: usize> {
     err: f64,
 }
 
+impl<const D: usize> Break<D> {
+    #[inline(always)]
+    fn new(path: Path, t: f64, curve: [f64; D], played: [f64; D]) -> Self {
+        let err = difference_squared(path, &played, &curve);
+        Break {
+            t,
+            curve,
+            played,
+            err,
+        }
+    }
+}
+
+/// `a + s·(b - a)`, component by component.
+#[inline(always)]
+fn lerp<const D: usize>(a: &[f64; D], b: &[f64; D], s: f64) -> [f64; D] {
+    std::array::from_fn(|c| a[c] + s * (b[c] - a[c]))
+}
+
 /// The middle of a lerp piece from `a` to `b`.
 #[inline(always)]
 fn mean<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; D] {
-    let mut out = [0.0; D];
-    for c in 0..D {
-        out[c] = 0.5 * (a[c] + b[c]);
-    }
-    out
+    std::array::from_fn(|c| 0.5 * (a[c] + b[c]))
 }
 
 /// The direction of the middle of a slerp piece between unit quaternions `a` and `b`
@@ -400,11 +426,7 @@ fn mean<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; D] {
 fn arc_middle<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; D] {
     let dot: f64 = (0..D).map(|c| a[c] * b[c]).sum();
     let sign = if dot < 0.0 { -1.0 } else { 1.0 };
-    let mut out = [0.0; D];
-    for c in 0..D {
-        out[c] = a[c] + sign * b[c];
-    }
-    out
+    std::array::from_fn(|c| a[c] + sign * b[c])
 }
 
 /// Whether a quaternion is unit to f32 precision (so that slerp from it turns evenly).
@@ -412,10 +434,9 @@ fn is_unit(q: &[f64]) -> bool {
     (q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-6
 }
 
-/// The LINEAR playback between two samples, from `va` at `ta` to `vb` at `tb`: lerp, or
-/// slerp for quaternions, whose arc (an inverse cosine) is computed only if evaluated.
+/// The slerp playback between two samples, from `va` at `ta` to `vb` at `tb`, whose arc
+/// (an inverse cosine) is computed only if evaluated.
 struct Playback<const D: usize> {
-    quaternion: bool,
     ta: f64,
     tb: f64,
     va: [f64; D],
@@ -424,19 +445,15 @@ struct Playback<const D: usize> {
 }
 
 impl<const D: usize> Playback<D> {
-    /// The played value at time `t`, into `out`.
-    fn at(&self, t: f64, out: &mut [f64; D]) {
-        let s = ((t - self.ta) / (self.tb - self.ta)).clamp(0.0, 1.0);
+    /// The played value at time `t`.
+    #[inline(always)]
+    fn at(&self, t: f64) -> [f64; D] {
         let (va, vb) = (&self.va, &self.vb);
-        if self.quaternion {
-            self.arc
-                .get_or_init(|| Arc::between(va, vb))
-                .eval(va, vb, s, out);
-        } else {
-            for c in 0..D {
-                out[c] = va[c] + s * (vb[c] - va[c]);
-            }
-        }
+        self.arc.get_or_init(|| Arc::between(va, vb)).eval_fixed(
+            va,
+            vb,
+            fraction(t, self.ta, self.tb),
+        )
     }
 }
 
@@ -444,23 +461,28 @@ impl<const D: usize> Playback<D> {
 /// and times of the samples, merged) both the curve and the playback are single lerp or
 /// slerp pieces, so each piece's error is known from its ends and its middle:
 ///
-/// - vectors: the error is a linear function of time, so the largest difference (a
-///   distance, or the largest component) is at an end and the squared distance is a
-///   quadratic, which Simpson's rule on ends and middle integrates exactly;
-/// - quaternions: the angle between two slerp arcs between unit quaternions, smooth and
-///   all but linear across a piece; it is taken at the ends and the middle (each arc's
-///   middle is the normalized sum of its ends), its largest value refined by the vertex
-///   of the parabola through the three, and its square integrated by Simpson's rule.
-///   Pieces of slerp from keys that are not unit are measured densely instead.
+/// - vectors ([`piecewise_vector`]): the error is a linear function of time, so the largest
+///   difference (a distance, or the largest component) is at an end and the squared
+///   distance is a quadratic, which Simpson's rule on ends and middle integrates exactly;
+/// - quaternions ([`piecewise_rotation`]): the angle between two slerp arcs between unit
+///   quaternions, smooth and all but linear across a piece; it is taken at the ends and the
+///   middle (each arc's middle is the normalized sum of its ends), its largest value refined
+///   by the vertex of the parabola through the three, and its square integrated by Simpson's
+///   rule. Pieces of slerp from keys that are not unit are measured densely instead.
 ///
 /// The cost is a few operations per break, against dozens of evaluations per interval for
 /// dense sampling.
 fn piecewise_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
-    match samples.dim {
-        1 => piecewise::<1>(curve, samples, path),
-        2 => piecewise::<2>(curve, samples, path),
-        3 => piecewise::<3>(curve, samples, path),
-        4 => piecewise::<4>(curve, samples, path),
+    if samples.is_empty() {
+        return ErrorStats::default();
+    }
+    let keys = &curve.keys;
+    match (keys.space, samples.dim) {
+        (Space::Quaternion, 4) => piecewise_rotation::<4>(curve, samples, path),
+        (Space::Vector, 1) => piecewise_vector::<1>(keys, samples, path),
+        (Space::Vector, 2) => piecewise_vector::<2>(keys, samples, path),
+        (Space::Vector, 3) => piecewise_vector::<3>(keys, samples, path),
+        (Space::Vector, 4) => piecewise_vector::<4>(keys, samples, path),
         _ => {
             // Many morph weights: one target at a time, each a 1-component curve of its
             // own; the channel's error (the largest weight difference) is then bounded by
@@ -470,63 +492,165 @@ fn piecewise_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> Er
     }
 }
 
-fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
-    let quaternion = curve.keys.space == Space::Quaternion;
-    let key_times = curve.keys.times;
-    let last_seg = curve.segments() - 1;
-    let key_value = |k: usize| -> [f64; D] {
-        let mut v = [0.0; D];
-        v.copy_from_slice(curve.keys.value(k));
-        v
-    };
-    let sample = |k: usize| -> [f64; D] {
-        let mut v = [0.0; D];
-        for (o, s) in v.iter_mut().zip(samples.value(k)) {
-            *o = *s as f64;
+/// Sample `k` of `samples`, as `D` f64 components.
+#[inline(always)]
+fn sample_at<const D: usize>(samples: &SampleView<'_>, k: usize) -> [f64; D] {
+    let v: &[f32; D] = samples.values[k * D..(k + 1) * D]
+        .try_into()
+        .expect("D components");
+    v.map(f64::from)
+}
+
+/// Key `k` of `keys`, as `D` components.
+#[inline(always)]
+fn key_at<const D: usize>(keys: &crate::curve::Keys<'_>, k: usize) -> [f64; D] {
+    let v: &[f64; D] = keys.values[k * D..(k + 1) * D]
+        .try_into()
+        .expect("D components");
+    *v
+}
+
+/// Walks the breaks of a LINEAR curve and its playback in time order: every sample, and
+/// every key strictly between two samples. For each break after the first it calls
+/// `piece(x, y, seg, playback)` with the previous break `x`, the new one `y`, the curve's
+/// segment `seg` and the `playback` between them. A key's curve value is the key, a
+/// sample's played value the sample; the others are `curve_at(seg, t)` (at a sample's
+/// time) and `played_at(playback, t)` (at a key's). Returns the squared error at the first
+/// sample, which no piece ends at.
+#[inline(always)]
+fn walk_breaks<const D: usize>(
+    keys: &crate::curve::Keys<'_>,
+    samples: SampleView<'_>,
+    path: Path,
+    curve_at: impl Fn(usize, f64) -> [f64; D],
+    played_at: impl Fn(&Playback<D>, f64) -> [f64; D],
+    mut piece: impl FnMut(&Break<D>, &Break<D>, usize, &Playback<D>),
+) -> f64 {
+    let key_times = keys.times;
+    let last_seg = key_times.len() - 2;
+    // The next key strictly after the current break.
+    let mut key = 1;
+    let t0 = samples.times[0] as f64;
+    let mut x = Break::new(path, t0, curve_at(0, t0), sample_at(&samples, 0));
+    let first_err = x.err;
+    for k in 1..samples.len() {
+        let t = samples.times[k] as f64;
+        // The playback from the previous sample (the last break) to this one.
+        let playback = Playback {
+            ta: x.t,
+            tb: t,
+            va: x.played,
+            vb: sample_at(&samples, k),
+            arc: std::cell::OnceCell::new(),
+        };
+        // Keys strictly inside (t_{k-1}, t_k): breaks of the curve only.
+        while key < key_times.len() && key_times[key] < t {
+            let tk = key_times[key];
+            let y = Break::new(path, tk, key_at(keys, key), played_at(&playback, tk));
+            piece(&x, &y, key - 1, &playback);
+            x = y;
+            key += 1;
         }
-        v
-    };
-    // The curve at time t, on segment `seg`.
-    let curve_at = |seg: usize, t: f64, out: &mut [f64; D]| {
-        let (t0, t1) = (key_times[seg], key_times[seg + 1]);
-        curve.eval_segment(seg, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0), out);
-    };
+        // `key` is the first key at or after t (or the last key): the piece ending at t
+        // lies in segment key - 1.
+        let seg = (key - 1).min(last_seg);
+        let on_curve = if key < key_times.len() && key_times[key] == t {
+            key += 1;
+            key_at(keys, key - 1)
+        } else {
+            curve_at(seg, t)
+        };
+        let y = Break::new(path, t, on_curve, playback.vb);
+        piece(&x, &y, seg, &playback);
+        x = y;
+    }
+    first_err
+}
+
+/// The parameter of time `t` between `ta` and `tb`, within [0, 1].
+#[inline(always)]
+fn fraction(t: f64, ta: f64, tb: f64) -> f64 {
+    ((t - ta) / (tb - ta)).clamp(0.0, 1.0)
+}
+
+/// [`piecewise_error`] of a vector curve: between consecutive breaks the error
+/// e(t) = played(t) - curve(t) is one linear function of time.
+fn piecewise_vector<const D: usize>(
+    keys: &crate::curve::Keys<'_>,
+    samples: SampleView<'_>,
+    path: Path,
+) -> ErrorStats {
+    let key_times = keys.times;
     let mut acc = Accumulator::default();
-    // A piece from x to y inside segment `seg`, played by `playback`.
-    let piece =
-        |x: &Break<D>, y: &Break<D>, seg: usize, playback: &Playback<D>, acc: &mut Accumulator| {
+    let first = walk_breaks::<D>(
+        keys,
+        samples,
+        path,
+        #[inline(always)]
+        |seg, t| {
+            let u = fraction(t, key_times[seg], key_times[seg + 1]);
+            lerp(&key_at(keys, seg), &key_at(keys, seg + 1), u)
+        },
+        #[inline(always)]
+        |p, t| lerp(&p.va, &p.vb, fraction(t, p.ta, p.tb)),
+        #[inline(always)]
+        |x, y, _, _| {
+            let em = if path == Path::Translation {
+                // The error vector is linear across the piece: its square at the middle is
+                // (|e_x|² + 2·e_x·e_y + |e_y|²) / 4, with no value to evaluate.
+                let dot: f64 = (0..D)
+                    .map(|c| (x.played[c] - x.curve[c]) * (y.played[c] - y.curve[c]))
+                    .sum();
+                0.25 * (x.err + y.err + 2.0 * dot)
+            } else {
+                difference_squared(path, &mean(&x.played, &y.played), &mean(&x.curve, &y.curve))
+            };
+            acc.add_three_squared(y.t - x.t, x.err, em, y.err);
+        },
+    );
+    acc.max_sq = acc.max_sq.max(first);
+    acc.finish()
+}
+
+/// [`piecewise_error`] of a slerp curve: the angle between two slerp arcs, from the ends
+/// and middle of each piece (see there).
+fn piecewise_rotation<const D: usize>(
+    curve: &Curve<'_>,
+    samples: SampleView<'_>,
+    path: Path,
+) -> ErrorStats {
+    let keys = &curve.keys;
+    let key_times = keys.times;
+    // The curve at time t, on segment `seg`.
+    let curve_at = |seg: usize, t: f64| {
+        curve.slerp_segment::<D>(seg, fraction(t, key_times[seg], key_times[seg + 1]))
+    };
+    let played_at = |p: &Playback<D>, t: f64| p.at(t);
+    // Whether the keys of the last segment seen are unit (keys are read once a segment).
+    let mut unit_keys = (usize::MAX, false);
+    let mut acc = Accumulator::default();
+    let first = walk_breaks::<D>(
+        keys,
+        samples,
+        path,
+        curve_at,
+        played_at,
+        |x, y, seg, playback| {
             let dt = y.t - x.t;
-            if !quaternion {
-                let em = if path == Path::Translation {
-                    // The error vector is linear across the piece: its square at the middle is
-                    // (|e_x|² + 2·e_x·e_y + |e_y|²) / 4, with no value to evaluate.
-                    let dot: f64 = (0..D)
-                        .map(|c| (x.played[c] - x.curve[c]) * (y.played[c] - y.curve[c]))
-                        .sum();
-                    0.25 * (x.err + y.err + 2.0 * dot)
-                } else {
-                    let (mid_curve, mid_played) =
-                        (mean(&x.curve, &y.curve), mean(&x.played, &y.played));
-                    difference_squared(path, &mid_played, &mid_curve)
-                };
-                acc.add_three_squared(dt, x.err, em, y.err);
-                return;
+            if unit_keys.0 != seg {
+                unit_keys = (
+                    seg,
+                    is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1)),
+                );
             }
             // A slerp between unit quaternions turns at constant speed, so the middles of both
             // arcs are the normalized sums of their ends (no sines). Keys that are not quite
             // unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are measured densely
             // on the arcs' own formulas.
-            let even = is_unit(curve.keys.value(seg))
-                && is_unit(curve.keys.value(seg + 1))
-                && is_unit(&playback.va)
-                && is_unit(&playback.vb);
-            if !even {
+            if !(unit_keys.1 && is_unit(&playback.va) && is_unit(&playback.vb)) {
                 let mut err = |s: f64| {
                     let t = x.t + s * dt;
-                    let (mut on, mut played) = ([0.0; D], [0.0; D]);
-                    curve_at(seg, t, &mut on);
-                    playback.at(t, &mut played);
-                    difference(path, &played, &on)
+                    difference(path, &played_at(playback, t), &curve_at(seg, t))
                 };
                 let (_, j) = acc.add_interval(dt, SUBDIVISIONS, &mut err);
                 acc.refine(j, SUBDIVISIONS, err);
@@ -540,66 +664,9 @@ fn piecewise<const D: usize>(curve: &Curve<'_>, samples: SampleView<'_>, path: P
             );
             let em = difference_squared(path, &mid_played, &mid_curve);
             acc.add_three_squared(dt, x.err, em, y.err);
-        };
-    // The next key strictly after the current break.
-    let mut key = 1;
-    let mut x = Break {
-        t: samples.times[0] as f64,
-        curve: [0.0; D],
-        played: [0.0; D],
-        err: 0.0,
-    };
-    for k in 0..samples.len() {
-        let t = samples.times[k] as f64;
-        // The playback from the previous sample to this one (for k > 0).
-        let playback = Playback {
-            quaternion,
-            ta: x.t,
-            tb: t,
-            va: x.played,
-            vb: sample(k),
-            arc: std::cell::OnceCell::new(),
-        };
-        if k > 0 {
-            // Keys strictly inside (t_{k-1}, t_k): breaks of the curve only.
-            while key < key_times.len() && key_times[key] < t {
-                let mut y = Break {
-                    t: key_times[key],
-                    curve: key_value(key),
-                    played: [0.0; D],
-                    err: 0.0,
-                };
-                playback.at(y.t, &mut y.played);
-                y.err = difference_squared(path, &y.played, &y.curve);
-                piece(&x, &y, key - 1, &playback, &mut acc);
-                x = y;
-                key += 1;
-            }
-        }
-        // The sample itself.
-        let mut y = Break {
-            t,
-            curve: [0.0; D],
-            played: playback.vb,
-            err: 0.0,
-        };
-        // `key` is the first key at or after t (or the last key): the piece ending at t lies
-        // in segment key - 1.
-        let seg = key.saturating_sub(1).min(last_seg);
-        if key < key_times.len() && key_times[key] == t {
-            y.curve = key_value(key);
-            key += 1;
-        } else {
-            curve_at(seg, t, &mut y.curve);
-        }
-        y.err = difference_squared(path, &y.played, &y.curve);
-        if k > 0 {
-            piece(&x, &y, seg, &playback, &mut acc);
-        } else {
-            acc.max_sq = acc.max_sq.max(y.err);
-        }
-        x = y;
-    }
+        },
+    );
+    acc.max_sq = acc.max_sq.max(first);
     acc.finish()
 }
 
