@@ -230,16 +230,26 @@ impl Report {
         let mut rows: Vec<&ChannelReport> = self.channels.iter().collect();
         let hidden = rows.len().saturating_sub(TABLE_ROWS);
         if hidden > 0 {
+            // By how far the method strays from the source, then by what baking cost; when
+            // nothing strays (`--method source`), by what baking cost alone.
+            let strays = rows.iter().any(|c| c.deviation_from_source.max > 0.0);
+            let key = |c: &ChannelReport| (c.deviation_from_source.max, c.baking_error.max);
             rows.sort_by(|a, b| {
-                b.deviation_from_source
-                    .max
-                    .total_cmp(&a.deviation_from_source.max)
+                let (a, b) = (key(a), key(b));
+                b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1))
             });
             rows.truncate(TABLE_ROWS);
-            let _ = writeln!(
-                s,
-                "the {TABLE_ROWS} channels that deviate most from their source:"
-            );
+            let _ = if strays {
+                writeln!(
+                    s,
+                    "the {TABLE_ROWS} channels that deviate most from their source:"
+                )
+            } else {
+                writeln!(
+                    s,
+                    "the {TABLE_ROWS} channels that baking changed most (none deviates from its source):"
+                )
+            };
         }
         if !rows.is_empty() {
             let _ = writeln!(

@@ -150,6 +150,36 @@ fn quiet_prints_nothing() {
     assert!(o.stderr.is_empty() && o.stdout.is_empty());
 }
 
+/// The summary's table ranks the channels by what the user should look at first: with
+/// `--method source` nothing deviates, so by the baking error, largest first.
+#[test]
+fn the_summary_ranks_channels_by_baking_error_when_none_deviates() {
+    let dir = out_dir("summary-rank");
+    let o = resample_ok(
+        &[
+            testdata("Fox.glb").to_str().unwrap(),
+            "--method",
+            "source",
+            "--paths",
+            "all",
+            "--du",
+            "0.25",
+        ],
+        &dir.join("fox.glb"),
+    );
+    // The summary goes to stderr, so that stdout stays free for pipes.
+    let text = stderr(&o);
+    assert!(text.contains("channels that baking changed most"), "{text}");
+    // The "bake max" column of the table rows, in order.
+    let bake: Vec<f64> = text
+        .lines()
+        .filter(|l| l.contains(" LINEAR "))
+        .map(|l| l.split_whitespace().rev().nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(bake.len(), 20, "{text}");
+    assert!(bake.windows(2).all(|w| w[0] >= w[1]), "{bake:?}");
+}
+
 fn curve_stdin(args: &[&str], input: &str) -> std::process::Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_gltf-resample"))
         .arg("curve")
