@@ -227,10 +227,12 @@ impl Plan {
     fn new(asset: &Asset, container: &Container, options: &Options) -> Result<Plan> {
         // Channels are independent: read and check them in parallel, in document order.
         let locations: Vec<Location> = track::channels(asset).collect();
-        let prepared: Vec<Outcome> = locations
-            .into_par_iter()
-            .map(|location| prepare(asset, location, options))
-            .collect::<Result<_>>()?;
+        let prepared: Vec<Outcome> = in_order(
+            locations
+                .into_par_iter()
+                .map(|location| prepare(asset, location, options))
+                .collect(),
+        )?;
         // The whole run's sample count is bounded before any sample time is computed.
         let planned = prepared.iter().fold(0u64, |sum, p| {
             sum.saturating_add(p.planned_samples(options.rule))
@@ -417,6 +419,13 @@ fn batches(plan: &Plan) -> Vec<std::ops::Range<usize>> {
 
 type Baked = Result<Vec<(ChannelReport, Vec<f32>)>>;
 
+/// The results of channels worked on in parallel, or the error of the first channel (in
+/// document order) that failed: the same error on every run, whichever thread met its
+/// error first. (Rayon's own `collect` into a `Result` keeps whichever came first in time.)
+fn in_order<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
+    results.into_iter().collect()
+}
+
 /// Writes the main file's start into `main` and streams the buffer after it (or into `bin`,
 /// for `.gltf`), the channels' values baked batch by batch one batch ahead of the writing;
 /// returns the report's rows, in document order.
@@ -434,10 +443,12 @@ fn stream(
         None => main,
     };
     let bake = |range: std::ops::Range<usize>| -> Baked {
-        plan.baked[range]
-            .par_iter()
-            .map(|p| bake_channel(asset, p, &plan.times[p.times], options))
-            .collect()
+        in_order(
+            plan.baked[range]
+                .par_iter()
+                .map(|p| bake_channel(asset, p, &plan.times[p.times], options))
+                .collect(),
+        )
     };
     let mut ranges = batches(plan).into_iter();
     // On a thread of rayon's pool (batch mode runs files in parallel) waiting for a batch
