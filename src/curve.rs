@@ -198,12 +198,19 @@ impl<'a> Curve<'a> {
     /// components, without the general evaluator's dispatch.
     #[inline(always)]
     pub fn slerp_segment<const D: usize>(&self, seg: usize, u: f64) -> [f64; D] {
+        let (q0, q1, arc) = self.slerp_parts::<D>(seg);
+        arc.eval_fixed(q0, q1, u)
+    }
+
+    /// The keys of slerp segment `seg` and the arc between them.
+    #[inline(always)]
+    pub fn slerp_parts<const D: usize>(&self, seg: usize) -> (&[f64; D], &[f64; D], &Arc) {
         debug_assert!(self.keys.space == Space::Quaternion && matches!(self.shape, Shape::Linear));
         let q = &self.keys.values[seg * D..(seg + 2) * D];
         let (q0, q1) = q.split_at(D);
-        let q0: &[f64; D] = q0.try_into().expect("D components");
-        let q1: &[f64; D] = q1.try_into().expect("D components");
-        self.arcs[seg].eval_fixed(q0, q1, u)
+        let q0 = q0.try_into().expect("D components");
+        let q1 = q1.try_into().expect("D components");
+        (q0, q1, &self.arcs[seg])
     }
 
     /// The segment holding time `t` and the local parameter there. Times before the first
@@ -292,6 +299,8 @@ pub fn slerp(q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
 pub struct Arc {
     /// a = acos(|q0·q1|); 0 when the two are (nearly) equal.
     angle: f64,
+    /// cos a = |q0·q1|.
+    cos: f64,
     inv_sin: f64,
     /// sign(q0·q1): -1 takes q1's antipode, the shorter way.
     sign: f64,
@@ -305,6 +314,7 @@ impl Arc {
         if cos > 1.0 - 1e-12 {
             Arc {
                 angle: 0.0,
+                cos: 1.0,
                 inv_sin: 0.0,
                 sign,
             }
@@ -312,6 +322,7 @@ impl Arc {
             let angle = cos.acos();
             Arc {
                 angle,
+                cos,
                 inv_sin: 1.0 / sin(angle),
                 sign,
             }
@@ -345,9 +356,53 @@ impl Arc {
     #[inline(always)]
     pub fn eval_fixed<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
         let (w0, w1) = self.weights(u);
-        let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
-        normalize(&mut out);
-        out
+        combine_unit(w0, q0, w1, q1)
+    }
+
+    /// The weights of q0 and q1 (as [`Arc::eval`] applies them) at u = ΔU, 2ΔU, ...,
+    /// `count`·ΔU, in order: one ΔU block of a segment. With θ = u·a,
+    /// sin((1-u)a)/sin a = cos θ - cot a·sin θ and sin(u·a)/sin a = sin θ / sin a, and
+    /// (cos θ, sin θ) turns by ΔU·a from one sample to the next (a complex multiplication,
+    /// whose rounding grows only linearly with the steps): six operations a sample instead
+    /// of two sine series.
+    #[inline(always)]
+    pub fn for_each_step(&self, du: f64, count: usize, mut weights: impl FnMut(f64, f64)) {
+        if self.angle == 0.0 {
+            for j in 1..=count {
+                let (w0, w1) = self.weights(j as f64 * du);
+                weights(w0, w1);
+            }
+            return;
+        }
+        let step = du * self.angle;
+        let (step_cos, step_sin) = (cos(step), sin(step));
+        let cot = self.cos * self.inv_sin;
+        let (mut c, mut s) = (1.0, 0.0);
+        for _ in 0..count {
+            (c, s) = (c * step_cos - s * step_sin, s * step_cos + c * step_sin);
+            weights(c - cot * s, self.sign * s * self.inv_sin);
+        }
+    }
+}
+
+/// `w0·q0 + w1·q1`, normalized.
+#[inline(always)]
+pub fn combine_unit<const D: usize>(w0: f64, q0: &[f64; D], w1: f64, q1: &[f64; D]) -> [f64; D] {
+    let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
+    normalize(&mut out);
+    out
+}
+
+/// cos x for 0 <= x <= π/2, by its Taylor series through x¹⁰ below 0.125 rad (remainder
+/// under x¹²/12! < 1e-19), by the library above.
+#[inline(always)]
+fn cos(x: f64) -> f64 {
+    if x.abs() <= 0.125 {
+        let x2 = x * x;
+        let p = 1.0 / 40_320.0 - x2 * (1.0 / 3_628_800.0);
+        1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * p)))
+    } else {
+        x.cos()
     }
 }
 
@@ -421,6 +476,43 @@ mod tests {
             normalize(&mut q);
             let len: f64 = q.iter().map(|x| x * x).sum::<f64>().sqrt();
             assert!((len - 1.0).abs() < 4.0 * f64::EPSILON, "{scale}: {len}");
+        }
+    }
+
+    #[test]
+    fn series_cosine_matches_the_library() {
+        for k in 0..=2000 {
+            let x = k as f64 * (std::f64::consts::FRAC_PI_2 / 2000.0);
+            let (got, want) = (cos(x), x.cos());
+            assert!(
+                (got - want).abs() <= 2.0 * f64::EPSILON,
+                "{x}: {got} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn arc_steps_are_the_weights_at_each_step() {
+        for angle in [0.0, 1e-5, 0.01, 0.3, 1.0, 1.5] {
+            let (s, c) = f64::sin_cos(0.5 * angle);
+            let q0 = [0.0, 0.0, 0.0, 1.0];
+            let q1 = [0.0, s, 0.0, c];
+            let arc = Arc::between(&q0, &q1);
+            for du in [0.5, 0.1, 0.01, 0.001] {
+                let count = (1.0 / du) as usize - 1;
+                let mut j = 0;
+                arc.for_each_step(du, count, |w0, w1| {
+                    j += 1;
+                    let (v0, v1) = arc.weights(j as f64 * du);
+                    // Each step rounds the turning (cos, sin) by a few ulps.
+                    let tolerance = 4.0 * (j + 1) as f64 * f64::EPSILON;
+                    assert!(
+                        (w0 - v0).abs() < tolerance && (w1 - v1).abs() < tolerance,
+                        "angle {angle}, ΔU {du}, step {j}: ({w0}, {w1}) vs ({v0}, {v1})"
+                    );
+                });
+                assert_eq!(j, count);
+            }
         }
     }
 

@@ -9,7 +9,7 @@
 //! per parameter and each segment is one block of samples; the rare segment where f32 times
 //! collide (and samples were left out) takes the general path.
 
-use crate::curve::{Basis, Curve, Shape, Space};
+use crate::curve::{combine_unit, Basis, Curve, Shape, Space};
 use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 
 /// A curve's value on one segment at one basis, as `D` components.
@@ -127,15 +127,44 @@ struct Slerp<'c> {
     sign: (usize, f64),
 }
 
-impl<const D: usize> Kernel<D> for Slerp<'_> {
+impl Slerp<'_> {
+    /// The sign of segment `seg`'s samples ([`stored_sign`]).
     #[inline(always)]
-    fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
+    fn sign(&mut self, seg: usize) -> f64 {
         if self.sign.0 != seg {
             self.sign = (seg, stored_sign(self.curve, self.stored, seg));
         }
-        self.curve
-            .slerp_segment::<D>(seg, b.u)
-            .map(|x| x * self.sign.1)
+        self.sign.1
+    }
+}
+
+impl<const D: usize> Kernel<D> for Slerp<'_> {
+    #[inline(always)]
+    fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
+        let sign = self.sign(seg);
+        self.curve.slerp_segment::<D>(seg, b.u).map(|x| x * sign)
+    }
+
+    /// Under ΔU the parameters are ΔU, 2ΔU, ...: the arc's weights by
+    /// [`crate::curve::Arc::for_each_step`].
+    #[inline(always)]
+    fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
+        let Some(first) = bases.first() else { return };
+        let sign = self.sign(seg);
+        let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
+        let mut slots = out.chunks_exact_mut(D);
+        arc.for_each_step(
+            first.u,
+            bases.len(),
+            #[inline(always)]
+            |w0, w1| {
+                let v = combine_unit(w0, q0, w1, q1);
+                let slot = slots.next().expect("a slot per basis");
+                for c in 0..D {
+                    slot[c] = (v[c] * sign) as f32;
+                }
+            },
+        );
     }
 }
 
@@ -395,5 +424,68 @@ impl Visit for DynamicWriter<'_> {
             *o = *v as f32;
         }
         self.at += self.scratch.len();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::Keys;
+    use crate::sampling::sample_times;
+
+    /// Unit quaternions about varied axes, apart by angles from nothing to past π/2
+    /// (one pair opposite in sign: the shorter arc).
+    fn rotations() -> (Vec<f64>, Vec<f64>) {
+        let halves = [0.0, 0.2, 0.2 + 1e-7, 0.21, 0.5, 1.3, 2.9, 3.0, 0.4];
+        let mut values = Vec::new();
+        for (k, &h) in halves.iter().enumerate() {
+            let axis = [(k as f64).sin(), (0.7 * k as f64).cos(), 1.0];
+            let l = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let (s, c) = f64::sin_cos(h);
+            let q = [s * axis[0] / l, s * axis[1] / l, s * axis[2] / l, c];
+            let sign = if k == 5 { -1.0 } else { 1.0 };
+            values.extend(q.iter().map(|x| sign * (*x as f32) as f64));
+        }
+        let times = (0..halves.len()).map(|k| 0.4 * k as f64 + 0.01 * (k * k) as f64);
+        (times.collect(), values)
+    }
+
+    #[test]
+    fn slerp_blocks_match_slerp_sample_by_sample() {
+        let (times, values) = rotations();
+        let keys = Keys {
+            times: &times,
+            values: &values,
+            dim: 4,
+            space: Space::Quaternion,
+        };
+        let curve = Curve::new(keys, Shape::Linear);
+        for du in [0.5, 0.1, 0.03, 0.001] {
+            let rule = Rule::Du(du);
+            let sample_times = sample_times(&times, rule);
+            let mut out = vec![0.0; sample_times.len() * 4];
+            bake_values(&curve, rule, &values, &sample_times, &mut out);
+            // Independently: the curve's own slerp at each sample's parameter.
+            let mut expected: Vec<[f64; 4]> = vec![key::<4>(&values, 0)];
+            for seg in 0..times.len() - 1 {
+                for (j, _) in du_bases(du).iter().enumerate() {
+                    let u = (j + 1) as f64 * du;
+                    let sign = stored_sign(&curve, &values, seg);
+                    expected.push(curve.slerp_segment::<4>(seg, u).map(|x| x * sign));
+                }
+                expected.push(key::<4>(&values, seg + 1));
+            }
+            assert_eq!(expected.len(), sample_times.len(), "ΔU {du}");
+            for (k, want) in expected.iter().enumerate() {
+                for c in 0..4 {
+                    let got = out[4 * k + c] as f64;
+                    assert!(
+                        (got - want[c]).abs() <= 1.5e-7,
+                        "ΔU {du}, sample {k}, component {c}: {got} vs {}",
+                        want[c]
+                    );
+                }
+            }
+        }
     }
 }
