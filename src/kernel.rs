@@ -123,25 +123,38 @@ impl<const D: usize> Kernel<D> for HermiteVector<'_> {
 /// the stored key's hemisphere.
 struct Slerp<'c> {
     curve: &'c Curve<'c>,
-    stored: &'c [f64],
-    sign: (usize, f64),
+    signs: StoredSigns<'c>,
 }
 
-impl Slerp<'_> {
-    /// The sign of segment `seg`'s samples ([`stored_sign`]).
-    #[inline(always)]
-    fn sign(&mut self, seg: usize) -> f64 {
-        if self.sign.0 != seg {
-            self.sign = (seg, stored_sign(self.curve, self.stored, seg));
+/// The sign of each segment's samples ([`stored_sign`]), found once a segment.
+struct StoredSigns<'c> {
+    curve: &'c Curve<'c>,
+    stored: &'c [f64],
+    last: (usize, f64),
+}
+
+impl<'c> StoredSigns<'c> {
+    fn new(curve: &'c Curve<'c>, stored: &'c [f64]) -> Self {
+        StoredSigns {
+            curve,
+            stored,
+            last: (usize::MAX, 1.0),
         }
-        self.sign.1
+    }
+
+    #[inline(always)]
+    fn of(&mut self, seg: usize) -> f64 {
+        if self.last.0 != seg {
+            self.last = (seg, stored_sign(self.curve, self.stored, seg));
+        }
+        self.last.1
     }
 }
 
 impl<const D: usize> Kernel<D> for Slerp<'_> {
     #[inline(always)]
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
-        let sign = self.sign(seg);
+        let sign = self.signs.of(seg);
         self.curve.slerp_segment::<D>(seg, b.u).map(|x| x * sign)
     }
 
@@ -150,7 +163,7 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
     #[inline(always)]
     fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
         let Some(first) = bases.first() else { return };
-        let sign = self.sign(seg);
+        let sign = self.signs.of(seg);
         let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
         let mut slots = out.chunks_exact_mut(D);
         arc.for_each_step(
@@ -172,22 +185,16 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
 /// evaluator, each segment's samples turned to the stored key's hemisphere.
 struct ThroughCurve<'c> {
     curve: &'c Curve<'c>,
-    stored: &'c [f64],
-    sign: (usize, f64),
+    signs: StoredSigns<'c>,
 }
 
 impl<const D: usize> Kernel<D> for ThroughCurve<'_> {
     #[inline]
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
-        if self.sign.0 != seg {
-            self.sign = (seg, stored_sign(self.curve, self.stored, seg));
-        }
+        let sign = self.signs.of(seg);
         let mut v = [0.0; D];
         self.curve.eval_basis(seg, b, &mut v);
-        for x in &mut v {
-            *x *= self.sign.1;
-        }
-        v
+        v.map(|x| x * sign)
     }
 }
 
@@ -256,65 +263,37 @@ fn by_shape<const D: usize>(
         Rule::Du(du) => du_bases(du),
         Rule::Fps(_) => Vec::new(),
     };
+    let target = Target {
+        curve,
+        rule,
+        bases: &bases,
+        stored,
+        times,
+    };
+    let f32_weights = |w: fn(&Basis) -> [f64; 4]| bases.iter().map(move |b| w(b).map(|x| x as f32));
     match (&curve.shape, curve.keys.space) {
         (Shape::Linear, Space::Vector) => {
-            let weights = bases
-                .iter()
-                .map(|b| [1.0 - b.u, b.u, 0.0, 0.0].map(|x| x as f32))
-                .collect();
-            fill::<D>(
-                &mut LinearVector { values, weights },
-                curve,
-                rule,
-                &bases,
-                stored,
-                times,
-                out,
-            )
+            let weights = f32_weights(|b| [1.0 - b.u, b.u, 0.0, 0.0]).collect();
+            target.fill::<D>(&mut LinearVector { values, weights }, out)
         }
-        (Shape::Hermite { outgoing, incoming }, Space::Vector) => fill::<D>(
-            &mut HermiteVector {
+        (Shape::Hermite { outgoing, incoming }, Space::Vector) => {
+            let weights = f32_weights(Basis::weights).collect();
+            let mut kernel = HermiteVector {
                 values,
                 outgoing,
                 incoming,
-                weights: bases
-                    .iter()
-                    .map(|b| b.weights().map(|x| x as f32))
-                    .collect(),
-            },
-            curve,
-            rule,
-            &bases,
-            stored,
-            times,
-            out,
-        ),
-        (Shape::Linear, Space::Quaternion) => fill::<D>(
-            &mut Slerp {
-                curve,
-                stored,
-                sign: (usize::MAX, 1.0),
-            },
-            curve,
-            rule,
-            &bases,
-            stored,
-            times,
-            out,
-        ),
-        _ => fill::<D>(
-            &mut ThroughCurve {
-                curve,
-                stored,
-                sign: (usize::MAX, 1.0),
-            },
-            curve,
-            rule,
-            &bases,
-            stored,
-            times,
-            out,
-        ),
+                weights,
+            };
+            target.fill::<D>(&mut kernel, out)
+        }
+        (Shape::Linear, Space::Quaternion) => {
+            let signs = StoredSigns::new(curve, stored);
+            target.fill::<D>(&mut Slerp { curve, signs }, out)
+        }
+        _ => {
+            let signs = StoredSigns::new(curve, stored);
+            target.fill::<D>(&mut ThroughCurve { curve, signs }, out)
+        }
     }
 }
 
@@ -335,67 +314,78 @@ fn key<const D: usize>(stored: &[f64], k: usize) -> [f64; D] {
     v
 }
 
-/// Fills `out` by `kernel`; `bases` are [`du_bases`] under ΔU (empty by frame rate).
-fn fill<const D: usize>(
-    kernel: &mut impl Kernel<D>,
-    curve: &Curve<'_>,
+/// What every kernel fills: the samples of `rule` at `times` on `curve`, with the keys
+/// copied from `stored`; `bases` are [`du_bases`] under ΔU (empty by frame rate).
+struct Target<'a> {
+    curve: &'a Curve<'a>,
     rule: Rule,
-    bases: &[Basis],
-    stored: &[f64],
-    times: &[f32],
-    out: &mut [f32],
-) {
-    let key_times = curve.keys.times;
-    match rule {
-        Rule::Du(_) => {
-            let nb = bases.len();
-            put::<D>(out, 0, key::<D>(stored, 0));
-            let mut at = 1;
-            for seg in 0..key_times.len() - 1 {
-                let next_key = key_times[seg + 1] as f32;
-                if times.get(at + nb) == Some(&next_key) {
-                    // Every interior sample was kept: one block.
-                    kernel.block(seg, bases, &mut out[at * D..(at + nb) * D]);
-                    at += nb;
-                } else {
-                    // Some f32 times collided: the samples the rule kept, one by one.
-                    let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
-                    du_interior(bases, t0, h, next_key, times[at - 1], |b, _| {
-                        put::<D>(out, at, kernel.eval(seg, b));
-                        at += 1;
-                    });
+    bases: &'a [Basis],
+    stored: &'a [f64],
+    times: &'a [f32],
+}
+
+impl Target<'_> {
+    /// Fills `out` by `kernel`.
+    fn fill<const D: usize>(&self, kernel: &mut impl Kernel<D>, out: &mut [f32]) {
+        let Target {
+            curve,
+            rule,
+            bases,
+            stored,
+            times,
+        } = *self;
+        let key_times = curve.keys.times;
+        match rule {
+            Rule::Du(_) => {
+                let nb = bases.len();
+                put::<D>(out, 0, key::<D>(stored, 0));
+                let mut at = 1;
+                for seg in 0..key_times.len() - 1 {
+                    let next_key = key_times[seg + 1] as f32;
+                    if times.get(at + nb) == Some(&next_key) {
+                        // Every interior sample was kept: one block.
+                        kernel.block(seg, bases, &mut out[at * D..(at + nb) * D]);
+                        at += nb;
+                    } else {
+                        // Some f32 times collided: the samples the rule kept, one by one.
+                        let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
+                        du_interior(bases, t0, h, next_key, times[at - 1], |b, _| {
+                            put::<D>(out, at, kernel.eval(seg, b));
+                            at += 1;
+                        });
+                    }
+                    put::<D>(out, at, key::<D>(stored, seg + 1));
+                    at += 1;
                 }
-                put::<D>(out, at, key::<D>(stored, seg + 1));
-                at += 1;
+                debug_assert_eq!(at, times.len());
             }
-            debug_assert_eq!(at, times.len());
-        }
-        Rule::Fps(_) => {
-            struct Fixed<'o, 'k, K, const D: usize> {
-                kernel: &'k mut K,
-                stored: &'o [f64],
-                out: &'o mut [f32],
-                at: usize,
-            }
-            impl<K: Kernel<D>, const D: usize> Visit for Fixed<'_, '_, K, D> {
-                #[inline(always)]
-                fn key(&mut self, k: usize, _: f32) {
-                    put::<D>(self.out, self.at, key::<D>(self.stored, k));
-                    self.at += 1;
+            Rule::Fps(_) => {
+                struct Fixed<'o, 'k, K, const D: usize> {
+                    kernel: &'k mut K,
+                    stored: &'o [f64],
+                    out: &'o mut [f32],
+                    at: usize,
                 }
-                #[inline(always)]
-                fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
-                    put::<D>(self.out, self.at, self.kernel.eval(seg, b));
-                    self.at += 1;
+                impl<K: Kernel<D>, const D: usize> Visit for Fixed<'_, '_, K, D> {
+                    #[inline(always)]
+                    fn key(&mut self, k: usize, _: f32) {
+                        put::<D>(self.out, self.at, key::<D>(self.stored, k));
+                        self.at += 1;
+                    }
+                    #[inline(always)]
+                    fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
+                        put::<D>(self.out, self.at, self.kernel.eval(seg, b));
+                        self.at += 1;
+                    }
                 }
+                let mut fixed = Fixed {
+                    kernel,
+                    stored,
+                    out,
+                    at: 0,
+                };
+                walk(key_times, rule, &mut fixed);
             }
-            let mut fixed = Fixed {
-                kernel,
-                stored,
-                out,
-                at: 0,
-            };
-            walk(key_times, rule, &mut fixed);
         }
     }
 }
