@@ -434,8 +434,9 @@ fn is_unit(q: &[f64]) -> bool {
     (q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-6
 }
 
-/// The slerp playback between two samples, from `va` at `ta` to `vb` at `tb`, whose arc
-/// (an inverse cosine) is computed only if evaluated.
+/// The LINEAR playback between two samples, from `va` at `ta` to `vb` at `tb`. Vectors lerp
+/// between the two ([`piecewise_vector`]); [`Playback::at`] slerps, on an arc (an inverse
+/// cosine) computed only if evaluated.
 struct Playback<const D: usize> {
     ta: f64,
     tb: f64,
@@ -445,7 +446,7 @@ struct Playback<const D: usize> {
 }
 
 impl<const D: usize> Playback<D> {
-    /// The played value at time `t`.
+    /// The played rotation at time `t`.
     #[inline(always)]
     fn at(&self, t: f64) -> [f64; D] {
         let (va, vb) = (&self.va, &self.vb);
