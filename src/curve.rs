@@ -226,6 +226,26 @@ impl<'a> Curve<'a> {
         (seg, u)
     }
 
+    /// [`Curve::eval`] for a time known to lie in or near segment `hint`: the segment is
+    /// found by stepping from there rather than by a search over every key.
+    pub fn eval_near(&self, hint: usize, t: f64, out: &mut [f64]) {
+        let times = self.keys.times;
+        let n = self.keys.len();
+        if n == 1 || t >= times[n - 1] {
+            out.copy_from_slice(self.keys.value(n - 1));
+            return;
+        }
+        let mut seg = hint.min(n - 2);
+        while seg > 0 && t < times[seg] {
+            seg -= 1;
+        }
+        while seg + 2 < n && t >= times[seg + 1] {
+            seg += 1;
+        }
+        let u = ((t - times[seg]) / (times[seg + 1] - times[seg])).clamp(0.0, 1.0);
+        self.eval_segment(seg, u, out);
+    }
+
     /// P(t) at a time. The value at the last key is that key.
     pub fn eval(&self, t: f64, out: &mut [f64]) {
         if self.keys.len() == 1 || t >= self.keys.times[self.keys.len() - 1] {
@@ -465,6 +485,25 @@ mod tests {
         assert_eq!(v[0], 10.0);
         s.eval(3.0, &mut v);
         assert_eq!(v[0], 30.0);
+    }
+
+    #[test]
+    fn eval_near_is_eval_from_any_hint() {
+        let times = [0.0, 0.5, 1.0, 3.0, 3.25];
+        let keys = Keys::new(&times, &[0.0, 10.0, 30.0, 5.0, 7.0], 1);
+        for shape in [Shape::Linear, Shape::Step] {
+            let c = Curve::new(keys, shape);
+            for k in -4..=40 {
+                let t = k as f64 * 0.1;
+                let mut want = [0.0];
+                c.eval(t, &mut want);
+                for hint in 0..8 {
+                    let mut got = [0.0];
+                    c.eval_near(hint, t, &mut got);
+                    assert_eq!(got, want, "t {t}, hint {hint}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -326,7 +326,7 @@ impl<'c, 's> BakeProbe<'c, 's> {
         if s == 0.0 || s == 1.0 || self.straddles {
             // At the ends of an interval, the value at that time (the key's own, where a
             // STEP curve jumps).
-            self.curve.eval(t, &mut self.on_curve);
+            self.curve.eval_near(self.segment.0, t, &mut self.on_curve);
         } else {
             let (seg, t0, h) = self.segment;
             self.curve
@@ -352,11 +352,145 @@ impl<'c, 's> BakeProbe<'c, 's> {
 /// measures them exactly between consecutive breaks; other curves are sampled densely
 /// ([`BAKING_SUBDIVISIONS`] per interval, refined).
 pub fn baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
-    if matches!(curve.shape, Shape::Linear) && curve.keys.len() >= 2 {
-        piecewise_error(curve, samples, path)
-    } else {
-        dense_baking_error(curve, samples, path)
+    let pieces = curve.keys.len() >= 2;
+    match (&curve.shape, curve.keys.space, samples.dim) {
+        (Shape::Linear, _, _) if pieces => piecewise_error(curve, samples, path),
+        (Shape::Hermite { outgoing, incoming }, Space::Vector, dim)
+            if pieces && samples.len() >= 2 && dim <= 4 =>
+        {
+            let tangents = (outgoing.as_slice(), incoming.as_slice());
+            match dim {
+                1 => dense_hermite::<1>(&curve.keys, tangents, samples, path),
+                2 => dense_hermite::<2>(&curve.keys, tangents, samples, path),
+                3 => dense_hermite::<3>(&curve.keys, tangents, samples, path),
+                _ => dense_hermite::<4>(&curve.keys, tangents, samples, path),
+            }
+        }
+        _ => dense_baking_error(curve, samples, path),
     }
+}
+
+/// One piece of the playback between two samples that lies inside one Hermite segment of
+/// a vector curve, from time `start` to `end`: there both are polynomials in the piece's
+/// own parameter s ∈ [0, 1], the curve a cubic (eq. 7 with u = u_start + s·(end - start)/h,
+/// shifted to s once) and the playback a line, so each point of the dense measure is a few
+/// multiply-adds rather than a call of the curve's evaluator.
+struct HermitePiece<const D: usize> {
+    /// Σ_i curve[c][i]·sⁱ, component c.
+    curve: [[f64; 4]; D],
+    played_start: [f64; D],
+    played_end: [f64; D],
+}
+
+impl<const D: usize> HermitePiece<D> {
+    /// The piece of segment `seg` from `start` to `end`, inside the playback from sample
+    /// (`ta`, `va`) to (`tb`, `vb`).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn new(
+        keys: &crate::curve::Keys<'_>,
+        (outgoing, incoming): (&[f64], &[f64]),
+        seg: usize,
+        (start, end): (f64, f64),
+        (ta, va): (f64, &[f64; D]),
+        (tb, vb): (f64, &[f64; D]),
+    ) -> Self {
+        let (t0, h) = (keys.times[seg], keys.times[seg + 1] - keys.times[seg]);
+        let (ua, r) = ((start - t0) / h, (end - start) / h);
+        let p0: [f64; D] = key_at(keys, seg);
+        let p1: [f64; D] = key_at(keys, seg + 1);
+        let curve = std::array::from_fn(|c| {
+            let (m0, m1) = (outgoing[seg * D + c], incoming[seg * D + c]);
+            // Eq. 7 multiplied out: P(u) = a0 + a1·u + a2·u² + a3·u³.
+            let (a0, a1) = (p0[c], m0);
+            let a2 = 3.0 * (p1[c] - p0[c]) - 2.0 * m0 - m1;
+            let a3 = 2.0 * (p0[c] - p1[c]) + m0 + m1;
+            // Taylor shift to u = ua + r·s: P and its derivatives at ua.
+            [
+                a0 + ua * (a1 + ua * (a2 + ua * a3)),
+                r * (a1 + ua * (2.0 * a2 + 3.0 * ua * a3)),
+                r * r * (a2 + 3.0 * ua * a3),
+                r * r * r * a3,
+            ]
+        });
+        let played = |t: f64| lerp(va, vb, fraction(t, ta, tb));
+        HermitePiece {
+            curve,
+            played_start: played(start),
+            played_end: played(end),
+        }
+    }
+
+    /// The error at fraction s of the piece.
+    #[inline(always)]
+    fn err(&self, path: Path, s: f64) -> f64 {
+        let on_curve: [f64; D] = std::array::from_fn(|c| {
+            let b = &self.curve[c];
+            b[0] + s * (b[1] + s * (b[2] + s * b[3]))
+        });
+        let played = lerp(&self.played_start, &self.played_end, s);
+        difference(path, &played, &on_curve)
+    }
+}
+
+/// [`dense_baking_error`] of a Hermite curve of vectors: the same points, Simpson's rule
+/// and refinement, on [`HermitePiece`]s (an interval between samples that holds keys is
+/// cut at them, so that each piece is one cubic).
+fn dense_hermite<const D: usize>(
+    keys: &crate::curve::Keys<'_>,
+    tangents: (&[f64], &[f64]),
+    samples: SampleView<'_>,
+    path: Path,
+) -> ErrorStats {
+    let key_times = keys.times;
+    let last_seg = key_times.len() - 2;
+    let mut acc = Accumulator::default();
+    // Every piece measured, (segment, start, end, sample interval), for the refinement.
+    let mut pieces = Vec::new();
+    let mut candidates = Vec::new();
+    let piece_of = |&(seg, start, end, k): &(usize, f64, f64, usize)| {
+        let (ta, tb) = (samples.times[k] as f64, samples.times[k + 1] as f64);
+        let (va, vb) = (sample_at::<D>(&samples, k), sample_at::<D>(&samples, k + 1));
+        HermitePiece::<D>::new(keys, tangents, seg, (start, end), (ta, &va), (tb, &vb))
+    };
+    // The next key strictly after the current time.
+    let mut key = 1;
+    for k in 0..samples.len() - 1 {
+        let (ta32, tb32) = (samples.times[k], samples.times[k + 1]);
+        let (ta, tb) = (ta32 as f64, tb32 as f64);
+        while key < key_times.len() && key_times[key] <= ta {
+            key += 1;
+        }
+        let mut start = ta;
+        loop {
+            let end = if key < key_times.len() && key_times[key] < tb {
+                key_times[key]
+            } else {
+                tb
+            };
+            let place = ((key - 1).min(last_seg), start, end, k);
+            let piece = piece_of(&place);
+            if tb32 == ta32.next_up() {
+                // No f32 time lies strictly between the two samples: a player can only
+                // ever be at the ends.
+                acc.add_endpoints(end - start, piece.err(path, 0.0), piece.err(path, 1.0));
+            } else {
+                let (best, j) =
+                    acc.add_interval(end - start, BAKING_SUBDIVISIONS, |s| piece.err(path, s));
+                candidates.push((best, pieces.len(), j));
+                pieces.push(place);
+            }
+            if end == tb {
+                break;
+            }
+            start = end;
+            key += 1;
+        }
+    }
+    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates, |i, s| {
+        piece_of(&pieces[i]).err(path, s)
+    });
+    acc.finish()
 }
 
 /// [`baking_error`] by sampling every interval between samples densely.
@@ -694,6 +828,51 @@ pub fn deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: Path) -> ErrorS
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hermite_pieces_are_the_curve_on_their_times() {
+        // Two 2-D segments with tangents of all signs; pieces cut anywhere inside them.
+        let times = [0.0, 0.7, 2.0];
+        let values = [0.0, 1.0, 2.0, -1.0, 0.5, 3.0];
+        let (outgoing, incoming) = (vec![1.0, -2.0, 0.3, 4.0], vec![-0.5, 2.5, 1.5, -1.0]);
+        let keys = crate::curve::Keys::new(&times, &values, 2);
+        let curve = Curve::new(
+            keys,
+            Shape::Hermite {
+                outgoing: outgoing.clone(),
+                incoming: incoming.clone(),
+            },
+        );
+        let (va, vb) = ([0.25, -0.5], [1.5, 2.0]);
+        for (seg, start, end) in [(0, 0.0, 0.7), (0, 0.1, 0.33), (1, 0.7, 1.9), (1, 1.2, 2.0)] {
+            let piece = HermitePiece::<2>::new(
+                &keys,
+                (&outgoing, &incoming),
+                seg,
+                (start, end),
+                (start - 0.05, &va),
+                (end + 0.05, &vb),
+            );
+            for j in 0..=10 {
+                let s = j as f64 / 10.0;
+                let t = start + s * (end - start);
+                let mut on = [0.0; 2];
+                curve.eval_segment(
+                    seg,
+                    (t - times[seg]) / (times[seg + 1] - times[seg]),
+                    &mut on,
+                );
+                let f = (t - (start - 0.05)) / (end - start + 0.1);
+                let played = [va[0] + f * (vb[0] - va[0]), va[1] + f * (vb[1] - va[1])];
+                let want = difference(Path::Translation, &played, &on);
+                let got = piece.err(Path::Translation, s);
+                assert!(
+                    (got - want).abs() < 1e-12,
+                    "seg {seg}, s {s}: {got} vs {want}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn rms_and_max_of_known_functions() {
