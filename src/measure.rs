@@ -15,7 +15,9 @@
 //! the breaks of curve and playback (keys and sample times, merged), where both are single
 //! pieces ([`baking_error`] says how). Elsewhere, the integral uses Simpson's rule on
 //! [`SUBDIVISIONS`] sub-intervals of every key segment ([`BAKING_SUBDIVISIONS`] of every
-//! interval between written samples); the maximum is taken over the same points and then
+//! interval between written samples, cut at the keys inside it for Hermite curves, whose
+//! pieces are then single cubics evaluated from their coefficients: [`HermitePiece`]); the
+//! maximum is taken over the same points and then
 //! refined, in the intervals whose coarse maximum comes within 2 % of the largest, by a
 //! golden-section search around their largest point, so that it is not underestimated
 //! (tests check both against brute force).
@@ -355,45 +357,53 @@ pub fn baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> E
     let pieces = curve.keys.len() >= 2;
     match (&curve.shape, curve.keys.space, samples.dim) {
         (Shape::Linear, _, _) if pieces => piecewise_error(curve, samples, path),
-        (Shape::Hermite { outgoing, incoming }, Space::Vector, dim)
+        (Shape::Hermite { outgoing, incoming }, space, dim)
             if pieces && samples.len() >= 2 && dim <= 4 =>
         {
             let tangents = (outgoing.as_slice(), incoming.as_slice());
-            match dim {
-                1 => dense_hermite::<1>(&curve.keys, tangents, samples, path),
-                2 => dense_hermite::<2>(&curve.keys, tangents, samples, path),
-                3 => dense_hermite::<3>(&curve.keys, tangents, samples, path),
-                _ => dense_hermite::<4>(&curve.keys, tangents, samples, path),
+            let keys = &curve.keys;
+            match (space, dim) {
+                (Space::Quaternion, 4) => dense_hermite::<4>(keys, tangents, samples, path),
+                (Space::Quaternion, _) => dense_baking_error(curve, samples, path),
+                (_, 1) => dense_hermite::<1>(keys, tangents, samples, path),
+                (_, 2) => dense_hermite::<2>(keys, tangents, samples, path),
+                (_, 3) => dense_hermite::<3>(keys, tangents, samples, path),
+                _ => dense_hermite::<4>(keys, tangents, samples, path),
             }
         }
         _ => dense_baking_error(curve, samples, path),
     }
 }
 
-/// One piece of the playback between two samples that lies inside one Hermite segment of
-/// a vector curve, from time `start` to `end`: there both are polynomials in the piece's
-/// own parameter s ∈ [0, 1], the curve a cubic (eq. 7 with u = u_start + s·(end - start)/h,
-/// shifted to s once) and the playback a line, so each point of the dense measure is a few
-/// multiply-adds rather than a call of the curve's evaluator.
+/// One piece of the playback between two samples that lies inside one Hermite segment,
+/// from time `start` to `end`: there the curve is a cubic in the piece's own parameter
+/// s ∈ [0, 1] (eq. 7 with u = u_start + s·(end - start)/h, shifted to s once; normalized
+/// for quaternions) and the playback a lerp (slerp for quaternions) between the two
+/// samples, so each point of the dense measure is a few multiply-adds rather than a call
+/// of the curve's evaluator.
 struct HermitePiece<const D: usize> {
     /// Σ_i curve[c][i]·sⁱ, component c.
     curve: [[f64; 4]; D],
-    played_start: [f64; D],
-    played_end: [f64; D],
+    /// The samples at either end of the playback, and the fractions of it at which the
+    /// piece starts and ends.
+    va: [f64; D],
+    vb: [f64; D],
+    fractions: (f64, f64),
+    /// The playback's arc, for quaternions.
+    arc: Option<Arc>,
 }
 
 impl<const D: usize> HermitePiece<D> {
     /// The piece of segment `seg` from `start` to `end`, inside the playback from sample
     /// (`ta`, `va`) to (`tb`, `vb`).
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn new(
         keys: &crate::curve::Keys<'_>,
         (outgoing, incoming): (&[f64], &[f64]),
         seg: usize,
         (start, end): (f64, f64),
-        (ta, va): (f64, &[f64; D]),
-        (tb, vb): (f64, &[f64; D]),
+        (ta, va): (f64, [f64; D]),
+        (tb, vb): (f64, [f64; D]),
     ) -> Self {
         let (t0, h) = (keys.times[seg], keys.times[seg + 1] - keys.times[seg]);
         let (ua, r) = ((start - t0) / h, (end - start) / h);
@@ -413,28 +423,46 @@ impl<const D: usize> HermitePiece<D> {
                 r * r * r * a3,
             ]
         });
-        let played = |t: f64| lerp(va, vb, fraction(t, ta, tb));
+        let quaternion = keys.space == Space::Quaternion;
         HermitePiece {
             curve,
-            played_start: played(start),
-            played_end: played(end),
+            va,
+            vb,
+            fractions: (fraction(start, ta, tb), fraction(end, ta, tb)),
+            arc: quaternion.then(|| Arc::between(&va, &vb)),
         }
     }
 
-    /// The error at fraction s of the piece.
+    /// The baking error at fraction s of the piece: the playback against the curve.
     #[inline(always)]
     fn err(&self, path: Path, s: f64) -> f64 {
-        let on_curve: [f64; D] = std::array::from_fn(|c| {
+        let (on_curve, played) = self.at(s);
+        difference(path, &played, &on_curve)
+    }
+
+    /// The curve and the playback at fraction s of the piece.
+    #[inline(always)]
+    fn at(&self, s: f64) -> ([f64; D], [f64; D]) {
+        let mut on_curve: [f64; D] = std::array::from_fn(|c| {
             let b = &self.curve[c];
             b[0] + s * (b[1] + s * (b[2] + s * b[3]))
         });
-        let played = lerp(&self.played_start, &self.played_end, s);
-        difference(path, &played, &on_curve)
+        let (f0, f1) = self.fractions;
+        let f = f0 + s * (f1 - f0);
+        let played = match &self.arc {
+            Some(arc) => {
+                crate::curve::normalize(&mut on_curve);
+                arc.eval_fixed(&self.va, &self.vb, f)
+            }
+            None => lerp(&self.va, &self.vb, f),
+        };
+        (on_curve, played)
     }
 }
 
-/// [`dense_baking_error`] of a Hermite curve of vectors: the same points, Simpson's rule
-/// and refinement, on [`HermitePiece`]s (an interval between samples that holds keys is
+/// [`dense_baking_error`] of a Hermite curve of up to four components (vectors, or
+/// quaternions normalized): the same points, Simpson's rule and refinement, on
+/// [`HermitePiece`]s (an interval between samples that holds keys is
 /// cut at them, so that each piece is one cubic).
 fn dense_hermite<const D: usize>(
     keys: &crate::curve::Keys<'_>,
@@ -451,7 +479,7 @@ fn dense_hermite<const D: usize>(
     let piece_of = |&(seg, start, end, k): &(usize, f64, f64, usize)| {
         let (ta, tb) = (samples.times[k] as f64, samples.times[k + 1] as f64);
         let (va, vb) = (sample_at::<D>(&samples, k), sample_at::<D>(&samples, k + 1));
-        HermitePiece::<D>::new(keys, tangents, seg, (start, end), (ta, &va), (tb, &vb))
+        HermitePiece::<D>::new(keys, tangents, seg, (start, end), (ta, va), (tb, vb))
     };
     // The next key strictly after the current time.
     let mut key = 1;
@@ -808,6 +836,24 @@ fn piecewise_rotation<const D: usize>(
 /// How far `curve` strays from `reference` (the source's own curve on the same keys), in
 /// the units of `path`.
 pub fn deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: Path) -> ErrorStats {
+    if let (Shape::Hermite { outgoing, incoming }, Shape::Linear) = (&curve.shape, &reference.shape)
+    {
+        let tangents = (outgoing.as_slice(), incoming.as_slice());
+        let quaternion = curve.keys.space == Space::Quaternion;
+        match (quaternion, curve.dim()) {
+            (true, 4) => return hermite_deviation::<4>(curve, tangents, reference, path),
+            (false, 1) => return hermite_deviation::<1>(curve, tangents, reference, path),
+            (false, 2) => return hermite_deviation::<2>(curve, tangents, reference, path),
+            (false, 3) => return hermite_deviation::<3>(curve, tangents, reference, path),
+            (false, 4) => return hermite_deviation::<4>(curve, tangents, reference, path),
+            _ => {}
+        }
+    }
+    dense_deviation(curve, reference, path)
+}
+
+/// [`deviation`] through the curves' own evaluators, for any shapes.
+fn dense_deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: Path) -> ErrorStats {
     let dim = curve.dim();
     let mut acc = Accumulator::default();
     let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
@@ -825,9 +871,167 @@ pub fn deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: Path) -> ErrorS
     acc.finish()
 }
 
+/// [`deviation`] of a Hermite curve from a LINEAR one (lerp or slerp between the same keys):
+/// the same points, each segment one [`HermitePiece`] whose "playback" is the reference
+/// (against which the curve is measured: scale's difference is relative to it).
+fn hermite_deviation<const D: usize>(
+    curve: &Curve<'_>,
+    tangents: (&[f64], &[f64]),
+    reference: &Curve<'_>,
+    path: Path,
+) -> ErrorStats {
+    let times = curve.keys.times;
+    let piece_of = |seg: usize| {
+        let (t0, t1) = (times[seg], times[seg + 1]);
+        let (r0, r1) = (
+            key_at(&reference.keys, seg),
+            key_at(&reference.keys, seg + 1),
+        );
+        HermitePiece::<D>::new(&curve.keys, tangents, seg, (t0, t1), (t0, r0), (t1, r1))
+    };
+    let err = |piece: &HermitePiece<D>, u: f64| {
+        let (on_curve, on_reference) = piece.at(u);
+        difference(path, &on_curve, &on_reference)
+    };
+    let mut acc = Accumulator::default();
+    let mut candidates = Vec::with_capacity(curve.segments());
+    for seg in 0..curve.segments() {
+        let piece = piece_of(seg);
+        let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err(&piece, u));
+        candidates.push((best, seg, j));
+    }
+    refine_top(&mut acc, SUBDIVISIONS, candidates, |seg, u| {
+        err(&piece_of(seg), u)
+    });
+    acc.finish()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The baking error by 4000 points an interval between samples (midpoint sums), the
+    /// maximum also at the keys inside (where the curve may kink).
+    fn brute_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
+        let dim = samples.dim;
+        let (mut max, mut sum, mut total) = (0.0f64, 0.0, 0.0);
+        let (mut on, mut played) = (vec![0.0; dim], vec![0.0; dim]);
+        let n = 4000;
+        for k in 0..samples.len() - 1 {
+            let (ta, tb) = (samples.times[k] as f64, samples.times[k + 1] as f64);
+            let va: Vec<f64> = samples.value(k).iter().map(|&x| x as f64).collect();
+            let vb: Vec<f64> = samples.value(k + 1).iter().map(|&x| x as f64).collect();
+            let inside = curve.keys.times.iter().filter(|&&t| t > ta && t < tb);
+            let at_keys = inside.map(|&t| (t - ta) / (tb - ta)).collect::<Vec<_>>();
+            for j in 0..n + at_keys.len() {
+                let s = match j.checked_sub(n) {
+                    None => (j as f64 + 0.5) / n as f64,
+                    Some(i) => at_keys[i],
+                };
+                curve.eval(ta + s * (tb - ta), &mut on);
+                if curve.keys.space == Space::Quaternion {
+                    crate::curve::slerp(&va, &vb, s, &mut played);
+                } else {
+                    for c in 0..dim {
+                        played[c] = va[c] + s * (vb[c] - va[c]);
+                    }
+                }
+                let e = difference(path, &played, &on);
+                max = max.max(e);
+                if j < n {
+                    sum += e * e * (tb - ta) / n as f64;
+                }
+            }
+            total += tb - ta;
+        }
+        ErrorStats {
+            max,
+            rms: (sum / total).sqrt(),
+        }
+    }
+
+    /// A Hermite curve and the LINEAR one on the same keys, 3-D (or quaternions), with keys
+    /// between the frames of a 7 fps bake.
+    fn hermite_and_linear(quaternion: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let n = 12;
+        let times: Vec<f64> = (0..n)
+            .map(|k| 0.3 * k as f64 + 0.05 * (k % 3) as f64)
+            .collect();
+        let mut values = Vec::new();
+        for k in 0..n {
+            let a = 0.4 * k as f64;
+            if quaternion {
+                let (s, c) = (0.5 * a).sin_cos();
+                let l = (1.0f64 + 0.25 * a.cos() * a.cos()).sqrt();
+                values.extend([s / l, s * 0.5 * a.cos() / l, 0.0, c].map(|x| (x as f32) as f64));
+            } else {
+                values.extend([1.0 + a.sin(), 2.0 + 0.5 * a, 1.5 + (2.0 * a).cos()]);
+            }
+        }
+        let tangents: Vec<f64> = (0..(n - 1) * 4)
+            .map(|i| 0.2 * ((i % 7) as f64 - 3.0))
+            .collect();
+        (times, values, tangents)
+    }
+
+    #[test]
+    fn hermite_fast_paths_agree_with_the_general_evaluators() {
+        for quaternion in [false, true] {
+            let (times, values, tangents) = hermite_and_linear(quaternion);
+            let dim = if quaternion { 4 } else { 3 };
+            let space = if quaternion {
+                Space::Quaternion
+            } else {
+                Space::Vector
+            };
+            let keys = crate::curve::Keys {
+                times: &times,
+                values: &values,
+                dim,
+                space,
+            };
+            let m = &tangents[..(times.len() - 1) * dim];
+            let shape = Shape::Hermite {
+                outgoing: m.to_vec(),
+                incoming: m.iter().map(|x| -0.5 * x).collect(),
+            };
+            let curve = Curve::new(keys, shape);
+            let linear = Curve::new(keys, Shape::Linear);
+            let paths: &[Path] = if quaternion {
+                &[Path::Rotation]
+            } else {
+                &[Path::Translation, Path::Scale, Path::Weights]
+            };
+            for &path in paths {
+                let fast = deviation(&curve, &linear, path);
+                let general = dense_deviation(&curve, &linear, path);
+                for (a, b) in [(fast.max, general.max), (fast.rms, general.rms)] {
+                    assert!((a - b).abs() <= 1e-12 * b, "{path:?} deviation: {a} vs {b}");
+                }
+                let rule = crate::sampling::Rule::Fps(7.0);
+                let samples = crate::sampling::bake(&curve, rule, &values);
+                let fast = baking_error(&curve, samples.view(), path);
+                let general = dense_baking_error(&curve, samples.view(), path);
+                let brute = brute_baking_error(&curve, samples.view(), path);
+                // Within the 0.05 % of the rms the module promises, the maximum to 1e-6
+                // (this curve kinks at its keys and strays by degrees: a hard case). The
+                // general path, which does not cut intervals at keys, misses by up to 0.1 %.
+                assert!(
+                    (fast.max - brute.max).abs() <= 1e-6 * brute.max,
+                    "{path:?} baking max: {} vs {} by brute force",
+                    fast.max,
+                    brute.max
+                );
+                assert!(
+                    (fast.rms - brute.rms).abs() <= 5e-4 * brute.rms,
+                    "{path:?} baking rms: {} ({} general) vs {} by brute force",
+                    fast.rms,
+                    general.rms,
+                    brute.rms
+                );
+            }
+        }
+    }
 
     #[test]
     fn hermite_pieces_are_the_curve_on_their_times() {
@@ -850,8 +1054,8 @@ mod tests {
                 (&outgoing, &incoming),
                 seg,
                 (start, end),
-                (start - 0.05, &va),
-                (end + 0.05, &vb),
+                (start - 0.05, va),
+                (end + 0.05, vb),
             );
             for j in 0..=10 {
                 let s = j as f64 / 10.0;
