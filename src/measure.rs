@@ -16,7 +16,7 @@
 //! pieces ([`baking_error`] says how). Elsewhere, the integral uses Simpson's rule on
 //! [`SUBDIVISIONS`] sub-intervals of every key segment ([`BAKING_SUBDIVISIONS`] of every
 //! interval between written samples, cut at the keys inside it for Hermite curves, whose
-//! pieces are then single cubics evaluated from their coefficients: [`HermitePiece`]); the
+//! pieces are then single cubics evaluated from their coefficients, `HermitePiece`); the
 //! maximum is taken over the same points and then
 //! refined, in the intervals whose coarse maximum comes within 2 % of the largest, by a
 //! golden-section search around their largest point, so that it is not underestimated
@@ -350,7 +350,7 @@ impl<'c, 's> BakeProbe<'c, 's> {
 /// spec plays LINEAR) strays from `curve`, in the units of `path`.
 ///
 /// Where the curve itself is LINEAR (lerp or slerp segments) the two are piecewise linear
-/// with breaks only at the curve's keys and the samples' times, and [`piecewise_error`]
+/// with breaks only at the curve's keys and the samples' times, and `piecewise_error`
 /// measures them exactly between consecutive breaks; other curves are sampled densely
 /// ([`BAKING_SUBDIVISIONS`] per interval, refined).
 pub fn baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
