@@ -217,13 +217,19 @@ impl<'a> Curve<'a> {
     /// key map to u = 0 of segment 0, after the last to u = 1 of the last segment.
     pub fn locate(&self, t: f64) -> (usize, f64) {
         let times = self.keys.times;
+        let seg = self.segment_at(t);
+        (seg, fraction(t, times[seg], times[seg + 1]))
+    }
+
+    /// The segment holding time `t` (segment 0 before the first key, the last after the
+    /// last key), by a search over every key.
+    fn segment_at(&self, t: f64) -> usize {
         let last = self.segments().saturating_sub(1);
-        let seg = times
+        self.keys
+            .times
             .partition_point(|&k| k <= t)
             .saturating_sub(1)
-            .min(last);
-        let u = ((t - times[seg]) / (times[seg + 1] - times[seg])).clamp(0.0, 1.0);
-        (seg, u)
+            .min(last)
     }
 
     /// [`Curve::eval`] for a time known to lie in or near segment `hint`: the segment is
@@ -242,19 +248,26 @@ impl<'a> Curve<'a> {
         while seg + 2 < n && t >= times[seg + 1] {
             seg += 1;
         }
-        let u = ((t - times[seg]) / (times[seg + 1] - times[seg])).clamp(0.0, 1.0);
-        self.eval_segment(seg, u, out);
+        self.eval_segment(seg, fraction(t, times[seg], times[seg + 1]), out);
     }
 
     /// P(t) at a time. The value at the last key is that key.
     pub fn eval(&self, t: f64, out: &mut [f64]) {
-        if self.keys.len() == 1 || t >= self.keys.times[self.keys.len() - 1] {
-            out.copy_from_slice(self.keys.value(self.keys.len() - 1));
-            return;
-        }
-        let (seg, u) = self.locate(t);
-        self.eval_segment(seg, u, out);
+        self.eval_near(self.segment_at(t), t, out);
     }
+}
+
+/// The parameter of time `t` between `ta` and `tb`, within [0, 1].
+#[inline(always)]
+pub fn fraction(t: f64, ta: f64, tb: f64) -> f64 {
+    ((t - ta) / (tb - ta)).clamp(0.0, 1.0)
+}
+
+/// Element `k` of `values`, `D` components an element, as an array.
+#[inline(always)]
+pub fn element<const D: usize>(values: &[f64], k: usize) -> [f64; D] {
+    let v: &[f64; D] = values[k * D..(k + 1) * D].try_into().expect("D components");
+    *v
 }
 
 /// Scales `q` to unit length (left alone if it is zero).

@@ -9,7 +9,7 @@
 //! per parameter and each segment is one block of samples; the rare segment where f32 times
 //! collide (and samples were left out) takes the general path.
 
-use crate::curve::{combine_unit, Basis, Curve, Shape, Space};
+use crate::curve::{combine_unit, element, Basis, Curve, Shape, Space};
 use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 
 /// A curve's value on one segment at one basis, as `D` components.
@@ -307,13 +307,6 @@ fn put<const D: usize>(out: &mut [f32], at: usize, v: [f64; D]) {
     }
 }
 
-#[inline(always)]
-fn key<const D: usize>(stored: &[f64], k: usize) -> [f64; D] {
-    let mut v = [0.0; D];
-    v.copy_from_slice(&stored[k * D..(k + 1) * D]);
-    v
-}
-
 /// What every kernel fills: the samples of `rule` at `times` on `curve`, with the keys
 /// copied from `stored`; `bases` are [`du_bases`] under ΔU (empty by frame rate).
 struct Target<'a> {
@@ -338,7 +331,7 @@ impl Target<'_> {
         match rule {
             Rule::Du(_) => {
                 let nb = bases.len();
-                put::<D>(out, 0, key::<D>(stored, 0));
+                put::<D>(out, 0, element::<D>(stored, 0));
                 let mut at = 1;
                 for seg in 0..key_times.len() - 1 {
                     let next_key = key_times[seg + 1] as f32;
@@ -354,7 +347,7 @@ impl Target<'_> {
                             at += 1;
                         });
                     }
-                    put::<D>(out, at, key::<D>(stored, seg + 1));
+                    put::<D>(out, at, element::<D>(stored, seg + 1));
                     at += 1;
                 }
                 debug_assert_eq!(at, times.len());
@@ -369,7 +362,7 @@ impl Target<'_> {
                 impl<K: Kernel<D>, const D: usize> Visit for Fixed<'_, '_, K, D> {
                     #[inline(always)]
                     fn key(&mut self, k: usize, _: f32) {
-                        put::<D>(self.out, self.at, key::<D>(self.stored, k));
+                        put::<D>(self.out, self.at, element::<D>(self.stored, k));
                         self.at += 1;
                     }
                     #[inline(always)]
@@ -456,14 +449,14 @@ mod tests {
             let mut out = vec![0.0; sample_times.len() * 4];
             bake_values(&curve, rule, &values, &sample_times, &mut out);
             // Independently: the curve's own slerp at each sample's parameter.
-            let mut expected: Vec<[f64; 4]> = vec![key::<4>(&values, 0)];
+            let mut expected: Vec<[f64; 4]> = vec![element::<4>(&values, 0)];
             for seg in 0..times.len() - 1 {
                 for (j, _) in du_bases(du).iter().enumerate() {
                     let u = (j + 1) as f64 * du;
                     let sign = stored_sign(&curve, &values, seg);
                     expected.push(curve.slerp_segment::<4>(seg, u).map(|x| x * sign));
                 }
-                expected.push(key::<4>(&values, seg + 1));
+                expected.push(element::<4>(&values, seg + 1));
             }
             assert_eq!(expected.len(), sample_times.len(), "ΔU {du}");
             for (k, want) in expected.iter().enumerate() {

@@ -24,8 +24,7 @@
 
 use serde::Serialize;
 
-use crate::curve::Shape;
-use crate::curve::{Arc, Curve, Space};
+use crate::curve::{element, fraction, Arc, Curve, Shape, Space};
 use crate::sampling::SampleView;
 use crate::track::Path;
 
@@ -667,10 +666,7 @@ fn sample_at<const D: usize>(samples: &SampleView<'_>, k: usize) -> [f64; D] {
 /// Key `k` of `keys`, as `D` components.
 #[inline(always)]
 fn key_at<const D: usize>(keys: &crate::curve::Keys<'_>, k: usize) -> [f64; D] {
-    let v: &[f64; D] = keys.values[k * D..(k + 1) * D]
-        .try_into()
-        .expect("D components");
-    *v
+    element(keys.values, k)
 }
 
 /// Walks the breaks of a LINEAR curve and its playback in time order: every sample, and
@@ -728,12 +724,6 @@ fn walk_breaks<const D: usize>(
         x = y;
     }
     first_err
-}
-
-/// The parameter of time `t` between `ta` and `tb`, within [0, 1].
-#[inline(always)]
-fn fraction(t: f64, ta: f64, tb: f64) -> f64 {
-    ((t - ta) / (tb - ta)).clamp(0.0, 1.0)
 }
 
 /// [`piecewise_error`] of a vector curve: between consecutive breaks the error
