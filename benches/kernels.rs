@@ -1,6 +1,6 @@
 //! Each method's sampling kernel beside a memcpy of the same output bytes, in the same run
 //! (criterion). A 3-D track of N keys (uneven times) is fitted once per method; the kernel
-//! bakes it at ΔU = 0.1 into f32 times and values in buffers allocated beforehand (as the
+//! bakes it at ΔU = 0.1 (or `KERNEL_DU`) into f32 times and values in buffers allocated beforehand (as the
 //! output buffer is), and the baseline copies as many bytes between two buffers allocated
 //! beforehand. After the measurements, the throughput ratio kernel / memcpy of each method
 //! is printed (issue 5 asks for >= 0.8).
@@ -8,6 +8,7 @@
 //!   cargo bench --bench kernels              # 100 000 keys, 1 000 001 samples a method
 //!   cargo bench --bench kernels -- --quick   # criterion's quick mode, same sizes
 //!   KERNEL_KEYS=10000 cargo bench --bench kernels -- --quick   # CI smoke run
+//!   KERNEL_KEYS=10000 KERNEL_DU=0.01 cargo bench --bench kernels   # 100 samples a segment
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -61,9 +62,9 @@ fn data(n: usize) -> Data {
     }
 }
 
-fn kernels(c: &mut Criterion, n: usize) {
+fn kernels(c: &mut Criterion, n: usize, du: f64) {
     let d = data(n);
-    let rule = Rule::Du(0.1);
+    let rule = Rule::Du(du);
     let mut group = c.benchmark_group(GROUP);
     group
         .sample_size(20)
@@ -138,8 +139,12 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(100_000);
+    let du = std::env::var("KERNEL_DU")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.1);
     let mut c = Criterion::default().configure_from_args();
-    kernels(&mut c, n);
+    kernels(&mut c, n, du);
     c.final_summary();
     // target/<profile>/deps/kernels-<hash> -> target/criterion/kernels
     let dir: PathBuf = std::env::current_exe()
@@ -158,7 +163,7 @@ fn main() {
         return; // --test or --list: nothing was measured
     };
     let copy_per_byte = copy / (3 * 4 + 4) as f64;
-    println!("\n{n} keys; kernel throughput / memcpy throughput, same run:");
+    println!("\n{n} keys, ΔU {du}; kernel throughput / memcpy throughput, same run:");
     let names = REGISTRY.iter().map(|m| (m.name(), 3)).chain([("slerp", 4)]);
     for (name, dim) in names {
         if let Some(t) = mean_ns(&dir, name) {

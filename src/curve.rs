@@ -293,12 +293,8 @@ pub fn normalize(q: &mut [f64]) {
 /// than the library call), by the library above.
 #[inline(always)]
 fn sin(x: f64) -> f64 {
-    if x.abs() <= 0.125 {
-        // The usual case (keys a few degrees apart): through x⁹ the remainder,
-        // under x¹¹/11! < 3e-17·x, is below f64's rounding.
-        let x2 = x * x;
-        let p = -1.0 / 5_040.0 + x2 * (1.0 / 362_880.0);
-        return x + x * x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * p));
+    if x.abs() <= SMALL_ANGLE {
+        return sin_small(x);
     }
     if x.abs() <= 0.5 {
         let x2 = x * x;
@@ -319,6 +315,18 @@ fn sin(x: f64) -> f64 {
     }
 }
 
+/// The angle (rad) below which [`sin`] takes its first tier.
+const SMALL_ANGLE: f64 = 0.125;
+
+/// sin x for |x| <= [`SMALL_ANGLE`] (the usual case: keys a few degrees apart): through x⁹
+/// the remainder, under x¹¹/11! < 3e-17·x, is below f64's rounding.
+#[inline(always)]
+fn sin_small(x: f64) -> f64 {
+    let x2 = x * x;
+    let p = -1.0 / 5_040.0 + x2 * (1.0 / 362_880.0);
+    x + x * x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * p))
+}
+
 /// Spherical linear interpolation along the shorter arc, as glTF 2.0 Appendix C defines it:
 /// with a = acos(|q0·q1|) and s = sign(q0·q1),
 /// `slerp = sin(a(1-u))/sin(a)·q0 + s·sin(a·u)/sin(a)·q1`; the result is normalized.
@@ -332,8 +340,6 @@ pub fn slerp(q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
 pub struct Arc {
     /// a = acos(|q0·q1|); 0 when the two are (nearly) equal.
     angle: f64,
-    /// cos a = |q0·q1|.
-    cos: f64,
     inv_sin: f64,
     /// sign(q0·q1): -1 takes q1's antipode, the shorter way.
     sign: f64,
@@ -347,7 +353,6 @@ impl Arc {
         if cos > 1.0 - 1e-12 {
             Arc {
                 angle: 0.0,
-                cos: 1.0,
                 inv_sin: 0.0,
                 sign,
             }
@@ -355,7 +360,6 @@ impl Arc {
             let angle = cos.acos();
             Arc {
                 angle,
-                cos,
                 inv_sin: 1.0 / sin(angle),
                 sign,
             }
@@ -392,28 +396,24 @@ impl Arc {
         combine_unit(w0, q0, w1, q1)
     }
 
-    /// The weights of q0 and q1 (as [`Arc::eval`] applies them) at u = ΔU, 2ΔU, ...,
-    /// `count`·ΔU, in order: one ΔU block of a segment. With θ = u·a,
-    /// sin((1-u)a)/sin a = cos θ - cot a·sin θ and sin(u·a)/sin a = sin θ / sin a, and
-    /// (cos θ, sin θ) turns by ΔU·a from one sample to the next (a complex multiplication,
-    /// whose rounding grows only linearly with the steps): six operations a sample instead
-    /// of two sine series.
+    /// The weights of q0 and q1 at each parameter of `us` (in (0, 1)), into `weights`:
+    /// exactly [`Arc::weights`] there. On an arc of at most [`SMALL_ANGLE`], where every
+    /// angle the sines see takes the first tier of [`sin`], the loop has no branch, so the
+    /// compiler vectorizes it.
     #[inline(always)]
-    pub fn for_each_step(&self, du: f64, count: usize, mut weights: impl FnMut(f64, f64)) {
-        if self.angle == 0.0 {
-            for j in 1..=count {
-                let (w0, w1) = self.weights(j as f64 * du);
-                weights(w0, w1);
+    pub fn weights_at(&self, us: &[f64], weights: &mut [[f64; 2]]) {
+        if self.angle == 0.0 || self.angle > SMALL_ANGLE {
+            for (w, &u) in weights.iter_mut().zip(us) {
+                let (w0, w1) = self.weights(u);
+                *w = [w0, w1];
             }
             return;
         }
-        let step = du * self.angle;
-        let (step_cos, step_sin) = (cos(step), sin(step));
-        let cot = self.cos * self.inv_sin;
-        let (mut c, mut s) = (1.0, 0.0);
-        for _ in 0..count {
-            (c, s) = (c * step_cos - s * step_sin, s * step_cos + c * step_sin);
-            weights(c - cot * s, self.sign * s * self.inv_sin);
+        for (w, &u) in weights.iter_mut().zip(us) {
+            *w = [
+                sin_small((1.0 - u) * self.angle) * self.inv_sin,
+                self.sign * sin_small(u * self.angle) * self.inv_sin,
+            ];
         }
     }
 }
@@ -424,19 +424,6 @@ pub fn combine_unit<const D: usize>(w0: f64, q0: &[f64; D], w1: f64, q1: &[f64; 
     let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
     normalize(&mut out);
     out
-}
-
-/// cos x for 0 <= x <= π/2, by its Taylor series through x¹⁰ below 0.125 rad (remainder
-/// under x¹²/12! < 1e-19), by the library above.
-#[inline(always)]
-fn cos(x: f64) -> f64 {
-    if x.abs() <= 0.125 {
-        let x2 = x * x;
-        let p = 1.0 / 40_320.0 - x2 * (1.0 / 3_628_800.0);
-        1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * p)))
-    } else {
-        x.cos()
-    }
 }
 
 #[cfg(test)]
@@ -544,31 +531,32 @@ mod tests {
     }
 
     #[test]
-    fn series_cosine_matches_the_library() {
-        matches_the_library(cos, f64::cos);
-    }
-
-    #[test]
-    fn arc_steps_are_the_weights_at_each_step() {
-        for angle in [0.0, 1e-5, 0.01, 0.3, 1.0, 1.5] {
+    fn arc_weights_at_many_parameters_are_the_weights_at_each() {
+        // Arcs in each tier of the sine, and none.
+        for angle in [0.0, 1e-5, 0.01, 0.125, 0.13, 0.3, 1.0, 1.5] {
             let (s, c) = f64::sin_cos(0.5 * angle);
             let q0 = [0.0, 0.0, 0.0, 1.0];
-            let q1 = [0.0, s, 0.0, c];
+            let q1 = [0.0, s, 0.0, -c];
             let arc = Arc::between(&q0, &q1);
             for du in [0.5, 0.1, 0.01, 0.001] {
-                let count = (1.0 / du) as usize - 1;
-                let mut j = 0;
-                arc.for_each_step(du, count, |w0, w1| {
-                    j += 1;
-                    let (v0, v1) = arc.weights(j as f64 * du);
-                    // Each step rounds the turning (cos, sin) by a few ulps.
-                    let tolerance = 4.0 * (j + 1) as f64 * f64::EPSILON;
-                    assert!(
-                        (w0 - v0).abs() < tolerance && (w1 - v1).abs() < tolerance,
-                        "angle {angle}, ΔU {du}, step {j}: ({w0}, {w1}) vs ({v0}, {v1})"
-                    );
-                });
-                assert_eq!(j, count);
+                let us = crate::sampling::interior_parameters(du);
+                let mut weights = vec![[f64::NAN; 2]; us.len()];
+                arc.weights_at(&us, &mut weights);
+                for (&u, w) in us.iter().zip(&weights) {
+                    let (w0, w1) = arc.weights(u);
+                    assert_eq!(*w, [w0, w1], "angle {angle}, u {u}");
+                }
+                // And those are the slerp weights, sin((1-u)a)/sin a and -sin(ua)/sin a
+                // (q1 is stored on the far hemisphere).
+                if angle > 0.0 {
+                    let a = arc.angle;
+                    for (&u, w) in us.iter().zip(&weights) {
+                        let want = [((1.0 - u) * a).sin() / a.sin(), -(u * a).sin() / a.sin()];
+                        for k in 0..2 {
+                            assert!((w[k] - want[k]).abs() < 1e-12, "angle {angle}, u {u}");
+                        }
+                    }
+                }
             }
         }
     }

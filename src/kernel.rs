@@ -9,6 +9,8 @@
 //! per parameter and each segment is one block of samples; the rare segment where f32 times
 //! collide (and samples were left out) takes the general path.
 
+use glam::Vec4;
+
 use crate::curve::{combine_unit, element, Basis, Curve, Shape, Space};
 use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 
@@ -16,8 +18,9 @@ use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 trait Kernel<const D: usize> {
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D];
 
-    /// The values at every basis of `bases` on segment `seg`, into `out` (`bases.len() * D`
-    /// floats): one block of a ΔU bake.
+    /// The values at every basis of `bases` on segment `seg`, into the first `bases.len() *
+    /// D` floats of `out`: one block of a ΔU bake. Floats after those may be overwritten
+    /// (the caller writes them afterwards).
     #[inline(always)]
     fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
         for (slot, b) in out.chunks_exact_mut(D).zip(bases) {
@@ -29,36 +32,74 @@ trait Kernel<const D: usize> {
     }
 }
 
-/// A block of a vector segment as `Σ_i w_i(u)·V_i` over four vectors of up to four
-/// components, in f32 lanes: four multiply-adds a sample whatever D is, which is what lets
-/// a ΔU bake run near memory speed. (Accurate to a few f32 ulps of the largest |V_i|; the
-/// baking error in the report is measured on these very samples.)
-#[inline(always)]
-fn weighted_block<const D: usize>(weights: &[[f32; 4]], v: &[[f32; 4]; 4], out: &mut [f32]) {
-    for (slot, w) in out.chunks_exact_mut(D).zip(weights) {
-        let mut r = [0.0f32; 4];
-        for c in 0..4 {
-            r[c] = w[0] * v[0][c] + w[1] * v[1][c] + w[2] * v[2][c] + w[3] * v[3][c];
+/// The weights of `N` terms at each interior parameter of a ΔU segment, each repeated over
+/// four f32 lanes: a sample of up to four components is then `N` whole-lane multiplies
+/// and `N - 1` adds, whatever its number of components, which is what lets a ΔU bake run
+/// near memory speed.
+struct BlockWeights<const N: usize> {
+    per_sample: Vec<[Vec4; N]>,
+}
+
+impl<const N: usize> BlockWeights<N> {
+    fn new(bases: &[Basis], weights: impl Fn(&Basis) -> [f64; N]) -> Self {
+        let per_sample = bases
+            .iter()
+            .map(|b| weights(b).map(|w| Vec4::splat(w as f32)))
+            .collect();
+        BlockWeights { per_sample }
+    }
+
+    /// `Σ_i w_i(u_j)·terms[i][c]` into `out[j·D + c]` for every sample j of a block, the
+    /// terms' components in four lanes (zero past `D`). In f32: accurate to a few ulps of
+    /// the largest |term| (the baking error in the report is measured on these very
+    /// samples); each float is `((w0·t0 + w1·t1) + w2·t2) + w3·t3`.
+    ///
+    /// Each sample is stored as four lanes while `out` has room, the lanes past `D` landing
+    /// where the next sample, or whatever follows the block, is written afterwards.
+    #[inline(always)]
+    fn block<const D: usize>(&self, terms: &[Vec4; N], out: &mut [f32]) {
+        // The samples whose four lanes fit in `out`, then the rest component by component.
+        let fit = (out.len() + D).saturating_sub(4) / D;
+        let (whole, rest) = self.per_sample.split_at(fit.min(self.per_sample.len()));
+        let mut at = 0;
+        for w in whole {
+            let lanes: &mut [f32; 4] = (&mut out[at..at + 4]).try_into().expect("four lanes");
+            *lanes = weighted_sum(w, terms);
+            at += D;
         }
-        slot.copy_from_slice(&r[..D]);
+        for w in rest {
+            out[at..at + D].copy_from_slice(&weighted_sum(w, terms)[..D]);
+            at += D;
+        }
     }
 }
 
-/// Up to four components of `values` from `at`, in f32 lanes (the rest zero).
+/// `Σ_i w[i]·terms[i]`, summed from the first term.
 #[inline(always)]
-fn lanes<const D: usize>(values: &[f64], at: usize) -> [f32; 4] {
-    let mut r = [0.0f32; 4];
-    for c in 0..D {
-        r[c] = values[at + c] as f32;
+fn weighted_sum<const N: usize>(w: &[Vec4; N], terms: &[Vec4; N]) -> [f32; 4] {
+    let mut sum = w[0] * terms[0];
+    for i in 1..N {
+        sum += w[i] * terms[i];
     }
-    r
+    sum.to_array()
+}
+
+/// Key `k` of `values` (`D` components each) in four f32 lanes, zero past `D`.
+#[inline(always)]
+fn key_lanes<const D: usize>(values: &[f64], k: usize) -> Vec4 {
+    let key = element::<D>(values, k);
+    let mut lanes = [0.0f32; 4];
+    for c in 0..D {
+        lanes[c] = key[c] as f32;
+    }
+    Vec4::from_array(lanes)
 }
 
 /// Eq. 1 on vector keys.
 struct LinearVector<'a> {
     values: &'a [f64],
-    /// (1 - u, u, 0, 0) at each ΔU parameter.
-    weights: Vec<[f32; 4]>,
+    /// (1 - u, u) at each ΔU parameter.
+    weights: BlockWeights<2>,
 }
 
 impl<const D: usize> Kernel<D> for LinearVector<'_> {
@@ -74,14 +115,11 @@ impl<const D: usize> Kernel<D> for LinearVector<'_> {
 
     #[inline(always)]
     fn block(&mut self, seg: usize, _: &[Basis], out: &mut [f32]) {
-        let z = [0.0; 4];
         let v = [
-            lanes::<D>(self.values, seg * D),
-            lanes::<D>(self.values, (seg + 1) * D),
-            z,
-            z,
+            key_lanes::<D>(self.values, seg),
+            key_lanes::<D>(self.values, seg + 1),
         ];
-        weighted_block::<D>(&self.weights, &v, out);
+        self.weights.block::<D>(&v, out);
     }
 }
 
@@ -91,7 +129,7 @@ struct HermiteVector<'a> {
     outgoing: &'a [f64],
     incoming: &'a [f64],
     /// (h00, h01, h10, h11) of eq. 7 at each ΔU parameter.
-    weights: Vec<[f32; 4]>,
+    weights: BlockWeights<4>,
 }
 
 impl<const D: usize> Kernel<D> for HermiteVector<'_> {
@@ -110,12 +148,12 @@ impl<const D: usize> Kernel<D> for HermiteVector<'_> {
     #[inline(always)]
     fn block(&mut self, seg: usize, _: &[Basis], out: &mut [f32]) {
         let v = [
-            lanes::<D>(self.values, seg * D),
-            lanes::<D>(self.values, (seg + 1) * D),
-            lanes::<D>(self.outgoing, seg * D),
-            lanes::<D>(self.incoming, seg * D),
+            key_lanes::<D>(self.values, seg),
+            key_lanes::<D>(self.values, seg + 1),
+            key_lanes::<D>(self.outgoing, seg),
+            key_lanes::<D>(self.incoming, seg),
         ];
-        weighted_block::<D>(&self.weights, &v, out);
+        self.weights.block::<D>(&v, out);
     }
 }
 
@@ -124,6 +162,9 @@ impl<const D: usize> Kernel<D> for HermiteVector<'_> {
 struct Slerp<'c> {
     curve: &'c Curve<'c>,
     signs: StoredSigns<'c>,
+    /// The ΔU parameters, and room for each segment's weights at them.
+    us: Vec<f64>,
+    weights: Vec<[f64; 2]>,
 }
 
 /// The sign of each segment's samples ([`stored_sign`]), found once a segment.
@@ -158,26 +199,19 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
         self.curve.slerp_segment::<D>(seg, b.u).map(|x| x * sign)
     }
 
-    /// Under ΔU the parameters are ΔU, 2ΔU, ...: the arc's weights by
-    /// [`crate::curve::Arc::for_each_step`].
+    /// Under ΔU: the arc's weights at every parameter first ([`crate::curve::Arc::weights_at`],
+    /// a loop without branches), then the samples.
     #[inline(always)]
-    fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
-        let Some(first) = bases.first() else { return };
+    fn block(&mut self, seg: usize, _: &[Basis], out: &mut [f32]) {
         let sign = self.signs.of(seg);
         let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
-        let mut slots = out.chunks_exact_mut(D);
-        arc.for_each_step(
-            first.u,
-            bases.len(),
-            #[inline(always)]
-            |w0, w1| {
-                let v = combine_unit(w0, q0, w1, q1);
-                let slot = slots.next().expect("a slot per basis");
-                for c in 0..D {
-                    slot[c] = (v[c] * sign) as f32;
-                }
-            },
-        );
+        arc.weights_at(&self.us, &mut self.weights);
+        for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
+            let v = combine_unit(w[0], q0, w[1], q1);
+            for c in 0..D {
+                slot[c] = (v[c] * sign) as f32;
+            }
+        }
     }
 }
 
@@ -229,27 +263,33 @@ pub fn bake_values(curve: &Curve<'_>, rule: Rule, stored: &[f64], times: &[f32],
         times.len() * curve.dim(),
         "one value per sample and component"
     );
-    match curve.dim() {
-        1 => by_shape::<1>(curve, rule, stored, times, out),
-        2 => by_shape::<2>(curve, rule, stored, times, out),
-        3 => by_shape::<3>(curve, rule, stored, times, out),
-        4 => by_shape::<4>(curve, rule, stored, times, out),
-        _ => {
-            // Weights of many morph targets: one target at a time would need the keys
-            // regrouped, so go component-generic (the curve's evaluator, one sample at a time).
-            let mut scratch = vec![0.0; curve.dim()];
-            let mut writer = DynamicWriter {
-                curve,
-                stored,
-                out,
-                at: 0,
-                scratch: &mut scratch,
-            };
-            walk(curve.keys.times, rule, &mut writer);
-        }
+    let dim = curve.dim();
+    if (1..=4).contains(&dim) {
+        crate::lanes::widest(
+            #[inline(always)]
+            || match dim {
+                1 => by_shape::<1>(curve, rule, stored, times, out),
+                2 => by_shape::<2>(curve, rule, stored, times, out),
+                3 => by_shape::<3>(curve, rule, stored, times, out),
+                _ => by_shape::<4>(curve, rule, stored, times, out),
+            },
+        )
+    } else {
+        // Weights of many morph targets: one target at a time would need the keys
+        // regrouped, so go component-generic (the curve's evaluator, one sample at a time).
+        let mut scratch = vec![0.0; dim];
+        let mut writer = DynamicWriter {
+            curve,
+            stored,
+            out,
+            at: 0,
+            scratch: &mut scratch,
+        };
+        walk(curve.keys.times, rule, &mut writer);
     }
 }
 
+#[inline(always)]
 fn by_shape<const D: usize>(
     curve: &Curve<'_>,
     rule: Rule,
@@ -270,14 +310,13 @@ fn by_shape<const D: usize>(
         stored,
         times,
     };
-    let f32_weights = |w: fn(&Basis) -> [f64; 4]| bases.iter().map(move |b| w(b).map(|x| x as f32));
     match (&curve.shape, curve.keys.space) {
         (Shape::Linear, Space::Vector) => {
-            let weights = f32_weights(|b| [1.0 - b.u, b.u, 0.0, 0.0]).collect();
+            let weights = BlockWeights::new(&bases, |b| [1.0 - b.u, b.u]);
             target.fill::<D>(&mut LinearVector { values, weights }, out)
         }
         (Shape::Hermite { outgoing, incoming }, Space::Vector) => {
-            let weights = f32_weights(Basis::weights).collect();
+            let weights = BlockWeights::new(&bases, Basis::weights);
             let mut kernel = HermiteVector {
                 values,
                 outgoing,
@@ -287,8 +326,13 @@ fn by_shape<const D: usize>(
             target.fill::<D>(&mut kernel, out)
         }
         (Shape::Linear, Space::Quaternion) => {
-            let signs = StoredSigns::new(curve, stored);
-            target.fill::<D>(&mut Slerp { curve, signs }, out)
+            let mut kernel = Slerp {
+                curve,
+                signs: StoredSigns::new(curve, stored),
+                us: bases.iter().map(|b| b.u).collect(),
+                weights: vec![[0.0; 2]; bases.len()],
+            };
+            target.fill::<D>(&mut kernel, out)
         }
         _ => {
             let signs = StoredSigns::new(curve, stored);
@@ -319,6 +363,7 @@ struct Target<'a> {
 
 impl Target<'_> {
     /// Fills `out` by `kernel`.
+    #[inline(always)]
     fn fill<const D: usize>(&self, kernel: &mut impl Kernel<D>, out: &mut [f32]) {
         let Target {
             curve,
@@ -337,7 +382,7 @@ impl Target<'_> {
                     let next_key = key_times[seg + 1] as f32;
                     if times.get(at + nb) == Some(&next_key) {
                         // Every interior sample was kept: one block.
-                        kernel.block(seg, bases, &mut out[at * D..(at + nb) * D]);
+                        kernel.block(seg, bases, &mut out[at * D..]);
                         at += nb;
                     } else {
                         // Some f32 times collided: the samples the rule kept, one by one.
@@ -433,6 +478,137 @@ mod tests {
         (times.collect(), values)
     }
 
+    /// Everything the rule samples, by the walk (not the blocks): keys from `stored`,
+    /// interior samples by the curve's own f64 evaluator.
+    fn walked(curve: &Curve<'_>, rule: Rule, stored: &[f64]) -> Vec<f64> {
+        struct Walked<'a> {
+            curve: &'a Curve<'a>,
+            stored: &'a [f64],
+            out: Vec<f64>,
+        }
+        impl Visit for Walked<'_> {
+            fn key(&mut self, k: usize, _: f32) {
+                let d = self.curve.dim();
+                self.out.extend_from_slice(&self.stored[k * d..(k + 1) * d]);
+            }
+            fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
+                let mut v = vec![0.0; self.curve.dim()];
+                self.curve.eval_basis(seg, b, &mut v);
+                self.out.extend(v);
+            }
+        }
+        let mut walk_out = Walked {
+            curve,
+            stored,
+            out: Vec::new(),
+        };
+        walk(curve.keys.times, rule, &mut walk_out);
+        walk_out.out
+    }
+
+    #[test]
+    fn vector_blocks_match_the_curve_sample_by_sample() {
+        let mut rng = crate::rng::SplitMix64::new(11);
+        // Uneven times, and two keys closer than f32 tells apart at t ≈ 1000 (the rule
+        // drops samples there, so that segment takes the one-by-one path between blocks).
+        let mut times = vec![1000.0];
+        for k in 1..40 {
+            let gap = if k == 17 {
+                1e-9
+            } else {
+                0.01 + 0.05 * rng.next_f64()
+            };
+            times.push(times[k - 1] + gap);
+        }
+        let n = times.len();
+        for dim in 1..=4 {
+            let values: Vec<f64> = (0..n * dim)
+                .map(|_| (10.0 * (rng.next_f64() - 0.5)) as f32 as f64)
+                .collect();
+            let tangents: Vec<Vec<f64>> = (0..2)
+                .map(|_| (0..(n - 1) * dim).map(|_| rng.next_f64() - 0.5).collect())
+                .collect();
+            let keys = Keys::new(&times, &values, dim);
+            let shapes = [
+                Shape::Linear,
+                Shape::Hermite {
+                    outgoing: tangents[0].clone(),
+                    incoming: tangents[1].clone(),
+                },
+            ];
+            for shape in shapes {
+                let curve = Curve::new(keys, shape);
+                for du in [1.0, 0.5, 0.3, 0.1, 0.01] {
+                    let rule = Rule::Du(du);
+                    let times32 = sample_times(&times, rule);
+                    let mut out = vec![f32::NAN; times32.len() * dim];
+                    bake_values(&curve, rule, &values, &times32, &mut out);
+                    let want = walked(&curve, rule, &values);
+                    assert_eq!(want.len(), out.len(), "dim {dim}, ΔU {du}");
+                    for (k, (got, want)) in out.iter().zip(&want).enumerate() {
+                        // f32 sums of four products of terms up to 5 and weights up to
+                        // 1.2: a few f32 ulps of 6.
+                        assert!(
+                            (*got as f64 - want).abs() <= 4e-6,
+                            "dim {dim}, ΔU {du}, float {k}: {got} vs {want}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_wide_build_writes_the_same_bits() {
+        // `bake_values` runs the AVX2 build where the CPU has it; `by_shape` called here is
+        // the baseline build. Same operations in the same order: the same floats.
+        let (times, quaternions) = rotations();
+        let values: Vec<f64> = (0..times.len() * 3)
+            .map(|k| (k as f64 * 0.37).sin())
+            .collect();
+        let tangents = vec![0.25; (times.len() - 1) * 3];
+        let vectors = Keys::new(&times, &values, 3);
+        let rotation_keys = Keys {
+            times: &times,
+            values: &quaternions,
+            dim: 4,
+            space: Space::Quaternion,
+        };
+        let curves = [
+            (Curve::new(vectors, Shape::Linear), &values),
+            (
+                Curve::new(
+                    vectors,
+                    Shape::Hermite {
+                        outgoing: tangents.clone(),
+                        incoming: tangents.clone(),
+                    },
+                ),
+                &values,
+            ),
+            (Curve::new(rotation_keys, Shape::Linear), &quaternions),
+        ];
+        for (curve, stored) in &curves {
+            for rule in [Rule::Du(0.1), Rule::Du(0.03), Rule::Fps(30.0)] {
+                let times32 = sample_times(&times, rule);
+                let mut wide = vec![0.0f32; times32.len() * curve.dim()];
+                let mut baseline = wide.clone();
+                bake_values(curve, rule, stored, &times32, &mut wide);
+                match curve.dim() {
+                    3 => by_shape::<3>(curve, rule, stored, &times32, &mut baseline),
+                    _ => by_shape::<4>(curve, rule, stored, &times32, &mut baseline),
+                }
+                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&wide),
+                    bits(&baseline),
+                    "{rule:?}, dim {}",
+                    curve.dim()
+                );
+            }
+        }
+    }
+
     #[test]
     fn slerp_blocks_match_slerp_sample_by_sample() {
         let (times, values) = rotations();
@@ -459,15 +635,10 @@ mod tests {
                 expected.push(element::<4>(&values, seg + 1));
             }
             assert_eq!(expected.len(), sample_times.len(), "ΔU {du}");
+            // The same weights, the same sums: the same floats.
             for (k, want) in expected.iter().enumerate() {
-                for c in 0..4 {
-                    let got = out[4 * k + c] as f64;
-                    assert!(
-                        (got - want[c]).abs() <= 1.5e-7,
-                        "ΔU {du}, sample {k}, component {c}: {got} vs {}",
-                        want[c]
-                    );
-                }
+                let want = want.map(|x| x as f32);
+                assert_eq!(out[4 * k..4 * k + 4], want, "ΔU {du}, sample {k}");
             }
         }
     }

@@ -30,6 +30,7 @@ pub mod error;
 pub mod glb;
 pub mod inspect;
 pub mod kernel;
+mod lanes;
 pub mod load;
 pub mod measure;
 pub mod methods;

@@ -167,28 +167,71 @@ pub fn sample_times_into(key_times: &[f64], rule: Rule, out: &mut Vec<f32>) {
         walk(key_times, rule, out);
         return;
     };
-    // Each segment's interior times as one block (a loop the compiler vectorizes), kept
-    // when they increase strictly between the two keys, as the rule then keeps them all;
-    // otherwise (f32 times colliding) the segment is redone by the rule, sample by sample.
     let bases = du_bases(du);
+    crate::lanes::widest(
+        #[inline(always)]
+        || du_times(key_times, &bases, out),
+    )
+}
+
+/// The smallest step between the parameters 0, `us`..., 1 of a ΔU segment.
+fn smallest_gap(us: &[f64]) -> f64 {
+    let mut gap: f64 = 1.0;
+    let mut before = 0.0;
+    for &u in us.iter().chain([&1.0]) {
+        gap = gap.min(u - before);
+        before = u;
+    }
+    gap
+}
+
+/// Two f32 ulps of `m` or more: exact times this far apart, at most `m` in magnitude,
+/// still increase strictly once rounded to f32 (each moves by at most half an ulp; the
+/// f64 arithmetic that gets them there is a billion times finer).
+const F32_SEPARATION: f64 = 1.0 / (1u32 << 22) as f64;
+
+/// The ΔU sample times over `key_times`, `bases` at the interior parameters, into `out`
+/// (empty).
+#[inline(always)]
+fn du_times(key_times: &[f64], bases: &[Basis], out: &mut Vec<f32>) {
+    let us: Vec<f64> = bases.iter().map(|b| b.u).collect();
+    let gap = smallest_gap(&us);
+    // Written by index into spare capacity for every sample the rule can keep, then the
+    // length set once: `push` and `extend` keep the length up to date at every element,
+    // which keeps the compiler from vectorizing.
+    let most = 1 + (key_times.len() - 1) * (us.len() + 1);
+    out.reserve(most);
+    let spare = &mut out.spare_capacity_mut()[..most];
     let mut last = key_times[0] as f32;
-    out.push(last);
+    spare[0].write(last);
+    let mut at = 1;
     for seg in 0..key_times.len() - 1 {
-        let (t0, h) = (key_times[seg], key_times[seg + 1] - key_times[seg]);
-        let next_key = key_times[seg + 1] as f32;
-        let start = out.len();
-        out.extend(bases.iter().map(|b| (t0 + b.u * h) as f32));
-        let block = &out[start..];
-        let increasing = block.first().is_none_or(|&t| t > last)
-            && block.last().is_none_or(|&t| t < next_key)
-            && block.windows(2).all(|w| w[0] < w[1]);
-        if !increasing {
-            out.truncate(start);
-            du_interior(&bases, t0, h, next_key, last, |_, t| out.push(t));
+        let (t0, t1) = (key_times[seg], key_times[seg + 1]);
+        let h = t1 - t0;
+        let next_key = t1 as f32;
+        // max(|t0|, |t1|), as the times increase.
+        let largest = if t1 > -t0 { t1 } else { -t0 };
+        if h * gap > F32_SEPARATION * largest {
+            // The rounded times increase strictly between the two keys, so the rule keeps
+            // them all: one block.
+            for (slot, u) in spare[at..at + us.len()].iter_mut().zip(&us) {
+                slot.write((t0 + u * h) as f32);
+            }
+            at += us.len();
+        } else {
+            // Keys too close for f32 to tell every sample apart: the rule, sample by sample.
+            du_interior(bases, t0, h, next_key, last, |_, t| {
+                spare[at].write(t);
+                at += 1;
+            });
         }
-        out.push(next_key);
+        spare[at].write(next_key);
+        at += 1;
         last = next_key;
     }
+    // SAFETY: `spare[..at]`, the `at` elements past the length (zero: `out` was cleared),
+    // were all written above.
+    unsafe { out.set_len(at) };
 }
 
 /// The basis at each interior parameter of a ΔU segment.
