@@ -376,9 +376,25 @@ impl Target<'_> {
         match rule {
             Rule::Du(_) => {
                 let nb = bases.len();
+                let segments = key_times.len() - 1;
                 put::<D>(out, 0, element::<D>(stored, 0));
+                if times.len() == 1 + segments * (nb + 1) {
+                    // No segment lost a sample to colliding f32 times (each has at most
+                    // nb + 1): one block and its end key after another, nothing to check.
+                    let mut at = D;
+                    for (seg, key) in stored[D..].chunks_exact(D).enumerate() {
+                        kernel.block(seg, bases, &mut out[at..]);
+                        at += nb * D;
+                        for (slot, x) in out[at..at + D].iter_mut().zip(key) {
+                            *slot = *x as f32;
+                        }
+                        at += D;
+                    }
+                    debug_assert_eq!(at, out.len());
+                    return;
+                }
                 let mut at = 1;
-                for seg in 0..key_times.len() - 1 {
+                for seg in 0..segments {
                     let next_key = key_times[seg + 1] as f32;
                     if times.get(at + nb) == Some(&next_key) {
                         // Every interior sample was kept: one block.
@@ -509,17 +525,24 @@ mod tests {
     #[test]
     fn vector_blocks_match_the_curve_sample_by_sample() {
         let mut rng = crate::rng::SplitMix64::new(11);
-        // Uneven times, and two keys closer than f32 tells apart at t ≈ 1000 (the rule
-        // drops samples there, so that segment takes the one-by-one path between blocks).
-        let mut times = vec![1000.0];
-        for k in 1..40 {
-            let gap = if k == 17 {
-                1e-9
-            } else {
-                0.01 + 0.05 * rng.next_f64()
-            };
-            times.push(times[k - 1] + gap);
+        // Uneven times; in the second series two keys closer than f32 tells apart at t ≈
+        // 1000 (the rule drops samples there, so that segment takes the one-by-one path
+        // between blocks).
+        for close in [None, Some(17)] {
+            let mut times = vec![1000.0];
+            for k in 1..40 {
+                let gap = if Some(k) == close {
+                    1e-9
+                } else {
+                    0.01 + 0.05 * rng.next_f64()
+                };
+                times.push(times[k - 1] + gap);
+            }
+            blocks_match_the_curve(&times, &mut rng);
         }
+    }
+
+    fn blocks_match_the_curve(times: &[f64], rng: &mut crate::rng::SplitMix64) {
         let n = times.len();
         for dim in 1..=4 {
             let values: Vec<f64> = (0..n * dim)
@@ -528,7 +551,7 @@ mod tests {
             let tangents: Vec<Vec<f64>> = (0..2)
                 .map(|_| (0..(n - 1) * dim).map(|_| rng.next_f64() - 0.5).collect())
                 .collect();
-            let keys = Keys::new(&times, &values, dim);
+            let keys = Keys::new(times, &values, dim);
             let shapes = [
                 Shape::Linear,
                 Shape::Hermite {
@@ -540,7 +563,7 @@ mod tests {
                 let curve = Curve::new(keys, shape);
                 for du in [1.0, 0.5, 0.3, 0.1, 0.01] {
                     let rule = Rule::Du(du);
-                    let times32 = sample_times(&times, rule);
+                    let times32 = sample_times(times, rule);
                     let mut out = vec![f32::NAN; times32.len() * dim];
                     bake_values(&curve, rule, &values, &times32, &mut out);
                     let want = walked(&curve, rule, &values);

@@ -194,6 +194,7 @@ const F32_SEPARATION: f64 = 1.0 / (1u32 << 22) as f64;
 /// (empty).
 #[inline(always)]
 fn du_times(key_times: &[f64], bases: &[Basis], out: &mut Vec<f32>) {
+    debug_assert!(out.is_empty());
     let us: Vec<f64> = bases.iter().map(|b| b.u).collect();
     let gap = smallest_gap(&us);
     // Written by index into spare capacity for every sample the rule can keep, then the
