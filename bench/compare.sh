@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # End to end against gltfpack: builds the big assets with tools/make_big_anim.py, runs
-# `gltf-resample resample IN -o OUT --paths all --method source --fps 120` and
-# `gltfpack -i IN -o OUT -af 120 -noq` alternately, and prints the median wall time and peak
-# memory of each and their ratios. Needs gltfpack (Debian: apt-get install gltfpack).
+# `gltf-resample resample IN -o OUT --paths all --method source --fps 120` (which measures
+# both errors of every channel for the summary it prints), the same with `-q` (nothing
+# printed, so nothing measured) and `gltfpack -i IN -o OUT -af 120 -noq` alternately, and
+# prints the median wall time and peak memory of each and their ratios to gltfpack's.
+# Needs gltfpack (Debian: apt-get install gltfpack).
 #
 #   bash bench/compare.sh            # 3000 and 30000 keys a channel, 5 runs each
 #   bash bench/compare.sh --quick    # 300 keys, 2 runs (CI smoke run)
@@ -20,26 +22,32 @@ trap 'rm -rf "$tmp"' EXIT
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 
-printf '%-8s %-10s %12s %12s\n' keys tool "wall (s)" "peak (MiB)"
+printf '%-8s %-16s %12s %12s\n' keys tool "wall (s)" "peak (MiB)"
 for keys in $sizes; do
   in="$tmp/big$keys.glb"
   python3 tools/make_big_anim.py "$in" --nodes 100 --keys "$keys" --jitter 0.3
-  : > "$tmp/ours" ; : > "$tmp/gltfpack"
+  : > "$tmp/ours" ; : > "$tmp/ours-q" ; : > "$tmp/gltfpack"
   for _ in $(seq "$runs"); do
     /usr/bin/time -f "%e %M" -o "$tmp/t" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
-      --paths all --method source --fps 120 -q
+      --paths all --method source --fps 120 2>/dev/null
     cat "$tmp/t" >> "$tmp/ours"
+    /usr/bin/time -f "%e %M" -o "$tmp/t" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
+      --paths all --method source --fps 120 -q
+    cat "$tmp/t" >> "$tmp/ours-q"
     /usr/bin/time -f "%e %M" -o "$tmp/t" gltfpack -i "$in" -o "$tmp/gltfpack.glb" -af 120 -noq >/dev/null
     cat "$tmp/t" >> "$tmp/gltfpack"
   done
-  for tool in ours gltfpack; do
+  for tool in ours ours-q gltfpack; do
     wall=$(cut -d' ' -f1 "$tmp/$tool" | median)
     mem=$(cut -d' ' -f2 "$tmp/$tool" | median)
-    printf '%-8s %-10s %12.2f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
-    eval "${tool}_wall=$wall ${tool}_mem=$mem"
+    printf '%-8s %-16s %12.2f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
+    eval "${tool//-/_}_wall=$wall ${tool//-/_}_mem=$mem"
   done
-  printf '%-8s %-10s %12.2fx %11.2fx   (input %s MB)\n' "$keys" "ratio" \
-    "$(awk -v a="$ours_wall" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" \
-    "$(awk -v a="$ours_mem" -v b="$gltfpack_mem" 'BEGIN {print a / b}')" \
-    "$(($(stat -c %s "$in") / 1000000))"
+  for tool in ours ours_q; do
+    wall_var="${tool}_wall" mem_var="${tool}_mem"
+    printf '%-8s %-16s %12.2fx %11.2fx   (input %s MB)\n' "$keys" "${tool//_/-}/gltfpack" \
+      "$(awk -v a="${!wall_var}" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" \
+      "$(awk -v a="${!mem_var}" -v b="$gltfpack_mem" 'BEGIN {print a / b}')" \
+      "$(($(stat -c %s "$in") / 1000000))"
+  done
 done

@@ -290,6 +290,9 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         ends: args.ends,
         steps: args.steps,
         skip_invalid: args.skip_invalid,
+        // The errors are only measured to be seen: in the table (not with --quiet, and
+        // batch mode shows totals only) or in the report.
+        measure: args.report.is_some() || !(args.quiet || batch),
     };
     if batch {
         return resample_batch(

@@ -50,6 +50,11 @@ pub struct Options {
     /// Carry channels with invalid animation data over unchanged (listed under `skipped`,
     /// with the reason) instead of failing.
     pub skip_invalid: bool,
+    /// Measure both errors of every channel, which the report holds. Off, they are left
+    /// at zero: for runs whose report nobody sees (`--quiet` with no `--report`; batch
+    /// mode with no `--report`), where measuring would be most of the work. The output
+    /// file is the same either way.
+    pub measure: bool,
 }
 
 /// A file to write.
@@ -620,6 +625,7 @@ fn bake_channel(
             &curve,
             samples.view(),
             ErrorStats::default(),
+            options.measure,
         );
         return Ok((row, samples.values));
     }
@@ -636,18 +642,27 @@ fn bake_channel(
     };
     let path = track.location.path;
     // `source` is the reference itself.
-    let deviation = if method.name() == SourceInterpolation.name() {
+    let deviation = if method.name() == SourceInterpolation.name() || !options.measure {
         ErrorStats::default()
     } else {
         let source = SourceInterpolation.fit(&Input::from_track(&track, Ends::Paper))?;
         measure::deviation(&curve, &source, path)
     };
     let ends = method.uses_ends().then_some(input.ends);
-    let row = report_row(&track, method.name(), ends, &curve, samples, deviation);
+    let row = report_row(
+        &track,
+        method.name(),
+        ends,
+        &curve,
+        samples,
+        deviation,
+        options.measure,
+    );
     Ok((row, values))
 }
 
-/// The report's row for a channel baked from `curve` into `samples`.
+/// The report's row for a channel baked from `curve` into `samples` (its baking error
+/// measured if `measure`).
 fn report_row(
     track: &Track,
     method: &str,
@@ -655,8 +670,14 @@ fn report_row(
     curve: &Curve<'_>,
     samples: SampleView<'_>,
     deviation: ErrorStats,
+    measure: bool,
 ) -> ChannelReport {
     let path = track.location.path;
+    let baking_error = if measure {
+        measure::baking_error(curve, samples, path)
+    } else {
+        ErrorStats::default()
+    };
     ChannelReport {
         id: ChannelId::new(&track.location, track.interpolation),
         method: method.to_string(),
@@ -666,7 +687,7 @@ fn report_row(
         start: track.times[0],
         end: track.times[track.len() - 1],
         units: report::units(path),
-        baking_error: measure::baking_error(curve, samples, path),
+        baking_error,
         deviation_from_source: deviation,
     }
 }

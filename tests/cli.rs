@@ -150,6 +150,43 @@ fn quiet_prints_nothing() {
     assert!(o.stderr.is_empty() && o.stdout.is_empty());
 }
 
+/// With `--quiet` and no `--report` nobody sees the errors, so they are not measured
+/// (most of the work); the output must not change, and `--report` still gets them measured.
+#[test]
+fn quiet_runs_write_the_same_file_and_measure_only_for_a_report() {
+    let dir = out_dir("quiet-measure");
+    let fox = testdata("Fox.glb");
+    let args = [
+        fox.to_str().unwrap(),
+        "--method",
+        "cm",
+        "--paths",
+        "all",
+        "--du",
+        "0.25",
+        "-q",
+    ];
+    let unseen = dir.join("unseen.glb");
+    resample_ok(&args, &unseen);
+    let reported = dir.join("reported.glb");
+    let (o, report) = resample_reported(&fox, &reported, &args[1..]);
+    assert!(o.stderr.is_empty() && o.stdout.is_empty());
+    assert_eq!(
+        std::fs::read(&unseen).unwrap(),
+        std::fs::read(&reported).unwrap()
+    );
+    let channels = report["channels"].as_array().unwrap();
+    let measured = |field: &str| {
+        channels
+            .iter()
+            .filter(|c| c[field]["max"].as_f64().unwrap() > 0.0)
+            .count()
+    };
+    // cm moves every channel off its LINEAR source, and baking at ΔU 0.25 costs something.
+    assert_eq!(measured("deviation_from_source"), channels.len());
+    assert_eq!(measured("baking_error"), channels.len());
+}
+
 /// The summary's table ranks the channels by what the user should look at first: with
 /// `--method source` nothing deviates, so by the baking error, largest first.
 #[test]

@@ -24,6 +24,7 @@ fuzz_target!(|data: &[u8]| {
         ends: Ends::Auto,
         steps: if selector & 8 == 0 { Steps::Keep } else { Steps::Bake },
         skip_invalid: selector & 32 != 0,
+        measure: selector & 64 == 0,
     };
     let out = if selector & 16 == 0 { "out.glb" } else { "out.gltf" };
     let _ = run_asset(&asset, FsPath::new(out), &options);
