@@ -518,18 +518,6 @@ mod tests {
         }
     }
 
-    /// `ours` within two ulps of `library`'s value over [0, π/2].
-    fn matches_the_library(ours: fn(f64) -> f64, library: fn(f64) -> f64) {
-        for k in 0..=2000 {
-            let x = k as f64 * (std::f64::consts::FRAC_PI_2 / 2000.0);
-            let (got, want) = (ours(x), library(x));
-            assert!(
-                (got - want).abs() <= 2.0 * f64::EPSILON * want.max(1e-300),
-                "{x}: {got} vs {want}"
-            );
-        }
-    }
-
     #[test]
     fn arc_weights_at_many_parameters_are_the_weights_at_each() {
         // Arcs in each tier of the sine, and none.
@@ -563,7 +551,14 @@ mod tests {
 
     #[test]
     fn series_sine_matches_the_library() {
-        matches_the_library(sin, f64::sin);
+        for k in 0..=2000 {
+            let x = k as f64 * (std::f64::consts::FRAC_PI_2 / 2000.0);
+            let (got, want) = (sin(x), x.sin());
+            assert!(
+                (got - want).abs() <= 2.0 * f64::EPSILON * want.max(1e-300),
+                "{x}: {got} vs {want}"
+            );
+        }
     }
 
     #[test]

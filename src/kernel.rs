@@ -381,16 +381,14 @@ impl Target<'_> {
                 if times.len() == 1 + segments * (nb + 1) {
                     // No segment lost a sample to colliding f32 times (each has at most
                     // nb + 1): one block and its end key after another, nothing to check.
-                    let mut at = D;
-                    for (seg, key) in stored[D..].chunks_exact(D).enumerate() {
-                        kernel.block(seg, bases, &mut out[at..]);
-                        at += nb * D;
-                        for (slot, x) in out[at..at + D].iter_mut().zip(key) {
-                            *slot = *x as f32;
-                        }
-                        at += D;
+                    let mut at = 1;
+                    for seg in 0..segments {
+                        kernel.block(seg, bases, &mut out[at * D..]);
+                        at += nb;
+                        put::<D>(out, at, element::<D>(stored, seg + 1));
+                        at += 1;
                     }
-                    debug_assert_eq!(at, out.len());
+                    debug_assert_eq!(at, times.len());
                     return;
                 }
                 let mut at = 1;

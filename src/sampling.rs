@@ -190,17 +190,17 @@ fn smallest_gap(us: &[f64]) -> f64 {
 /// f64 arithmetic that gets them there is a billion times finer).
 const F32_SEPARATION: f64 = 1.0 / (1u32 << 22) as f64;
 
-/// The ΔU sample times over `key_times`, `bases` at the interior parameters, into `out`
-/// (empty).
+/// The ΔU sample times over `key_times`, `bases` at the interior parameters, appended to
+/// `out`.
 #[inline(always)]
 fn du_times(key_times: &[f64], bases: &[Basis], out: &mut Vec<f32>) {
-    debug_assert!(out.is_empty());
     let us: Vec<f64> = bases.iter().map(|b| b.u).collect();
     let gap = smallest_gap(&us);
     // Written by index into spare capacity for every sample the rule can keep, then the
     // length set once: `push` and `extend` keep the length up to date at every element,
     // which keeps the compiler from vectorizing.
     let most = 1 + (key_times.len() - 1) * (us.len() + 1);
+    let len = out.len();
     out.reserve(most);
     let spare = &mut out.spare_capacity_mut()[..most];
     let mut last = key_times[0] as f32;
@@ -230,9 +230,8 @@ fn du_times(key_times: &[f64], bases: &[Basis], out: &mut Vec<f32>) {
         at += 1;
         last = next_key;
     }
-    // SAFETY: `spare[..at]`, the `at` elements past the length (zero: `out` was cleared),
-    // were all written above.
-    unsafe { out.set_len(at) };
+    // SAFETY: `spare[..at]`, the `at` elements past the old length, were all written above.
+    unsafe { out.set_len(len + at) };
 }
 
 /// The basis at each interior parameter of a ΔU segment.
