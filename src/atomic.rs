@@ -27,19 +27,19 @@ pub struct Staged {
 
 impl Staged {
     /// Starts writing `target`: a buffered writer to its temporary file.
-    pub fn create(&mut self, target: &Path) -> Result<BufWriter<File>> {
+    pub fn create(&mut self, target: &Path) -> Result<BufWriter<EarlyWriteback>> {
         let temp = temp_path(target);
         let file = File::create(&temp).map_err(|e| Error::io(target, e))?;
         self.files.push((target.to_path_buf(), temp));
-        Ok(BufWriter::with_capacity(1 << 20, file))
+        Ok(BufWriter::with_capacity(1 << 20, EarlyWriteback::new(file)))
     }
 
     /// Finishes a file started by [`Staged::create`]: everything flushed and on disk.
-    pub fn finish(&self, target: &Path, writer: BufWriter<File>) -> Result<()> {
-        let file = writer
+    pub fn finish(&self, target: &Path, writer: BufWriter<EarlyWriteback>) -> Result<()> {
+        let early = writer
             .into_inner()
             .map_err(|e| Error::io(target, e.into_error()))?;
-        file.sync_all().map_err(|e| Error::io(target, e))
+        early.file.sync_all().map_err(|e| Error::io(target, e))
     }
 
     /// Writes all of `target` at once ([`Staged::create`] and [`Staged::finish`]).
@@ -61,6 +61,65 @@ impl Staged {
             }
         }
         Ok(())
+    }
+}
+
+/// A file that asks the kernel to start writing its pages to disk every
+/// [`EarlyWriteback::EVERY`] bytes, without waiting (Linux's `sync_file_range` with
+/// `SYNC_FILE_RANGE_WRITE`): the disk then writes while the rest is computed, and the
+/// `fsync` that makes the file durable before it is renamed into place waits only for the
+/// last stretch. Elsewhere a plain file.
+pub struct EarlyWriteback {
+    file: File,
+    written: u64,
+    /// Where the next range to hand to the kernel starts.
+    started: u64,
+}
+
+impl EarlyWriteback {
+    const EVERY: u64 = 4 << 20;
+
+    fn new(file: File) -> Self {
+        EarlyWriteback {
+            file,
+            written: 0,
+            started: 0,
+        }
+    }
+
+    fn start_writeback(&mut self) {
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::fd::AsRawFd;
+            let len = self.written - self.started;
+            // SAFETY: a plain system call on a file descriptor this value owns; it reads no
+            // memory of ours. Its result is only a hint's: the fsync in `finish` is what
+            // makes the file durable, and reports any error.
+            unsafe {
+                libc::sync_file_range(
+                    self.file.as_raw_fd(),
+                    self.started as libc::off64_t,
+                    len as libc::off64_t,
+                    libc::SYNC_FILE_RANGE_WRITE,
+                );
+            }
+        }
+        self.started = self.written;
+    }
+}
+
+impl Write for EarlyWriteback {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.written += n as u64;
+        if self.written - self.started >= Self::EVERY {
+            self.start_writeback();
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
     }
 }
 
@@ -140,6 +199,26 @@ mod tests {
         staged.commit().unwrap();
         assert_eq!(listing(), vec!["a.bin".to_string(), "a.gltf".to_string()]);
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "bin");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn early_writeback_leaves_every_byte_in_place() {
+        // Past several writeback ranges, in writes of odd sizes that straddle them.
+        let dir = std::env::temp_dir().join(format!("gltf-resample-early-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("big.glb");
+        let bytes: Vec<u8> = (0..3 * EarlyWriteback::EVERY as usize + 12_345)
+            .map(|i| (i * 7 + i / 251) as u8)
+            .collect();
+        let mut staged = Staged::default();
+        let mut w = staged.create(&target).unwrap();
+        for piece in bytes.chunks(1_000_003) {
+            w.write_all(piece).unwrap();
+        }
+        staged.finish(&target, w).unwrap();
+        staged.commit().unwrap();
+        assert!(std::fs::read(&target).unwrap() == bytes);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
