@@ -9,6 +9,7 @@ use gltf::json::validation::Checked;
 use gltf::json::Root;
 
 use crate::error::{Error, Result};
+use crate::load::Buffers;
 
 #[derive(Debug)]
 /// An accessor's elements, decoded: `count * components` floats, element after element.
@@ -68,7 +69,7 @@ fn decode_strided(
 /// The bytes of buffer view `view` from `offset` on, checked to hold `need` bytes.
 fn view_bytes<'a>(
     root: &Root,
-    buffers: &'a [Vec<u8>],
+    buffers: &'a Buffers,
     view: usize,
     offset: u64,
     need: u64,
@@ -97,11 +98,11 @@ fn view_bytes<'a>(
 }
 
 /// Decodes accessor `index` of `root` to floats.
-pub fn read_f32(root: &Root, buffers: &[Vec<u8>], index: usize) -> Result<Decoded> {
+pub fn read_f32(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
     read_inner(root, buffers, index).map_err(|e| e.at(format!("accessor {index}")))
 }
 
-fn read_inner(root: &Root, buffers: &[Vec<u8>], index: usize) -> Result<Decoded> {
+fn read_inner(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
     let acc = &root.accessors[index];
     let (Checked::Valid(ct), Checked::Valid(ty)) = (&acc.component_type, &acc.type_) else {
         return Err(Error::invalid("unknown componentType or type"));
@@ -243,7 +244,7 @@ mod tests {
             serde_json::json!([{"buffer": 0, "byteLength": 4}]),
             4,
         );
-        let d = read_f32(&root, &[bytes], 0).unwrap();
+        let d = read_f32(&root, &vec![bytes].into(), 0).unwrap();
         assert_eq!(d.values, vec![-1.0, 1.0, 0.0, 1.0 / 127.0]);
 
         let bytes = 65535u16.to_le_bytes().to_vec();
@@ -252,7 +253,10 @@ mod tests {
             serde_json::json!([{"buffer": 0, "byteLength": 2}]),
             2,
         );
-        assert_eq!(read_f32(&root, &[bytes], 0).unwrap().values, vec![1.0]);
+        assert_eq!(
+            read_f32(&root, &vec![bytes].into(), 0).unwrap().values,
+            vec![1.0]
+        );
     }
 
     #[test]
@@ -277,7 +281,7 @@ mod tests {
             ]),
             36,
         );
-        let d = read_f32(&root, &[bytes], 0).unwrap();
+        let d = read_f32(&root, &vec![bytes].into(), 0).unwrap();
         assert_eq!(d.values, vec![1.0, 2.0, 7.0, 8.0]);
     }
 
@@ -288,7 +292,9 @@ mod tests {
             serde_json::json!([{"buffer": 0, "byteLength": 12}]),
             12,
         );
-        let err = read_f32(&root, &[vec![0; 12]], 0).unwrap_err().to_string();
+        let err = read_f32(&root, &vec![vec![0; 12]].into(), 0)
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("accessor 0: needs"), "{err}");
     }
 }

@@ -24,7 +24,7 @@ pub struct Asset {
     /// The same document, typed and validated.
     pub root: Root,
     /// The bytes of each buffer, exactly `byteLength` long.
-    pub buffers: Vec<Vec<u8>>,
+    pub buffers: Buffers,
     /// Bytes read: the file and its external buffers.
     pub input_bytes: u64,
 }
@@ -43,7 +43,7 @@ impl Asset {
 
     /// [`Asset::from_bytes`] taking the bytes over: a GLB's binary chunk becomes buffer 0 in
     /// place, not copied (a big file is held once).
-    fn from_vec(path: &Path, mut bytes: Vec<u8>) -> Result<Asset> {
+    fn from_vec(path: &Path, bytes: Vec<u8>) -> Result<Asset> {
         let base_dir = path
             .parent()
             .map(Path::to_path_buf)
@@ -74,30 +74,35 @@ impl Asset {
         let root: Root = serde_json::from_value(json.clone())
             .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?;
         validate(&root)?;
-        let bin = bin_range.map(|range| {
-            bytes.truncate(range.end);
-            bytes.drain(..range.start);
-            bytes
-        });
         let mut asset = Asset {
             path: path.to_path_buf(),
             base_dir,
             json,
             root,
-            buffers: Vec::new(),
+            buffers: Buffers::default(),
             input_bytes,
         };
-        asset.buffers = asset.resolve_buffers(bin)?;
+        asset.buffers = asset.resolve_buffers(bytes, bin_range)?;
         Ok(asset)
     }
 
-    fn resolve_buffers(&mut self, mut bin: Option<Vec<u8>>) -> Result<Vec<Vec<u8>>> {
-        let mut out = Vec::with_capacity(self.root.buffers.len());
+    /// Every buffer's bytes: the GLB binary chunk (`bin`, a range of `file`) where it lies
+    /// in the file, the others read or decoded.
+    fn resolve_buffers(
+        &mut self,
+        file: Vec<u8>,
+        mut bin: Option<std::ops::Range<usize>>,
+    ) -> Result<Buffers> {
+        let mut parts = Vec::with_capacity(self.root.buffers.len());
         for (i, buffer) in self.root.buffers.iter().enumerate() {
             let place = format!("buffer {i}");
             let declared = buffer.byte_length.0;
-            let mut data = match &buffer.uri {
-                None if i == 0 && bin.is_some() => bin.take().unwrap_or_default(),
+            let (part, present) = match &buffer.uri {
+                None if i == 0 && bin.is_some() => {
+                    let range = bin.take().unwrap_or_default();
+                    let present = range.len();
+                    (Part::InFile(range), present)
+                }
                 None => return Err(Error::invalid(
                     "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
                 )
@@ -107,21 +112,20 @@ impl Asset {
                     if external {
                         self.input_bytes += data.len() as u64;
                     }
-                    data
+                    let present = data.len();
+                    (Part::Own(data), present)
                 }
             };
-            if (data.len() as u64) < declared {
+            if (present as u64) < declared {
                 return Err(Error::invalid(format!(
-                    "byteLength is {declared} but only {} bytes are present",
-                    data.len()
+                    "byteLength is {declared} but only {present} bytes are present"
                 ))
                 .at(place));
             }
             // A GLB chunk may carry up to 3 bytes of padding beyond byteLength.
-            data.truncate(declared as usize);
-            out.push(data);
+            parts.push(part.truncated(declared as usize));
         }
-        Ok(out)
+        Ok(Buffers { file, parts })
     }
 
     /// The files this asset reads besides itself: external buffers and images.
@@ -146,6 +150,68 @@ impl Asset {
         let data = std::fs::read(&path)
             .map_err(|e| Error::new(e.into()).at(format!("URI \"{uri}\" ({})", path.display())))?;
         Ok((data, true))
+    }
+}
+
+/// The bytes of an asset's buffers, `buffers[i]` being buffer i's. A GLB's binary chunk is
+/// left where it lies in the file as read: neither copied nor moved (a big file is held
+/// once, and costs no pass over its bytes before they are decoded).
+#[derive(Default)]
+pub struct Buffers {
+    /// The file as read, when a buffer lies in it.
+    file: Vec<u8>,
+    parts: Vec<Part>,
+}
+
+enum Part {
+    /// Bytes of [`Buffers::file`].
+    InFile(std::ops::Range<usize>),
+    /// Bytes of their own (an external file's, a data URI's).
+    Own(Vec<u8>),
+}
+
+impl Part {
+    /// The first `len` bytes (at most as many as there are).
+    fn truncated(self, len: usize) -> Part {
+        match self {
+            Part::InFile(range) => Part::InFile(range.start..range.end.min(range.start + len)),
+            Part::Own(mut data) => {
+                data.truncate(len);
+                Part::Own(data)
+            }
+        }
+    }
+}
+
+impl Buffers {
+    /// How many buffers there are.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+}
+
+impl std::ops::Index<usize> for Buffers {
+    type Output = [u8];
+
+    fn index(&self, i: usize) -> &[u8] {
+        match &self.parts[i] {
+            Part::InFile(range) => &self.file[range.clone()],
+            Part::Own(data) => data,
+        }
+    }
+}
+
+/// Buffers of their own bytes each (tests, and callers that build an asset's buffers).
+impl From<Vec<Vec<u8>>> for Buffers {
+    fn from(buffers: Vec<Vec<u8>>) -> Self {
+        Buffers {
+            file: Vec::new(),
+            parts: buffers.into_iter().map(Part::Own).collect(),
+        }
     }
 }
 
