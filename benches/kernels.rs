@@ -1,13 +1,18 @@
 //! Each method's sampling kernel beside a memcpy of the same output bytes, in the same run
 //! (criterion). A 3-D track of N keys (uneven times) is fitted once per method; the kernel
-//! bakes it at ΔU = 0.1 (or `KERNEL_DU`) into f32 times and values in buffers allocated beforehand (as the
-//! output buffer is), and the baseline copies as many bytes between two buffers allocated
-//! beforehand. After the measurements, the throughput ratio kernel / memcpy of each method
-//! is printed (issue 5 asks for >= 0.8).
+//! bakes it at ΔU = 0.1 (or `KERNEL_DU`) into f32 times and values in buffers allocated
+//! beforehand (as the output buffer is), and the baseline copies as many bytes between two
+//! buffers allocated beforehand. After the measurements, the throughput ratio kernel /
+//! memcpy of each method is printed (issue 5 asks for >= 0.8).
 //!
-//!   cargo bench --bench kernels              # 100 000 keys, 1 000 001 samples a method
+//! Two sizes by default, because the baseline itself changes with them: 100 000 keys (16 MB
+//! written a method), which the caches hold, so memcpy runs at cache speed and the kernels
+//! are limited by their arithmetic; and 400 000 keys (64 MB), beyond them, where memcpy and
+//! the kernels alike are limited by memory, as in issue 5's figure of 7 GB/s for both.
+//!
+//!   cargo bench --bench kernels              # both sizes
 //!   cargo bench --bench kernels -- --quick   # criterion's quick mode, same sizes
-//!   KERNEL_KEYS=10000 cargo bench --bench kernels -- --quick   # CI smoke run
+//!   KERNEL_KEYS=10000 cargo bench --bench kernels -- --quick   # one size (CI smoke run)
 //!   KERNEL_KEYS=10000 KERNEL_DU=0.01 cargo bench --bench kernels   # 100 samples a segment
 
 use std::path::PathBuf;
@@ -23,7 +28,10 @@ use gltf_resample::rng::SplitMix64;
 use gltf_resample::sampling::{sample_times_into, Rule};
 use gltf_resample::track::Interpolation;
 
-const GROUP: &str = "kernels";
+/// The criterion group of the kernels at `n` keys (and the folder of its estimates).
+fn group_name(n: usize) -> String {
+    format!("kernels-{n}-keys")
+}
 
 struct Data {
     times: Vec<f64>,
@@ -65,7 +73,7 @@ fn data(n: usize) -> Data {
 fn kernels(c: &mut Criterion, n: usize, du: f64) {
     let d = data(n);
     let rule = Rule::Du(du);
-    let mut group = c.benchmark_group(GROUP);
+    let mut group = c.benchmark_group(group_name(n));
     group
         .sample_size(20)
         .measurement_time(Duration::from_secs(2));
@@ -135,18 +143,28 @@ fn mean_ns(dir: &std::path::Path, name: &str) -> Option<f64> {
 }
 
 fn main() {
-    let n = std::env::var("KERNEL_KEYS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(100_000);
+    let sizes: Vec<usize> = match std::env::var("KERNEL_KEYS").ok() {
+        Some(s) => vec![s.parse().expect("KERNEL_KEYS: a number of keys")],
+        None => vec![100_000, 400_000],
+    };
     let du = std::env::var("KERNEL_DU")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(0.1);
     let mut c = Criterion::default().configure_from_args();
-    kernels(&mut c, n, du);
+    for &n in &sizes {
+        kernels(&mut c, n, du);
+    }
     c.final_summary();
-    // target/<profile>/deps/kernels-<hash> -> target/criterion/kernels
+    for &n in &sizes {
+        print_ratios(n, du);
+    }
+}
+
+/// Prints each kernel's throughput over memcpy's at `n` keys, from criterion's estimates of
+/// this run.
+fn print_ratios(n: usize, du: f64) {
+    // target/<profile>/deps/kernels-<hash> -> target/criterion/<group>
     let dir: PathBuf = std::env::current_exe()
         .ok()
         .and_then(|exe| {
@@ -155,7 +173,7 @@ fn main() {
                     .parent()?
                     .parent()?
                     .join("criterion")
-                    .join(GROUP),
+                    .join(group_name(n)),
             )
         })
         .unwrap_or_default();
@@ -163,7 +181,15 @@ fn main() {
         return; // --test or --list: nothing was measured
     };
     let copy_per_byte = copy / (3 * 4 + 4) as f64;
-    println!("\n{n} keys, ΔU {du}; kernel throughput / memcpy throughput, same run:");
+    // As many samples as the track gives (no f32 times collide on it).
+    let samples = 1 + (n - 1) * gltf_resample::sampling::steps_per_segment(du);
+    let copy_bytes = samples * (3 * 4 + 4);
+    println!(
+        "\n{n} keys, ΔU {du}, {:.0} MB a 3-D bake: memcpy {:.1} GB/s; kernel throughput / \
+         memcpy throughput, same run:",
+        copy_bytes as f64 / 1e6,
+        copy_bytes as f64 / copy
+    );
     let names = REGISTRY.iter().map(|m| (m.name(), 3)).chain([("slerp", 4)]);
     for (name, dim) in names {
         if let Some(t) = mean_ns(&dir, name) {

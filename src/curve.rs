@@ -276,15 +276,36 @@ pub fn normalize(q: &mut [f64]) {
     let len_sq: f64 = q.iter().map(|x| x * x).sum();
     // Slerp between stored (f32, all but unit) keys lands within 1e-6 of unit length: there
     // 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64, with no root or division.
-    let r = 1.0 - len_sq;
-    let inv = if r.abs() < 1e-6 {
-        1.0 + r * (0.5 + 0.375 * r)
+    let inv = if (1.0 - len_sq).abs() < 1e-6 {
+        near_unit_scale(len_sq)
     } else if len_sq > 0.0 {
         1.0 / len_sq.sqrt()
     } else {
         return;
     };
     q.iter_mut().for_each(|x| *x *= inv);
+}
+
+/// 1/√len_sq for a squared length within 1e-6 of 1 ([`normalize`]'s series).
+#[inline(always)]
+pub(crate) fn near_unit_scale(len_sq: f64) -> f64 {
+    let r = 1.0 - len_sq;
+    1.0 + r * (0.5 + 0.375 * r)
+}
+
+/// Whether slerp between this key and another such key lands within 1e-6 of unit length at
+/// every parameter, so that [`normalize`] takes its series there: with the arc's angle a =
+/// acos(|q0·q1|), the weights w0, w1 (in [0, 1] on arcs up to π/2) satisfy w0² + w1² +
+/// 2·w0·w1·cos a = 1, so |w0·q0 + w1·q1|² = 1 + w0²·(|q0|² - 1) + w1²·(|q1|² - 1) strays
+/// from 1 by at most the larger of the keys' own strays, here under 5e-7 (stored f32 unit
+/// quaternions stray by about 1e-7).
+#[inline(always)]
+pub(crate) fn slerps_near_unit<const D: usize>(q: &[f64; D]) -> bool {
+    let mut len_sq = 0.0;
+    for x in q {
+        len_sq += x * x;
+    }
+    (1.0 - len_sq).abs() < 5e-7
 }
 
 /// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
@@ -516,6 +537,33 @@ mod tests {
             let len: f64 = q.iter().map(|x| x * x).sum::<f64>().sqrt();
             assert!((len - 1.0).abs() < 4.0 * f64::EPSILON, "{scale}: {len}");
         }
+    }
+
+    #[test]
+    fn slerp_between_keys_near_unit_stays_near_unit() {
+        // Keys whose squared lengths stray from 1 by up to the bound (either way), on arcs
+        // from none to past π/2 (taken the short way): every slerp sum is then within 1e-6
+        // of unit length, where `normalize` takes its series.
+        let mut rng = crate::rng::SplitMix64::new(3);
+        let mut worst: f64 = 0.0;
+        for _ in 0..2000 {
+            let mut key = || {
+                let q: [f64; 4] = std::array::from_fn(|_| rng.next_f64() - 0.5);
+                let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let stray = 4.99e-7 * (2.0 * rng.next_f64() - 1.0);
+                q.map(|x| x / len * (1.0 + stray).sqrt())
+            };
+            let (q0, q1) = (key(), key());
+            assert!(slerps_near_unit(&q0) && slerps_near_unit(&q1));
+            let arc = Arc::between(&q0, &q1);
+            for k in 0..=64 {
+                let (w0, w1) = arc.weights(k as f64 / 64.0);
+                let len_sq: f64 = (0..4).map(|c| (w0 * q0[c] + w1 * q1[c]).powi(2)).sum();
+                worst = worst.max((1.0 - len_sq).abs());
+            }
+        }
+        assert!(worst < 1e-6, "{worst}");
+        assert!(!slerps_near_unit(&[0.0, 0.0, 0.0, 1.001]));
     }
 
     #[test]

@@ -11,7 +11,9 @@
 
 use glam::Vec4;
 
-use crate::curve::{combine_unit, element, Basis, Curve, Shape, Space};
+use crate::curve::{
+    combine_unit, element, near_unit_scale, slerps_near_unit, Basis, Curve, Shape, Space,
+};
 use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 
 /// A curve's value on one segment at one basis, as `D` components.
@@ -206,6 +208,24 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
         let sign = self.signs.of(seg);
         let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
         arc.weights_at(&self.us, &mut self.weights);
+        if slerps_near_unit(q0) && slerps_near_unit(q1) {
+            // Every sample then takes `normalize`'s series: the same floats without the root
+            // and division that the compiler, vectorizing over samples, would otherwise
+            // compute for every sample to select from.
+            for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
+                let mut v = [0.0; D];
+                let mut len_sq = 0.0;
+                for c in 0..D {
+                    v[c] = w[0] * q0[c] + w[1] * q1[c];
+                    len_sq += v[c] * v[c];
+                }
+                let scale = near_unit_scale(len_sq);
+                for c in 0..D {
+                    slot[c] = (v[c] * scale * sign) as f32;
+                }
+            }
+            return;
+        }
         for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
             let v = combine_unit(w[0], q0, w[1], q1);
             for c in 0..D {
@@ -632,28 +652,37 @@ mod tests {
 
     #[test]
     fn slerp_blocks_match_slerp_sample_by_sample() {
-        let (times, values) = rotations();
+        let (times, unit) = rotations();
+        // Keys stored unit to f32 (the blocks' series path), and keys 0.1 % long (the
+        // general path, which normalizes by a root).
+        for stretch in [1.0, 1.001] {
+            let values: Vec<f64> = unit.iter().map(|x| x * stretch).collect();
+            slerp_blocks_match(&times, &values);
+        }
+    }
+
+    fn slerp_blocks_match(times: &[f64], values: &[f64]) {
         let keys = Keys {
-            times: &times,
-            values: &values,
+            times,
+            values,
             dim: 4,
             space: Space::Quaternion,
         };
         let curve = Curve::new(keys, Shape::Linear);
         for du in [0.5, 0.1, 0.03, 0.001] {
             let rule = Rule::Du(du);
-            let sample_times = sample_times(&times, rule);
+            let sample_times = sample_times(times, rule);
             let mut out = vec![0.0; sample_times.len() * 4];
-            bake_values(&curve, rule, &values, &sample_times, &mut out);
+            bake_values(&curve, rule, values, &sample_times, &mut out);
             // Independently: the curve's own slerp at each sample's parameter.
-            let mut expected: Vec<[f64; 4]> = vec![element::<4>(&values, 0)];
+            let mut expected: Vec<[f64; 4]> = vec![element::<4>(values, 0)];
             for seg in 0..times.len() - 1 {
                 for (j, _) in du_bases(du).iter().enumerate() {
                     let u = (j + 1) as f64 * du;
-                    let sign = stored_sign(&curve, &values, seg);
+                    let sign = stored_sign(&curve, values, seg);
                     expected.push(curve.slerp_segment::<4>(seg, u).map(|x| x * sign));
                 }
-                expected.push(element::<4>(&values, seg + 1));
+                expected.push(element::<4>(values, seg + 1));
             }
             assert_eq!(expected.len(), sample_times.len(), "ΔU {du}");
             // The same weights, the same sums: the same floats.
