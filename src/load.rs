@@ -32,18 +32,18 @@ pub struct Asset {
 impl Asset {
     /// Loads and validates the asset at `path`.
     pub fn open(path: &Path) -> Result<Asset> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        Self::from_vec(path, bytes).map_err(|e| e.in_file(path))
+        let bytes = FileBytes::of(path).map_err(|e| Error::io(path, e))?;
+        Self::from_file_bytes(path, bytes).map_err(|e| e.in_file(path))
     }
 
     /// Loads an asset from bytes already read; `path` names it and locates its resources.
     pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Asset> {
-        Self::from_vec(path, bytes.to_vec())
+        Self::from_file_bytes(path, FileBytes::Read(bytes.to_vec()))
     }
 
-    /// [`Asset::from_bytes`] taking the bytes over: a GLB's binary chunk becomes buffer 0 in
-    /// place, not copied (a big file is held once).
-    fn from_vec(path: &Path, bytes: Vec<u8>) -> Result<Asset> {
+    /// [`Asset::from_bytes`] taking the bytes over: a GLB's binary chunk is buffer 0 where
+    /// it lies in them, not copied (a big file is held once).
+    fn from_file_bytes(path: &Path, bytes: FileBytes) -> Result<Asset> {
         let base_dir = path
             .parent()
             .map(Path::to_path_buf)
@@ -90,7 +90,7 @@ impl Asset {
     /// in the file, the others read or decoded.
     fn resolve_buffers(
         &mut self,
-        file: Vec<u8>,
+        file: FileBytes,
         mut bin: Option<std::ops::Range<usize>>,
     ) -> Result<Buffers> {
         let mut parts = Vec::with_capacity(self.root.buffers.len());
@@ -108,12 +108,12 @@ impl Asset {
                 )
                 .at(place)),
                 Some(uri) => {
-                    let (data, external) = self.read_uri(uri).at(&place)?;
+                    let (data, external) = self.load_uri(uri).at(&place)?;
                     if external {
                         self.input_bytes += data.len() as u64;
                     }
                     let present = data.len();
-                    (Part::Own(data), present)
+                    (Part::Own(data, 0..present), present)
                 }
             };
             if (present as u64) < declared {
@@ -142,12 +142,22 @@ impl Asset {
     /// Reads what a URI names: a data URI's payload, or a file inside the asset's folder.
     /// Returns the bytes and whether they came from an external file.
     pub fn read_uri(&self, uri: &str) -> Result<(Vec<u8>, bool)> {
+        let (data, external) = self.load_uri(uri)?;
+        let data = match data {
+            FileBytes::Read(bytes) => bytes,
+            FileBytes::Mapped(map) => map.to_vec(),
+        };
+        Ok((data, external))
+    }
+
+    /// [`Asset::read_uri`], a big file mapped rather than read ([`FileBytes::of`]).
+    fn load_uri(&self, uri: &str) -> Result<(FileBytes, bool)> {
         if let Some(rest) = uri.strip_prefix("data:") {
-            return decode_data_uri(rest).map(|d| (d, false));
+            return decode_data_uri(rest).map(|d| (FileBytes::Read(d), false));
         }
         let path = resolve_relative(&self.base_dir, uri)?;
         // The error names the asset (set by the caller) and the resource as a place.
-        let data = std::fs::read(&path)
+        let data = FileBytes::of(&path)
             .map_err(|e| Error::new(e.into()).at(format!("URI \"{uri}\" ({})", path.display())))?;
         Ok((data, true))
     }
@@ -158,8 +168,8 @@ impl Asset {
 /// once, and costs no pass over its bytes before they are decoded).
 #[derive(Default)]
 pub struct Buffers {
-    /// The file as read, when a buffer lies in it.
-    file: Vec<u8>,
+    /// The asset's own file, when a buffer lies in it.
+    file: FileBytes,
     parts: Vec<Part>,
 }
 
@@ -167,18 +177,76 @@ enum Part {
     /// Bytes of [`Buffers::file`].
     InFile(std::ops::Range<usize>),
     /// Bytes of their own (an external file's, a data URI's).
-    Own(Vec<u8>),
+    Own(FileBytes, std::ops::Range<usize>),
 }
 
 impl Part {
     /// The first `len` bytes (at most as many as there are).
     fn truncated(self, len: usize) -> Part {
+        let cut = |r: std::ops::Range<usize>| r.start..r.end.min(r.start + len);
         match self {
-            Part::InFile(range) => Part::InFile(range.start..range.end.min(range.start + len)),
-            Part::Own(mut data) => {
-                data.truncate(len);
-                Part::Own(data)
+            Part::InFile(range) => Part::InFile(cut(range)),
+            Part::Own(data, range) => Part::Own(data, cut(range)),
+        }
+    }
+}
+
+/// A file's bytes: read into memory, or, for a big regular file, mapped into it.
+pub enum FileBytes {
+    Read(Vec<u8>),
+    Mapped(memmap2::Mmap),
+}
+
+/// Files from this size on are mapped rather than read: reading copies every byte from the
+/// system's cache into fresh memory (a page fault every 4 KiB, 10 ms for the 13 MB asset of
+/// issue 5 on this project's machine), mapping hands over the cache's own pages (1 ms).
+/// Below it a read is as quick, and simpler.
+const MAP_FROM: u64 = 1 << 20;
+
+impl FileBytes {
+    /// The bytes of the file at `path`: mapped if it is a regular file of at least
+    /// [`MAP_FROM`] bytes (read if the system will not map it), read otherwise.
+    pub fn of(path: &Path) -> std::io::Result<FileBytes> {
+        Self::mapped_from(path, MAP_FROM)
+    }
+
+    /// [`FileBytes::of`], mapping from `map_from` bytes on.
+    fn mapped_from(path: &Path, map_from: u64) -> std::io::Result<FileBytes> {
+        use std::io::Read;
+        let mut file = std::fs::File::open(path)?;
+        let meta = file.metadata()?;
+        if meta.is_file() && meta.len() >= map_from {
+            // SAFETY: the mapping is read-only and private, and lives as long as the asset.
+            // Its bytes are those of the file as it is on disk while the run lasts: another
+            // program writing the file meanwhile would change what is read (every length
+            // and offset read from it is still checked before use), and one truncating it
+            // would end the run with SIGBUS: the trade every tool that maps its input makes
+            // (ripgrep, for one), against a copy of every byte of a big input.
+            let mapped = unsafe { memmap2::MmapOptions::new().populate().map(&file) };
+            if let Ok(map) = mapped {
+                return Ok(FileBytes::Mapped(map));
             }
+        }
+        // One byte more than the size, so that `read_to_end` sees the end without growing.
+        let mut bytes = Vec::with_capacity((meta.len() as usize).saturating_add(1));
+        file.read_to_end(&mut bytes)?;
+        Ok(FileBytes::Read(bytes))
+    }
+}
+
+impl Default for FileBytes {
+    fn default() -> Self {
+        FileBytes::Read(Vec::new())
+    }
+}
+
+impl std::ops::Deref for FileBytes {
+    type Target = [u8];
+
+    fn deref(&self) -> &[u8] {
+        match self {
+            FileBytes::Read(bytes) => bytes,
+            FileBytes::Mapped(map) => map,
         }
     }
 }
@@ -200,7 +268,7 @@ impl std::ops::Index<usize> for Buffers {
     fn index(&self, i: usize) -> &[u8] {
         match &self.parts[i] {
             Part::InFile(range) => &self.file[range.clone()],
-            Part::Own(data) => data,
+            Part::Own(data, range) => &data[range.clone()],
         }
     }
 }
@@ -209,8 +277,14 @@ impl std::ops::Index<usize> for Buffers {
 impl From<Vec<Vec<u8>>> for Buffers {
     fn from(buffers: Vec<Vec<u8>>) -> Self {
         Buffers {
-            file: Vec::new(),
-            parts: buffers.into_iter().map(Part::Own).collect(),
+            file: FileBytes::default(),
+            parts: buffers
+                .into_iter()
+                .map(|b| {
+                    let all = 0..b.len();
+                    Part::Own(FileBytes::Read(b), all)
+                })
+                .collect(),
         }
     }
 }
@@ -351,6 +425,44 @@ mod tests {
         );
         assert!(decode_data_uri("application/octet-stream;base64,@@@").is_err());
         assert!(decode_data_uri("text/plain,hello").is_err());
+    }
+
+    #[test]
+    fn a_mapped_file_loads_as_the_same_asset_as_a_read_one() {
+        let testdata = Path::new(env!("CARGO_MANIFEST_DIR")).join("testdata");
+        // A GLB (buffer 0 inside the mapping) and a .gltf with an external .bin (mapped too).
+        for name in ["Fox.glb", "animations_external.gltf"] {
+            let path = testdata.join(name);
+            let mapped = FileBytes::mapped_from(&path, 0).unwrap();
+            assert!(matches!(mapped, FileBytes::Mapped(_)), "{name}");
+            let read = FileBytes::mapped_from(&path, u64::MAX).unwrap();
+            assert!(matches!(read, FileBytes::Read(_)), "{name}");
+            assert!(*mapped == *read, "{name}");
+            let a = Asset::from_file_bytes(&path, mapped).unwrap();
+            let b = Asset::from_file_bytes(&path, read).unwrap();
+            assert_eq!(a.json, b.json, "{name}");
+            assert_eq!(a.buffers.len(), b.buffers.len(), "{name}");
+            for i in 0..a.buffers.len() {
+                assert!(a.buffers[i] == b.buffers[i], "{name}, buffer {i}");
+            }
+        }
+        // Files from MAP_FROM on are mapped; smaller ones, and what is not a regular file,
+        // read.
+        let dir = std::env::temp_dir().join(format!("gltf-resample-map-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let big = dir.join("big.bin");
+        let bytes: Vec<u8> = (0..MAP_FROM as usize + 5)
+            .map(|i| (i % 251) as u8)
+            .collect();
+        std::fs::write(&big, &bytes).unwrap();
+        {
+            let of = FileBytes::of(&big).unwrap();
+            assert!(matches!(of, FileBytes::Mapped(_)));
+            assert!(*of == *bytes);
+        } // unmapped before the file is cut short below
+        std::fs::write(&big, &bytes[..1000]).unwrap();
+        assert!(matches!(FileBytes::of(&big).unwrap(), FileBytes::Read(_)));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
