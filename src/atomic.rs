@@ -31,7 +31,12 @@ impl Staged {
         let temp = temp_path(target);
         let file = File::create(&temp).map_err(|e| Error::io(target, e))?;
         self.files.push((target.to_path_buf(), temp));
-        Ok(BufWriter::with_capacity(1 << 20, EarlyWriteback::new(file)))
+        // Small pieces are gathered; a channel's values (most of the bytes, usually more
+        // than this) go straight to the file, not through the buffer.
+        Ok(BufWriter::with_capacity(
+            64 << 10,
+            EarlyWriteback::new(file),
+        ))
     }
 
     /// Finishes a file started by [`Staged::create`]: everything flushed and on disk.

@@ -125,8 +125,30 @@ impl Layout {
 
 const ZEROS: [u8; 16] = [0; 16];
 
-/// Writes f32s little-endian, a block at a time; returns the bytes written.
+/// Writes f32s little-endian; returns the bytes written.
 pub fn write_f32s(out: &mut dyn Write, values: &[f32]) -> std::io::Result<usize> {
+    #[cfg(target_endian = "little")]
+    {
+        // The floats' own bytes are already glTF's little-endian layout: written as they
+        // lie, with no copy into a block first.
+        // SAFETY: f32 has no padding and every byte of it is initialized; the byte slice
+        // covers exactly the floats' memory and borrows `values` for as long as it lives.
+        let bytes = unsafe {
+            std::slice::from_raw_parts(values.as_ptr().cast::<u8>(), std::mem::size_of_val(values))
+        };
+        out.write_all(bytes)?;
+        Ok(bytes.len())
+    }
+    #[cfg(not(target_endian = "little"))]
+    {
+        write_f32s_swapped(out, values)
+    }
+}
+
+/// [`write_f32s`] on a big-endian machine: each float's bytes turned around, a block at a
+/// time.
+#[cfg(not(target_endian = "little"))]
+fn write_f32s_swapped(out: &mut dyn Write, values: &[f32]) -> std::io::Result<usize> {
     let mut block = [0u8; 4096];
     for chunk in values.chunks(1024) {
         for (b, v) in block.chunks_exact_mut(4).zip(chunk) {
