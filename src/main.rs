@@ -221,7 +221,26 @@ fn method(name: &str) -> &'static dyn Method {
     methods::by_name(name).expect("clap only lets registered names through")
 }
 
+/// Has the C allocator keep the memory it is given back, for the next allocation. A run
+/// allocates and frees the same large blocks over and over (each channel's keys, values
+/// and batches); glibc would map most of them afresh and unmap them when freed, so that
+/// every page of every channel was faulted in anew: on the 132 MB asset of issue 5, 57 000
+/// page faults and 0.3 s of system time, against 20 000 and 0.18 s with this (the same
+/// peak memory: the blocks are reused, not added to).
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets the allocator's parameters; called first thing in main,
+    // before any other thread exists.
+    unsafe {
+        // Blocks up to 32 MiB (glibc's largest threshold) from the heap rather than mapped
+        // on their own, and freed memory kept rather than handed back to the system.
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 1 << 30);
+    }
+}
+
 fn main() -> ExitCode {
+    keep_freed_memory();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
