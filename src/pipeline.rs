@@ -548,7 +548,7 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
     if !options.paths.contains(&location.path) {
         return Ok(Outcome::Untouched);
     }
-    let track = match track::read(asset, location.clone()) {
+    let track = match track::check(asset, location.clone()) {
         Ok(track) => track,
         Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {
             return Ok(Outcome::Skipped(SkippedChannel {
@@ -572,7 +572,6 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
             reason: reason.to_string(),
         }));
     }
-    let mut track = track;
     if !stepped {
         let planned = planned_samples(&track, options.rule);
         if planned > sampling::MAX_SAMPLES {
@@ -583,8 +582,6 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
             ))
             .at(&track.location));
         }
-        track.values = Vec::new();
-        track.tangents = None;
     }
     Ok(Outcome::Ready(Box::new(track)))
 }

@@ -222,10 +222,17 @@ pub fn channels(asset: &Asset) -> impl Iterator<Item = Location> + '_ {
 /// float key times that are finite and strictly increasing, finite values, and an output
 /// count that matches the input count.
 pub fn read(asset: &Asset, location: Location) -> Result<Track> {
-    read_inner(asset, &location).map_err(|e| e.at(&location))
+    read_inner(asset, &location, true).map_err(|e| e.at(&location))
 }
 
-fn read_inner(asset: &Asset, location: &Location) -> Result<Track> {
+/// [`read`], every check made, but the values kept only for a STEP channel: what planning
+/// a run needs (the times, the counts, and a STEP channel's values, on which its baked
+/// times depend), without widening every value to f64 only to drop it.
+pub fn check(asset: &Asset, location: Location) -> Result<Track> {
+    read_inner(asset, &location, false).map_err(|e| e.at(&location))
+}
+
+fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<Track> {
     let sampler = &asset.root.animations[location.animation].samplers[location.sampler];
     let interpolation = match sampler.interpolation {
         Checked::Valid(JsonInterpolation::Linear) => Interpolation::Linear,
@@ -308,6 +315,16 @@ fn read_inner(asset: &Asset, location: &Location) -> Result<Track> {
             k / dim / per_key
         ))
         .at(out_place));
+    }
+    if !(keep_values || interpolation == Interpolation::Step) {
+        return Ok(Track {
+            location: location.clone(),
+            interpolation,
+            times,
+            values: Vec::new(),
+            dim,
+            tangents: None,
+        });
     }
     let wide: Vec<f64> = output.values.iter().map(|&v| v as f64).collect();
     let (values, tangents) = if per_key == 3 {
