@@ -298,7 +298,9 @@ pub(crate) fn near_unit_scale(len_sq: f64) -> f64 {
 /// acos(|q0·q1|), the weights w0, w1 (in [0, 1] on arcs up to π/2) satisfy w0² + w1² +
 /// 2·w0·w1·cos a = 1, so |w0·q0 + w1·q1|² = 1 + w0²·(|q0|² - 1) + w1²·(|q1|² - 1) strays
 /// from 1 by at most the larger of the keys' own strays, here under 5e-7 (stored f32 unit
-/// quaternions stray by about 1e-7).
+/// quaternions stray by about 1e-7). Keys so close that slerp takes the lerp limit
+/// (q0·q1 within 1e-12 of 1, or above it for keys a little long) add at most half of
+/// |q0·q1 - 1| to that: still under 1e-6.
 #[inline(always)]
 pub(crate) fn slerps_near_unit<const D: usize>(q: &[f64; D]) -> bool {
     let mut len_sq = 0.0;
@@ -553,13 +555,21 @@ mod tests {
                 let stray = 4.99e-7 * (2.0 * rng.next_f64() - 1.0);
                 q.map(|x| x / len * (1.0 + stray).sqrt())
             };
-            let (q0, q1) = (key(), key());
-            assert!(slerps_near_unit(&q0) && slerps_near_unit(&q1));
-            let arc = Arc::between(&q0, &q1);
-            for k in 0..=64 {
-                let (w0, w1) = arc.weights(k as f64 / 64.0);
-                let len_sq: f64 = (0..4).map(|c| (w0 * q0[c] + w1 * q1[c]).powi(2)).sum();
-                worst = worst.max((1.0 - len_sq).abs());
+            let (q0, far) = (key(), key());
+            // The same direction but for a millionth, with a stray of its own: the lerp
+            // limit of slerp.
+            let len = far.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let near: [f64; 4] = std::array::from_fn(|c| q0[c] + 1e-6 * far[c] / len);
+            let near_len = near.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let near = near.map(|x| x / near_len * (1.0 - 4.99e-7f64).sqrt());
+            for q1 in [far, near] {
+                assert!(slerps_near_unit(&q0) && slerps_near_unit(&q1));
+                let arc = Arc::between(&q0, &q1);
+                for k in 0..=64 {
+                    let (w0, w1) = arc.weights(k as f64 / 64.0);
+                    let len_sq: f64 = (0..4).map(|c| (w0 * q0[c] + w1 * q1[c]).powi(2)).sum();
+                    worst = worst.max((1.0 - len_sq).abs());
+                }
             }
         }
         assert!(worst < 1e-6, "{worst}");
