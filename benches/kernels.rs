@@ -180,21 +180,22 @@ fn print_ratios(n: usize, du: f64) {
     let Some(copy) = mean_ns(&dir, "memcpy") else {
         return; // --test or --list: nothing was measured
     };
-    let copy_per_byte = copy / (3 * 4 + 4) as f64;
-    // As many samples as the track gives (no f32 times collide on it).
+    // As many samples as the track gives (no f32 times collide on it); each a time and
+    // `dim` values, in f32.
     let samples = 1 + (n - 1) * gltf_resample::sampling::steps_per_segment(du);
-    let copy_bytes = samples * (3 * 4 + 4);
+    let bytes = |dim: usize| (samples * (dim + 1) * 4) as f64;
+    let copy_bytes = bytes(3);
+    let copy_ns_per_byte = copy / copy_bytes;
     println!(
         "\n{n} keys, ΔU {du}, {:.0} MB a 3-D bake: memcpy {:.1} GB/s; kernel throughput / \
          memcpy throughput, same run:",
-        copy_bytes as f64 / 1e6,
-        copy_bytes as f64 / copy
+        copy_bytes / 1e6,
+        copy_bytes / copy
     );
     let names = REGISTRY.iter().map(|m| (m.name(), 3)).chain([("slerp", 4)]);
     for (name, dim) in names {
         if let Some(t) = mean_ns(&dir, name) {
-            let per_byte = t / ((dim + 1) * 4) as f64;
-            println!("  {name:<12} {:>6.3}x", copy_per_byte / per_byte);
+            println!("  {name:<12} {:>6.3}x", copy_ns_per_byte / (t / bytes(dim)));
         }
     }
 }

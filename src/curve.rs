@@ -288,7 +288,7 @@ pub fn normalize(q: &mut [f64]) {
 
 /// 1/√len_sq for a squared length within 1e-6 of 1 ([`normalize`]'s series).
 #[inline(always)]
-pub(crate) fn near_unit_scale(len_sq: f64) -> f64 {
+fn near_unit_scale(len_sq: f64) -> f64 {
     let r = 1.0 - len_sq;
     1.0 + r * (0.5 + 0.375 * r)
 }
@@ -446,6 +446,30 @@ impl Arc {
 pub fn combine_unit<const D: usize>(w0: f64, q0: &[f64; D], w1: f64, q1: &[f64; D]) -> [f64; D] {
     let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
     normalize(&mut out);
+    out
+}
+
+/// [`combine_unit`] of slerp weights between keys that [`slerps_near_unit`] accepts, where
+/// [`normalize`] always takes its series: the same floats, with no root, division or
+/// branch, so that a loop of these vectorizes without computing a root for every sample
+/// to select from.
+#[inline(always)]
+pub(crate) fn combine_near_unit<const D: usize>(
+    w0: f64,
+    q0: &[f64; D],
+    w1: f64,
+    q1: &[f64; D],
+) -> [f64; D] {
+    let mut out = [0.0; D];
+    let mut len_sq = 0.0;
+    for c in 0..D {
+        out[c] = w0 * q0[c] + w1 * q1[c];
+        len_sq += out[c] * out[c];
+    }
+    let scale = near_unit_scale(len_sq);
+    for x in &mut out {
+        *x *= scale;
+    }
     out
 }
 

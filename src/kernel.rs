@@ -12,7 +12,7 @@
 use glam::Vec4;
 
 use crate::curve::{
-    combine_unit, element, near_unit_scale, slerps_near_unit, Basis, Curve, Shape, Space,
+    combine_near_unit, combine_unit, element, slerps_near_unit, Basis, Curve, Shape, Space,
 };
 use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 
@@ -208,30 +208,24 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
         let sign = self.signs.of(seg);
         let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
         arc.weights_at(&self.us, &mut self.weights);
+        // Two loops, one combination each: chosen once a segment, not per sample.
         if slerps_near_unit(q0) && slerps_near_unit(q1) {
-            // Every sample then takes `normalize`'s series: the same floats without the root
-            // and division that the compiler, vectorizing over samples, would otherwise
-            // compute for every sample to select from.
             for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
-                let mut v = [0.0; D];
-                let mut len_sq = 0.0;
-                for c in 0..D {
-                    v[c] = w[0] * q0[c] + w[1] * q1[c];
-                    len_sq += v[c] * v[c];
-                }
-                let scale = near_unit_scale(len_sq);
-                for c in 0..D {
-                    slot[c] = (v[c] * scale * sign) as f32;
-                }
+                put_signed(slot, combine_near_unit(w[0], q0, w[1], q1), sign);
             }
-            return;
-        }
-        for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
-            let v = combine_unit(w[0], q0, w[1], q1);
-            for c in 0..D {
-                slot[c] = (v[c] * sign) as f32;
+        } else {
+            for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
+                put_signed(slot, combine_unit(w[0], q0, w[1], q1), sign);
             }
         }
+    }
+}
+
+/// `sign·v` as f32 into `slot`.
+#[inline(always)]
+fn put_signed<const D: usize>(slot: &mut [f32], v: [f64; D], sign: f64) {
+    for c in 0..D {
+        slot[c] = (v[c] * sign) as f32;
     }
 }
 

@@ -123,11 +123,12 @@ pub struct Track {
     pub interpolation: Interpolation,
     /// Key times in seconds, strictly increasing.
     pub times: Vec<f64>,
-    /// Key values, `times.len() * dim`, key after key.
+    /// Key values, `times.len() * dim`, key after key (none in a track from [`check`]
+    /// that is not STEP).
     pub values: Vec<f64>,
     /// Components per key.
     pub dim: usize,
-    /// Present exactly when the source is CUBICSPLINE.
+    /// Present exactly when the source is CUBICSPLINE and the values were kept.
     pub tangents: Option<Tangents>,
 }
 
@@ -316,18 +317,26 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
         ))
         .at(out_place));
     }
-    if !(keep_values || interpolation == Interpolation::Step) {
-        return Ok(Track {
-            location: location.clone(),
-            interpolation,
-            times,
-            values: Vec::new(),
-            dim,
-            tangents: None,
-        });
-    }
-    let wide: Vec<f64> = output.values.iter().map(|&v| v as f64).collect();
-    let (values, tangents) = if per_key == 3 {
+    let (values, tangents) = if keep_values || interpolation == Interpolation::Step {
+        widen(&output.values, dim, per_key)
+    } else {
+        (Vec::new(), None)
+    };
+    Ok(Track {
+        location: location.clone(),
+        interpolation,
+        times,
+        values,
+        dim,
+        tangents,
+    })
+}
+
+/// A channel's output floats as f64 key values, and for CUBICSPLINE (`per_key` 3) its
+/// tangents.
+fn widen(output: &[f32], dim: usize, per_key: usize) -> (Vec<f64>, Option<Tangents>) {
+    let wide: Vec<f64> = output.iter().map(|&v| v as f64).collect();
+    if per_key == 3 {
         // CUBICSPLINE stores, per key, the in-tangent, the value, then the out-tangent.
         let part = |which: usize| -> Vec<f64> {
             wide.chunks_exact(3 * dim)
@@ -343,13 +352,5 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
         )
     } else {
         (wide, None)
-    };
-    Ok(Track {
-        location: location.clone(),
-        interpolation,
-        times,
-        values,
-        dim,
-        tangents,
-    })
+    }
 }
