@@ -57,7 +57,8 @@ pub enum Rule {
     /// Step ΔU in (0, 1] of every segment's local parameter; every key is kept.
     Du(f64),
     /// Uniform times t_0 + k/F from the first key to the last, which is always included
-    /// (keys in between are not kept unless they fall on the grid).
+    /// (keys in between are not kept unless they fall on the grid). Each sample is the
+    /// curve's value at its time as stored (rounded to f32), where a player reaches it.
     Fps(f64),
 }
 
@@ -316,14 +317,19 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
                 if t32 <= last || t32 >= end32 {
                     continue;
                 }
-                while seg + 2 < n && times[seg + 1] <= t {
+                // The sample is stored at t32, so it is the curve's value at t32 (a player
+                // reaches it there), not at the grid time t, up to half an f32 ulp of the
+                // time away: at 100 s that is 4 µs, on a joint turning at one turn a second
+                // 5e-4 degrees.
+                let at = t32 as f64;
+                while seg + 2 < n && times[seg + 1] <= at {
                     seg += 1;
                     inv_h = 1.0 / (times[seg + 1] - times[seg]);
                 }
-                if t == times[seg] {
+                if at == times[seg] {
                     visit.key(seg, t32);
                 } else {
-                    let u = ((t - times[seg]) * inv_h).clamp(0.0, 1.0);
+                    let u = ((at - times[seg]) * inv_h).clamp(0.0, 1.0);
                     visit.inner(seg, &Basis::at(u), t32);
                 }
                 last = t32;
@@ -462,6 +468,32 @@ mod tests {
         assert_eq!(s.len(), 8 + 1);
         assert_eq!(s.times[8], 1.0);
         assert!(s.times[7] < 1.0 && s.times[7] > 0.9);
+    }
+
+    #[test]
+    fn fps_samples_are_the_curve_at_their_stored_f32_times() {
+        // Late in a long clip f32 times are 8 µs apart, and a grid time k/30 lies up to
+        // 4 µs from its f32 time: on a channel moving 1000 units a second, that would put
+        // a sample 4e-3 units off the curve at the time it is stored at.
+        let times = [1000.0, 1001.0, 1002.0];
+        let values = [0.0, 1000.0, 0.0];
+        let curve = Curve::new(Keys::new(&times, &values, 1), Shape::Linear);
+        let s = bake(&curve, Rule::Fps(30.0), &values);
+        assert_eq!(s.len(), 61);
+        let mut off_grid = 0;
+        for (k, (&t32, &v)) in s.times.iter().zip(&s.values).enumerate() {
+            let t = t32 as f64;
+            // The lerp of eq. 1, written out.
+            let want = if t <= 1001.0 {
+                1000.0 * (t - 1000.0)
+            } else {
+                1000.0 - 1000.0 * (t - 1001.0)
+            };
+            assert_eq!(v, want as f32, "sample {k} at {t}");
+            off_grid += usize::from(t != 1000.0 + k as f64 / 30.0);
+        }
+        // The case this is about: most grid times are not f32 times.
+        assert!(off_grid > 50, "{off_grid}");
     }
 
     #[test]
