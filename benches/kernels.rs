@@ -3,7 +3,12 @@
 //! bakes it at ΔU = 0.1 (or `KERNEL_DU`) into f32 times and values in buffers allocated
 //! beforehand (as the output buffer is), and the baseline copies as many bytes between two
 //! buffers allocated beforehand. After the measurements, the throughput ratio kernel /
-//! memcpy of each method is printed (issue 5 asks for >= 0.8).
+//! memcpy of each method is printed (issue 5 asks for >= 0.8) two ways: from criterion's
+//! mean times, and from the best of rounds that time memcpy and every kernel in turn
+//! (interleaved, so that a neighbour's load on a shared machine falls on all of them alike).
+//! The two differ where the caches hold the buffers: criterion repeats one benchmark at a
+//! time, so its memcpy copies buffers the caches already hold, while in a round every
+//! buffer has just been pushed out by the others', as a fresh output buffer is.
 //!
 //! Two sizes by default, because the baseline itself changes with them: 100 000 keys (16 MB
 //! written a method), which the caches hold, so memcpy runs at cache speed and the kernels
@@ -16,7 +21,7 @@
 //!   KERNEL_KEYS=10000 KERNEL_DU=0.01 cargo bench --bench kernels   # 100 samples a segment
 
 use std::path::PathBuf;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use std::hint::black_box;
 
@@ -70,9 +75,80 @@ fn data(n: usize) -> Data {
     }
 }
 
-fn kernels(c: &mut Criterion, n: usize, du: f64) {
+/// One case to time: a method's 3-D curve, or slerp on quaternions (`dim` 4).
+struct Case<'a> {
+    name: &'static str,
+    curve: gltf_resample::curve::Curve<'a>,
+    keys: &'a [f64],
+    dim: usize,
+}
+
+/// Every method's 3-D curve, then slerp, fitted on `d`.
+fn cases(d: &Data) -> Vec<Case<'_>> {
+    let mut cases: Vec<Case<'_>> = REGISTRY
+        .iter()
+        .map(|method| {
+            let input = Input {
+                keys: Keys::new(&d.times, &d.values, 3),
+                interpolation: Interpolation::CubicSpline,
+                tangents: Some(SourceTangents {
+                    incoming: &d.tangents,
+                    outgoing: &d.tangents,
+                }),
+                ends: Ends::Paper,
+            };
+            Case {
+                name: method.name(),
+                curve: method.fit(&input).expect("fits"),
+                keys: &d.values,
+                dim: 3,
+            }
+        })
+        .collect();
+    // Rotation baked by slerp (LINEAR quaternions, `linear` and `source`).
+    let input = Input {
+        keys: Keys {
+            times: &d.times,
+            values: &d.quaternions,
+            dim: 4,
+            space: Space::Quaternion,
+        },
+        interpolation: Interpolation::Linear,
+        tangents: None,
+        ends: Ends::Paper,
+    };
+    let curve = gltf_resample::methods::SourceInterpolation
+        .fit(&input)
+        .expect("fits");
+    cases.push(Case {
+        name: "slerp",
+        curve,
+        keys: &d.quaternions,
+        dim: 4,
+    });
+    cases
+}
+
+/// The output buffers of one size: sample times, and values of 3 and 4 components.
+struct Buffers {
+    times: Vec<f32>,
+    values: [Vec<f32>; 2],
+}
+
+impl Buffers {
+    /// A case's bake: its sample times, then its values (what a kernel writes).
+    fn bake(&mut self, case: &Case<'_>, rule: Rule) {
+        sample_times_into(case.curve.keys.times, rule, &mut self.times);
+        let values = &mut self.values[case.dim - 3];
+        bake_values(&case.curve, rule, case.keys, &self.times, values);
+        black_box((&self.times, values));
+    }
+}
+
+fn kernels(c: &mut Criterion, n: usize, du: f64) -> Vec<(&'static str, usize, f64)> {
     let d = data(n);
     let rule = Rule::Du(du);
+    let cases = cases(&d);
     let mut group = c.benchmark_group(group_name(n));
     group
         .sample_size(20)
@@ -83,56 +159,58 @@ fn kernels(c: &mut Criterion, n: usize, du: f64) {
     let bytes_for = |dim: usize| count * (1 + dim) * 4;
     let src = vec![7u8; bytes_for(3)];
     let mut dst = vec![0u8; bytes_for(3)];
+    let mut buffers = Buffers {
+        times,
+        values: [vec![0.0f32; count * 3], vec![0.0f32; count * 4]],
+    };
     group.throughput(Throughput::Bytes(bytes_for(3) as u64));
     group.bench_function("memcpy", |b| {
         b.iter(|| dst.copy_from_slice(black_box(&src)))
     });
-    let mut values = vec![0.0f32; count * 3];
-    for method in REGISTRY {
-        let input = Input {
-            keys: Keys::new(&d.times, &d.values, 3),
-            interpolation: Interpolation::CubicSpline,
-            tangents: Some(SourceTangents {
-                incoming: &d.tangents,
-                outgoing: &d.tangents,
-            }),
-            ends: Ends::Paper,
-        };
-        let curve = method.fit(&input).expect("fits");
-        group.bench_function(method.name(), |b| {
-            b.iter(|| {
-                sample_times_into(&d.times, rule, &mut times);
-                bake_values(&curve, rule, &d.values, &times, &mut values);
-                black_box((&times, &values));
-            })
-        });
+    for case in &cases {
+        group.throughput(Throughput::Bytes(bytes_for(case.dim) as u64));
+        group.bench_function(case.name, |b| b.iter(|| buffers.bake(case, rule)));
     }
-    // Rotation baked by slerp (LINEAR quaternions, `linear` and `source`).
-    let keys = Keys {
-        times: &d.times,
-        values: &d.quaternions,
-        dim: 4,
-        space: Space::Quaternion,
-    };
-    let input = Input {
-        keys,
-        interpolation: Interpolation::Linear,
-        tangents: None,
-        ends: Ends::Paper,
-    };
-    let curve = gltf_resample::methods::SourceInterpolation
-        .fit(&input)
-        .expect("fits");
-    let mut values4 = vec![0.0f32; count * 4];
-    group.throughput(Throughput::Bytes(bytes_for(4) as u64));
-    group.bench_function("slerp", |b| {
-        b.iter(|| {
-            sample_times_into(&d.times, rule, &mut times);
-            bake_values(&curve, rule, &d.quaternions, &times, &mut values4);
-            black_box((&times, &values4));
-        })
-    });
     group.finish();
+    // The same cases again, interleaved: a round times memcpy and then every case once,
+    // and each keeps its best round. A neighbour's load on a shared machine slows whatever
+    // runs at that moment; interleaving spreads it over all alike, and the best of many
+    // rounds is what the code does when nothing interferes.
+    let rounds = interleaved_rounds();
+    let mut best = vec![f64::INFINITY; cases.len() + 1];
+    for _ in 0..rounds {
+        let start = Instant::now();
+        dst.copy_from_slice(black_box(&src));
+        black_box(&dst);
+        best[0] = best[0].min(start.elapsed().as_secs_f64());
+        for (i, case) in cases.iter().enumerate() {
+            let start = Instant::now();
+            buffers.bake(case, rule);
+            best[i + 1] = best[i + 1].min(start.elapsed().as_secs_f64());
+        }
+    }
+    let mut out = vec![("memcpy", 3, best[0])];
+    out.extend(
+        cases
+            .iter()
+            .zip(&best[1..])
+            .map(|(c, &t)| (c.name, c.dim, t)),
+    );
+    out
+}
+
+/// Rounds of the interleaved measurement: 25, or 5 in criterion's quick mode, none when
+/// nothing is measured (`--test`, `--list`, as `cargo test --benches` runs it).
+fn interleaved_rounds() -> usize {
+    let args: Vec<String> = std::env::args().collect();
+    let has = |a: &str| args.iter().any(|x| x == a);
+    if !has("--bench") || has("--list") || has("--test") {
+        0
+    } else if has("--quick") {
+        5
+    } else {
+        25
+    }
 }
 
 /// Criterion's point estimate of the mean time of `name`, in ns, from its saved estimates.
@@ -152,18 +230,17 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(0.1);
     let mut c = Criterion::default().configure_from_args();
-    for &n in &sizes {
-        kernels(&mut c, n, du);
-    }
+    let interleaved: Vec<_> = sizes.iter().map(|&n| kernels(&mut c, n, du)).collect();
     c.final_summary();
-    for &n in &sizes {
-        print_ratios(n, du);
+    for (&n, best) in sizes.iter().zip(&interleaved) {
+        print_ratios(n, du, best);
     }
 }
 
-/// Prints each kernel's throughput over memcpy's at `n` keys, from criterion's estimates of
-/// this run.
-fn print_ratios(n: usize, du: f64) {
+/// Prints each kernel's throughput over memcpy's at `n` keys, two ways from this run:
+/// criterion's mean times, and the best of the interleaved rounds (`best`: name, components,
+/// seconds).
+fn print_ratios(n: usize, du: f64, best: &[(&str, usize, f64)]) {
     // target/<profile>/deps/kernels-<hash> -> target/criterion/<group>
     let dir: PathBuf = std::env::current_exe()
         .ok()
@@ -185,17 +262,23 @@ fn print_ratios(n: usize, du: f64) {
     let samples = 1 + (n - 1) * gltf_resample::sampling::steps_per_segment(du);
     let bytes = |dim: usize| (samples * (dim + 1) * 4) as f64;
     let copy_bytes = bytes(3);
-    let copy_ns_per_byte = copy / copy_bytes;
+    // Throughput over memcpy's: (bytes / t) / (copy bytes / copy t).
+    let ratio = |dim: usize, t: f64, copy_t: f64| bytes(dim) / t * copy_t / copy_bytes;
+    let best_copy = best.first().map_or(f64::NAN, |b| b.2);
     println!(
-        "\n{n} keys, ΔU {du}, {:.0} MB a 3-D bake: memcpy {:.1} GB/s; kernel throughput / \
-         memcpy throughput, same run:",
+        "\n{n} keys, ΔU {du}, {:.0} MB a 3-D bake: memcpy {:.1} GB/s (criterion's mean), \
+         {:.1} GB/s (best of {} interleaved rounds)",
         copy_bytes / 1e6,
-        copy_bytes / copy
+        copy_bytes / copy,
+        copy_bytes / best_copy / 1e9,
+        interleaved_rounds(),
     );
-    let names = REGISTRY.iter().map(|m| (m.name(), 3)).chain([("slerp", 4)]);
-    for (name, dim) in names {
-        if let Some(t) = mean_ns(&dir, name) {
-            println!("  {name:<12} {:>6.3}x", copy_ns_per_byte / (t / bytes(dim)));
-        }
+    println!("  kernel throughput / memcpy throughput:  criterion means   best interleaved");
+    for &(name, dim, t) in &best[1..] {
+        let mean = mean_ns(&dir, name).map_or(f64::NAN, |m| ratio(dim, m, copy));
+        println!(
+            "  {name:<12} {mean:>27.3}x {:>17.3}x",
+            ratio(dim, t, best_copy)
+        );
     }
 }

@@ -14,6 +14,7 @@ use glam::Vec4;
 use crate::curve::{
     combine_near_unit, combine_unit, element, slerps_near_unit, Basis, Curve, Shape, Space,
 };
+use crate::lanes::WriteAhead;
 use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
 
 /// A curve's value on one segment at one basis, as `D` components.
@@ -396,7 +397,9 @@ impl Target<'_> {
                     // No segment lost a sample to colliding f32 times (each has at most
                     // nb + 1): one block and its end key after another, nothing to check.
                     let mut at = 1;
+                    let mut ahead = WriteAhead::new();
                     for seg in 0..segments {
+                        ahead.up_to(out, (at + nb + 1) * D);
                         kernel.block(seg, bases, &mut out[at * D..]);
                         at += nb;
                         put::<D>(out, at, element::<D>(stored, seg + 1));
