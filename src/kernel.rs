@@ -273,6 +273,63 @@ fn stored_sign(curve: &Curve<'_>, stored: &[f64], k: usize) -> f64 {
 /// times ([`crate::sampling::sample_times`]), `out` holds `times.len() * dim` floats. Keys
 /// are copied from `stored` (the values as the file stores them), not evaluated.
 pub fn bake_values(curve: &Curve<'_>, rule: Rule, stored: &[f64], times: &[f32], out: &mut [f32]) {
+    let written = bake_into(curve, rule, stored, times, out, ());
+    debug_assert_eq!(written, times.len());
+}
+
+/// [`bake_values`] by frame rate, also writing into `exact` (`times.len() * dim` f64s) each
+/// sample's value before it is rounded to f32: the curve's value at the sample's time (up
+/// to the sign of a quaternion), which measuring the baking error then reads instead of
+/// evaluating the curve again. Returns false, `exact` left as it was, where the bake has no
+/// such values to give: under ΔU (whose vector kernels compute in f32) and for more than
+/// four components.
+pub fn bake_values_exact(
+    curve: &Curve<'_>,
+    rule: Rule,
+    stored: &[f64],
+    times: &[f32],
+    out: &mut [f32],
+    exact: &mut [f64],
+) -> bool {
+    if !matches!(rule, Rule::Fps(_)) || curve.dim() > 4 {
+        bake_values(curve, rule, stored, times, out);
+        return false;
+    }
+    assert_eq!(exact.len(), out.len(), "one exact value per value");
+    let written = bake_into(curve, rule, stored, times, out, exact);
+    debug_assert_eq!(written, times.len());
+    true
+}
+
+/// Where a bake also puts each sample's value in f64: nowhere (`()`), or a slice.
+trait Exact {
+    fn put<const D: usize>(&mut self, at: usize, v: &[f64; D]);
+}
+
+impl Exact for () {
+    #[inline(always)]
+    fn put<const D: usize>(&mut self, _: usize, _: &[f64; D]) {}
+}
+
+impl Exact for &mut [f64] {
+    #[inline(always)]
+    fn put<const D: usize>(&mut self, at: usize, v: &[f64; D]) {
+        let slot: &mut [f64; D] = (&mut self[at * D..(at + 1) * D])
+            .try_into()
+            .expect("D values");
+        *slot = *v;
+    }
+}
+
+#[inline(always)]
+fn bake_into(
+    curve: &Curve<'_>,
+    rule: Rule,
+    stored: &[f64],
+    times: &[f32],
+    out: &mut [f32],
+    exact: impl Exact,
+) -> usize {
     assert_eq!(
         out.len(),
         times.len() * curve.dim(),
@@ -283,10 +340,10 @@ pub fn bake_values(curve: &Curve<'_>, rule: Rule, stored: &[f64], times: &[f32],
         crate::lanes::widest(
             #[inline(always)]
             || match dim {
-                1 => by_shape::<1>(curve, rule, stored, times, out),
-                2 => by_shape::<2>(curve, rule, stored, times, out),
-                3 => by_shape::<3>(curve, rule, stored, times, out),
-                _ => by_shape::<4>(curve, rule, stored, times, out),
+                1 => by_shape::<1>(curve, rule, stored, times, out, exact),
+                2 => by_shape::<2>(curve, rule, stored, times, out, exact),
+                3 => by_shape::<3>(curve, rule, stored, times, out, exact),
+                _ => by_shape::<4>(curve, rule, stored, times, out, exact),
             },
         )
     } else {
@@ -301,6 +358,7 @@ pub fn bake_values(curve: &Curve<'_>, rule: Rule, stored: &[f64], times: &[f32],
             scratch: &mut scratch,
         };
         walk(curve.keys.times, rule, &mut writer);
+        writer.at / dim
     }
 }
 
@@ -311,7 +369,8 @@ fn by_shape<const D: usize>(
     stored: &[f64],
     times: &[f32],
     out: &mut [f32],
-) {
+    exact: impl Exact,
+) -> usize {
     let values = curve.keys.values;
     // Under ΔU, the basis at each interior parameter (the same on every segment).
     let bases = match rule {
@@ -328,7 +387,7 @@ fn by_shape<const D: usize>(
     match (&curve.shape, curve.keys.space) {
         (Shape::Linear, Space::Vector) => {
             let weights = BlockWeights::new(&bases, |b| [1.0 - b.u, b.u]);
-            target.fill::<D>(&mut LinearVector { values, weights }, out)
+            target.fill::<D>(&mut LinearVector { values, weights }, out, exact)
         }
         (Shape::Hermite { outgoing, incoming }, Space::Vector) => {
             let weights = BlockWeights::new(&bases, Basis::weights);
@@ -338,7 +397,7 @@ fn by_shape<const D: usize>(
                 incoming,
                 weights,
             };
-            target.fill::<D>(&mut kernel, out)
+            target.fill::<D>(&mut kernel, out, exact)
         }
         (Shape::Linear, Space::Quaternion) => {
             let mut kernel = Slerp {
@@ -347,11 +406,11 @@ fn by_shape<const D: usize>(
                 us: bases.iter().map(|b| b.u).collect(),
                 weights: vec![[0.0; 2]; bases.len()],
             };
-            target.fill::<D>(&mut kernel, out)
+            target.fill::<D>(&mut kernel, out, exact)
         }
         _ => {
             let signs = StoredSigns::new(curve, stored);
-            target.fill::<D>(&mut ThroughCurve { curve, signs }, out)
+            target.fill::<D>(&mut ThroughCurve { curve, signs }, out, exact)
         }
     }
 }
@@ -377,9 +436,14 @@ struct Target<'a> {
 }
 
 impl Target<'_> {
-    /// Fills `out` by `kernel`.
+    /// Fills `out` by `kernel` (and `exact`, by frame rate); returns the samples written.
     #[inline(always)]
-    fn fill<const D: usize>(&self, kernel: &mut impl Kernel<D>, out: &mut [f32]) {
+    fn fill<const D: usize>(
+        &self,
+        kernel: &mut impl Kernel<D>,
+        out: &mut [f32],
+        exact: impl Exact,
+    ) -> usize {
         let Target {
             curve,
             rule,
@@ -387,9 +451,11 @@ impl Target<'_> {
             stored,
             times,
         } = *self;
-        let key_times = curve.keys.times;
+        let (key_times, key_values) = (curve.keys.times, curve.keys.values);
         match rule {
             Rule::Du(_) => {
+                // (No exact values under ΔU: `bake_values_exact` does not ask.)
+                let _ = exact;
                 let nb = bases.len();
                 let segments = key_times.len() - 1;
                 put::<D>(out, 0, element::<D>(stored, 0));
@@ -405,8 +471,7 @@ impl Target<'_> {
                         put::<D>(out, at, element::<D>(stored, seg + 1));
                         at += 1;
                     }
-                    debug_assert_eq!(at, times.len());
-                    return;
+                    return at;
                 }
                 let mut at = 1;
                 for seg in 0..segments {
@@ -426,34 +491,43 @@ impl Target<'_> {
                     put::<D>(out, at, element::<D>(stored, seg + 1));
                     at += 1;
                 }
-                debug_assert_eq!(at, times.len());
+                at
             }
             Rule::Fps(_) => {
-                struct Fixed<'o, 'k, K, const D: usize> {
+                struct Fixed<'o, 'k, K, X, const D: usize> {
                     kernel: &'k mut K,
                     stored: &'o [f64],
+                    /// The curve's keys, for the exact values at keys.
+                    keys: &'o [f64],
                     out: &'o mut [f32],
+                    exact: X,
                     at: usize,
                 }
-                impl<K: Kernel<D>, const D: usize> Visit for Fixed<'_, '_, K, D> {
+                impl<K: Kernel<D>, X: Exact, const D: usize> Visit for Fixed<'_, '_, K, X, D> {
                     #[inline(always)]
                     fn key(&mut self, k: usize, _: f32) {
                         put::<D>(self.out, self.at, element::<D>(self.stored, k));
+                        self.exact.put(self.at, &element::<D>(self.keys, k));
                         self.at += 1;
                     }
                     #[inline(always)]
                     fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
-                        put::<D>(self.out, self.at, self.kernel.eval(seg, b));
+                        let v = self.kernel.eval(seg, b);
+                        put::<D>(self.out, self.at, v);
+                        self.exact.put(self.at, &v);
                         self.at += 1;
                     }
                 }
                 let mut fixed = Fixed {
                     kernel,
                     stored,
+                    keys: key_values,
                     out,
+                    exact,
                     at: 0,
                 };
                 walk(key_times, rule, &mut fixed);
+                fixed.at
             }
         }
     }
@@ -464,6 +538,7 @@ struct DynamicWriter<'o> {
     curve: &'o Curve<'o>,
     stored: &'o [f64],
     out: &'o mut [f32],
+    /// The next float of `out` to write (samples times components).
     at: usize,
     scratch: &'o mut [f64],
 }
@@ -632,10 +707,11 @@ mod tests {
                 let mut wide = vec![0.0f32; times32.len() * curve.dim()];
                 let mut baseline = wide.clone();
                 bake_values(curve, rule, stored, &times32, &mut wide);
-                match curve.dim() {
-                    3 => by_shape::<3>(curve, rule, stored, &times32, &mut baseline),
-                    _ => by_shape::<4>(curve, rule, stored, &times32, &mut baseline),
-                }
+                let written = match curve.dim() {
+                    3 => by_shape::<3>(curve, rule, stored, &times32, &mut baseline, ()),
+                    _ => by_shape::<4>(curve, rule, stored, &times32, &mut baseline, ()),
+                };
+                assert_eq!(written, times32.len());
                 let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(
                     bits(&wide),

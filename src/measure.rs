@@ -352,10 +352,19 @@ impl<'c, 's> BakeProbe<'c, 's> {
 /// with breaks only at the curve's keys and the samples' times, and `piecewise_error`
 /// measures them exactly between consecutive breaks; other curves are sampled densely
 /// ([`BAKING_SUBDIVISIONS`] per interval, refined).
-pub fn baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
+///
+/// `exact`, if given, holds the curve's value at each sample's time, in f64, as the bake
+/// computed it before rounding it to f32 ([`crate::kernel::bake_values_exact`]): the
+/// LINEAR measure then reads it rather than evaluating the curve there again.
+pub fn baking_error(
+    curve: &Curve<'_>,
+    samples: SampleView<'_>,
+    path: Path,
+    exact: Option<&[f64]>,
+) -> ErrorStats {
     let pieces = curve.keys.len() >= 2;
     match (&curve.shape, curve.keys.space, samples.dim) {
-        (Shape::Linear, _, _) if pieces => piecewise_error(curve, samples, path),
+        (Shape::Linear, _, _) if pieces => piecewise_error(curve, samples, path, exact),
         (Shape::Hermite { outgoing, incoming }, space, dim)
             if pieces && samples.len() >= 2 && dim <= 4 =>
         {
@@ -634,17 +643,22 @@ impl<const D: usize> Playback<D> {
 ///
 /// The cost is a few operations per break, against dozens of evaluations per interval for
 /// dense sampling.
-fn piecewise_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
+fn piecewise_error(
+    curve: &Curve<'_>,
+    samples: SampleView<'_>,
+    path: Path,
+    exact: Option<&[f64]>,
+) -> ErrorStats {
     if samples.is_empty() {
         return ErrorStats::default();
     }
     let keys = &curve.keys;
     match (keys.space, samples.dim) {
-        (Space::Quaternion, 4) => piecewise_rotation::<4>(curve, samples, path),
-        (Space::Vector, 1) => piecewise_vector::<1>(keys, samples, path),
-        (Space::Vector, 2) => piecewise_vector::<2>(keys, samples, path),
-        (Space::Vector, 3) => piecewise_vector::<3>(keys, samples, path),
-        (Space::Vector, 4) => piecewise_vector::<4>(keys, samples, path),
+        (Space::Quaternion, 4) => piecewise_rotation::<4>(curve, samples, path, exact),
+        (Space::Vector, 1) => piecewise_vector::<1>(keys, samples, path, exact),
+        (Space::Vector, 2) => piecewise_vector::<2>(keys, samples, path, exact),
+        (Space::Vector, 3) => piecewise_vector::<3>(keys, samples, path, exact),
+        (Space::Vector, 4) => piecewise_vector::<4>(keys, samples, path, exact),
         _ => {
             // Many morph weights: one target at a time, each a 1-component curve of its
             // own; the channel's error (the largest weight difference) is then bounded by
@@ -674,13 +688,14 @@ fn key_at<const D: usize>(keys: &crate::curve::Keys<'_>, k: usize) -> [f64; D] {
 /// `piece(x, y, seg, playback)` with the previous break `x`, the new one `y`, the curve's
 /// segment `seg` and the `playback` between them. A key's curve value is the key, a
 /// sample's played value the sample; the others are `curve_at(seg, t)` (at a sample's
-/// time) and `played_at(playback, t)` (at a key's). Returns the squared error at the first
-/// sample, which no piece ends at.
+/// time, or sample k's value in `exact` if given) and `played_at(playback, t)` (at a key's).
+/// Returns the squared error at the first sample, which no piece ends at.
 #[inline(always)]
 fn walk_breaks<const D: usize>(
     keys: &crate::curve::Keys<'_>,
     samples: SampleView<'_>,
     path: Path,
+    exact: Option<&[f64]>,
     curve_at: impl Fn(usize, f64) -> [f64; D],
     played_at: impl Fn(&Playback<D>, f64) -> [f64; D],
     mut piece: impl FnMut(&Break<D>, &Break<D>, usize, &Playback<D>),
@@ -716,6 +731,8 @@ fn walk_breaks<const D: usize>(
         let on_curve = if key < key_times.len() && key_times[key] == t {
             key += 1;
             key_at(keys, key - 1)
+        } else if let Some(exact) = exact {
+            element(exact, k)
         } else {
             curve_at(seg, t)
         };
@@ -732,6 +749,7 @@ fn piecewise_vector<const D: usize>(
     keys: &crate::curve::Keys<'_>,
     samples: SampleView<'_>,
     path: Path,
+    exact: Option<&[f64]>,
 ) -> ErrorStats {
     let key_times = keys.times;
     let mut acc = Accumulator::default();
@@ -739,6 +757,7 @@ fn piecewise_vector<const D: usize>(
         keys,
         samples,
         path,
+        exact,
         #[inline(always)]
         |seg, t| {
             let u = fraction(t, key_times[seg], key_times[seg + 1]);
@@ -771,6 +790,7 @@ fn piecewise_rotation<const D: usize>(
     curve: &Curve<'_>,
     samples: SampleView<'_>,
     path: Path,
+    exact: Option<&[f64]>,
 ) -> ErrorStats {
     let keys = &curve.keys;
     let key_times = keys.times;
@@ -786,6 +806,7 @@ fn piecewise_rotation<const D: usize>(
         keys,
         samples,
         path,
+        exact,
         curve_at,
         played_at,
         |x, y, seg, playback| {
@@ -1000,7 +1021,7 @@ mod tests {
                 }
                 let rule = crate::sampling::Rule::Fps(7.0);
                 let samples = crate::sampling::bake(&curve, rule, &values);
-                let fast = baking_error(&curve, samples.view(), path);
+                let fast = baking_error(&curve, samples.view(), path, None);
                 let general = dense_baking_error(&curve, samples.view(), path);
                 let brute = brute_baking_error(&curve, samples.view(), path);
                 // Within the 0.05 % of the rms the module promises, the maximum to 1e-6
@@ -1019,6 +1040,53 @@ mod tests {
                     general.rms,
                     brute.rms
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn the_bakes_exact_values_measure_as_the_curve_evaluated_again() {
+        // LINEAR curves baked by frame rate (keys between the frames): the measure reading
+        // the bake's f64 values at the samples against the one evaluating the curve there.
+        for quaternion in [false, true] {
+            let (times, values, _) = hermite_and_linear(quaternion);
+            let (dim, space) = if quaternion {
+                (4, Space::Quaternion)
+            } else {
+                (3, Space::Vector)
+            };
+            let keys = crate::curve::Keys {
+                times: &times,
+                values: &values,
+                dim,
+                space,
+            };
+            let curve = Curve::new(keys, Shape::Linear);
+            let rule = crate::sampling::Rule::Fps(7.0);
+            let times32 = crate::sampling::sample_times(&times, rule);
+            let mut out = vec![0.0f32; times32.len() * dim];
+            let mut exact = vec![f64::NAN; out.len()];
+            assert!(crate::kernel::bake_values_exact(
+                &curve, rule, &values, &times32, &mut out, &mut exact
+            ));
+            assert!(exact.iter().all(|x| x.is_finite()), "every value written");
+            let samples = SampleView {
+                times: &times32,
+                values: &out,
+                dim,
+            };
+            let paths: &[Path] = if quaternion {
+                &[Path::Rotation]
+            } else {
+                &[Path::Translation, Path::Scale, Path::Weights]
+            };
+            for &path in paths {
+                let given = baking_error(&curve, samples, path, Some(&exact));
+                let evaluated = baking_error(&curve, samples, path, None);
+                assert!(given.max > 0.0, "{path:?}: keys between frames cut corners");
+                for (a, b) in [(given.max, evaluated.max), (given.rms, evaluated.rms)] {
+                    assert!((a - b).abs() <= 1e-12 * b, "{path:?}: {a} vs {b}");
+                }
             }
         }
     }

@@ -615,14 +615,18 @@ fn bake_channel(
         debug_assert_eq!(samples.times, times);
         let curve = Curve::new(input.keys, Shape::Step);
         let name = SourceInterpolation.name();
+        let baking_error = if options.measure {
+            measure::baking_error(&curve, samples.view(), track.location.path, None)
+        } else {
+            ErrorStats::default()
+        };
         let row = report_row(
             &track,
             name,
             None,
-            &curve,
-            samples.view(),
+            samples.len(),
+            baking_error,
             ErrorStats::default(),
-            options.measure,
         );
         return Ok((row, samples.values));
     }
@@ -631,13 +635,18 @@ fn bake_channel(
     let input = Input::from_track(&fitted, options.ends);
     let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
     let mut values = vec![0.0; times.len() * track.dim];
-    crate::kernel::bake_values(&curve, options.rule, &track.values, times, &mut values);
+    let path = track.location.path;
+    let baking_error = if options.measure {
+        bake_and_measure(&curve, options.rule, &track, times, &mut values)
+    } else {
+        crate::kernel::bake_values(&curve, options.rule, &track.values, times, &mut values);
+        ErrorStats::default()
+    };
     let samples = SampleView {
         times,
         values: &values,
         dim: track.dim,
     };
-    let path = track.location.path;
     // `source` is the reference itself.
     let deviation = if method.name() == SourceInterpolation.name() || !options.measure {
         ErrorStats::default()
@@ -650,37 +659,59 @@ fn bake_channel(
         &track,
         method.name(),
         ends,
-        &curve,
-        samples,
+        samples.len(),
+        baking_error,
         deviation,
-        options.measure,
     );
     Ok((row, values))
 }
 
-/// The report's row for a channel baked from `curve` into `samples` (its baking error
-/// measured if `measure`).
+/// Bakes `curve` into `values` at `times` and measures its baking error, reading the
+/// curve's values at the samples from the bake itself where it can give them
+/// ([`crate::kernel::bake_values_exact`]), in a buffer each thread keeps from channel to
+/// channel (so that only its first fill zeroes it).
+fn bake_and_measure(
+    curve: &Curve<'_>,
+    rule: Rule,
+    track: &Track,
+    times: &[f32],
+    values: &mut [f32],
+) -> ErrorStats {
+    thread_local! {
+        static EXACT: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    EXACT.with_borrow_mut(|buffer| {
+        if buffer.len() < values.len() {
+            buffer.resize(values.len(), 0.0);
+        }
+        let exact = &mut buffer[..values.len()];
+        let kept =
+            crate::kernel::bake_values_exact(curve, rule, &track.values, times, values, exact);
+        let samples = SampleView {
+            times,
+            values,
+            dim: track.dim,
+        };
+        measure::baking_error(curve, samples, track.location.path, kept.then_some(exact))
+    })
+}
+
+/// The report's row for a channel baked into `keys_out` samples, with its two errors.
 fn report_row(
     track: &Track,
     method: &str,
     ends: Option<Ends>,
-    curve: &Curve<'_>,
-    samples: SampleView<'_>,
+    keys_out: usize,
+    baking_error: ErrorStats,
     deviation: ErrorStats,
-    measure: bool,
 ) -> ChannelReport {
     let path = track.location.path;
-    let baking_error = if measure {
-        measure::baking_error(curve, samples, path)
-    } else {
-        ErrorStats::default()
-    };
     ChannelReport {
         id: ChannelId::new(&track.location, track.interpolation),
         method: method.to_string(),
         ends,
         keys_in: track.len(),
-        keys_out: samples.len(),
+        keys_out,
         start: track.times[0],
         end: track.times[track.len() - 1],
         units: report::units(path),

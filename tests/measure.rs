@@ -31,7 +31,7 @@ fn reported_errors_match_brute_force() {
         let curve = method.fit(&input).unwrap();
         let source = by_name("source").unwrap().fit(&input).unwrap();
         let samples = sampling::bake(&curve, Rule::Du(0.5), &track.values);
-        let bake = measure::baking_error(&curve, samples.view(), Path::Translation);
+        let bake = measure::baking_error(&curve, samples.view(), Path::Translation, None);
         let dev = measure::deviation(&curve, &source, Path::Translation);
 
         // Brute force: 4000 points per sample interval, plain Riemann sums.
@@ -139,7 +139,7 @@ fn baking_error_matches_brute_force_by_frame_rate_and_by_du() {
                 // At 47 fps the samples fall between the keys: every key is a kink to find.
                 for rule in [Rule::Fps(47.0), Rule::Du(0.3)] {
                     let samples = sampling::bake(&curve, rule, &track.values);
-                    let got = measure::baking_error(&curve, samples.view(), location.path);
+                    let got = measure::baking_error(&curve, samples.view(), location.path, None);
                     let (max, rms) = brute_baking_error(&curve, &samples, location.path, 2000);
                     let what = format!("{file} {name} {:?} {rule:?}", location.path);
                     assert!(max > 0.0, "{what}: nothing to measure");
