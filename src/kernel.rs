@@ -321,6 +321,8 @@ impl Exact for &mut [f64] {
     }
 }
 
+/// [`bake_values`], each value also handed to `exact` (by frame rate); returns the samples
+/// written.
 #[inline(always)]
 fn bake_into(
     curve: &Curve<'_>,
