@@ -44,6 +44,7 @@ pub(crate) struct WriteAhead {
 
 impl WriteAhead {
     pub(crate) fn new() -> Self {
+        // The first stretch is written before a line asked for could arrive: not asked for.
         WriteAhead { next: AHEAD_BYTES }
     }
 

@@ -669,7 +669,8 @@ fn bake_channel(
 /// Bakes `curve` into `values` at `times` and measures its baking error, reading the
 /// curve's values at the samples from the bake itself where it can give them
 /// ([`crate::kernel::bake_values_exact`]), in a buffer each thread keeps from channel to
-/// channel (so that only its first fill zeroes it).
+/// channel (so that only its first fill zeroes it), up to [`EXACT_KEPT`] values: a thread
+/// of a long-lived caller does not hold its largest channel ever.
 fn bake_and_measure(
     curve: &Curve<'_>,
     rule: Rule,
@@ -692,9 +693,17 @@ fn bake_and_measure(
             values,
             dim: track.dim,
         };
-        measure::baking_error(curve, samples, track.location.path, kept.then_some(exact))
+        let stats =
+            measure::baking_error(curve, samples, track.location.path, kept.then_some(exact));
+        if buffer.len() > EXACT_KEPT {
+            *buffer = Vec::new();
+        }
+        stats
     })
 }
+
+/// The most f64 values (8 MiB) a thread keeps for [`bake_and_measure`] between channels.
+const EXACT_KEPT: usize = 1 << 20;
 
 /// The report's row for a channel baked into `keys_out` samples, with its two errors.
 fn report_row(
