@@ -632,7 +632,13 @@ fn bake_channel(
     }
     let method = options.method;
     let fitted = fitted_track(method, &track);
-    let input = Input::from_track(&fitted, options.ends);
+    // `auto` is decided by looking at every key: not for methods that have no ends to set.
+    let ends = if method.uses_ends() {
+        options.ends
+    } else {
+        Ends::Paper
+    };
+    let input = Input::from_track(&fitted, ends);
     let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
     let mut values = vec![0.0; times.len() * track.dim];
     let path = track.location.path;

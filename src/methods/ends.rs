@@ -75,15 +75,15 @@ pub fn ends_agree(keys: &Keys<'_>) -> bool {
             gap <= 1e-4
         }
         Space::Vector => {
-            let extent = (0..keys.dim)
-                .map(|c| {
-                    let col = keys.values.iter().skip(c).step_by(keys.dim);
-                    let (lo, hi) = col.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                        (lo.min(v), hi.max(v))
-                    });
-                    hi - lo
-                })
-                .fold(0.0, f64::max);
+            // Each component's range, in one pass over the keys.
+            let (mut lo, mut hi) = (first.to_vec(), first.to_vec());
+            for key in keys.values.chunks_exact(keys.dim) {
+                for ((lo, hi), &v) in lo.iter_mut().zip(&mut hi).zip(key) {
+                    *lo = lo.min(v);
+                    *hi = hi.max(v);
+                }
+            }
+            let extent = lo.iter().zip(&hi).map(|(l, h)| h - l).fold(0.0, f64::max);
             let tolerance = (1e-4 * extent).max(1e-6);
             first
                 .iter()
