@@ -97,6 +97,21 @@ fn view_bytes<'a>(
     Ok(&buffer[start as usize..end as usize])
 }
 
+/// Appends the little-endian f32s of `bytes` (a multiple of 4 long) to `values`: written
+/// into spare capacity and the length set once (`extend` keeps the length up to date at
+/// every element, which costs about twice the instructions here).
+fn decode_packed_f32(values: &mut Vec<f32>, bytes: &[u8]) {
+    let n = bytes.len() / 4;
+    values.reserve(n);
+    let start = values.len();
+    let spare = &mut values.spare_capacity_mut()[..n];
+    for (slot, b) in spare.iter_mut().zip(bytes.chunks_exact(4)) {
+        slot.write(f32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+    }
+    // SAFETY: the loop wrote all `n` elements of `spare`, the `n` past the old length.
+    unsafe { values.set_len(start + n) };
+}
+
 /// Decodes accessor `index` of `root` to floats.
 pub fn read_f32(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
     read_inner(root, buffers, index).map_err(|e| e.at(format!("accessor {index}")))
@@ -150,11 +165,7 @@ fn read_inner(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
             if ct == ComponentType::F32 && stride == elem {
                 // Tightly packed floats (nearly all animation data): one pass over the
                 // bytes, with no per-component dispatch.
-                values.extend(
-                    bytes
-                        .chunks_exact(4)
-                        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-                );
+                decode_packed_f32(&mut values, bytes);
             } else {
                 decode_strided(&mut values, bytes, ct, acc.normalized, stride, components);
             }

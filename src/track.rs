@@ -253,21 +253,26 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
     if times.is_empty() {
         return Err(Error::invalid("has no keys").at(format!("accessor {input_index}")));
     }
-    if let Some(k) = times.iter().position(|t| !t.is_finite()) {
+    // Each check first over every key without stopping (a loop the compiler vectorizes),
+    // then, only where it fails, again to find the key to name.
+    if !all_finite(&times) {
+        let k = times.iter().position(|t| !t.is_finite()).unwrap_or(0);
         return Err(Error::invalid(format!("key time {k} is not finite"))
             .at(format!("accessor {input_index}")));
     }
-    for (k, w) in times.windows(2).enumerate() {
-        if w[1] <= w[0] {
-            return Err(Error::invalid(format!(
-                "key times must increase: key {} is at {} s, key {} at {} s",
-                k,
-                w[0],
-                k + 1,
-                w[1]
-            ))
-            .at(format!("accessor {input_index}")));
-        }
+    let increasing = times.windows(2).fold(true, |ok, w| ok & (w[1] > w[0]));
+    if let Some(k) = (!increasing)
+        .then(|| times.windows(2).position(|w| w[1] <= w[0]))
+        .flatten()
+    {
+        return Err(Error::invalid(format!(
+            "key times must increase: key {} is at {} s, key {} at {} s",
+            k,
+            times[k],
+            k + 1,
+            times[k + 1]
+        ))
+        .at(format!("accessor {input_index}")));
     }
 
     let output = accessor::read_f32(&asset.root, &asset.buffers, output_index)?;
@@ -309,7 +314,10 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
             floats / (n * per_key)
         }
     };
-    if let Some(k) = output.values.iter().position(|v| !v.is_finite()) {
+    if let Some(k) = (!all_finite(&output.values))
+        .then(|| output.values.iter().position(|v| !v.is_finite()))
+        .flatten()
+    {
         return Err(Error::invalid(format!(
             "value {} of key {} is not finite",
             k % dim,
@@ -330,6 +338,11 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
         dim,
         tangents,
     })
+}
+
+/// Whether every float is finite, checked without stopping early.
+fn all_finite<T: Copy + Into<f64>>(values: &[T]) -> bool {
+    values.iter().fold(true, |ok, &v| ok & v.into().is_finite())
 }
 
 /// A channel's output floats as f64 key values, and for CUBICSPLINE (`per_key` 3) its
