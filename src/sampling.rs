@@ -307,8 +307,12 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
             let (first, end) = (times[0], times[n - 1]);
             let end32 = end as f32;
             let mut last = f32::NEG_INFINITY;
+            // The current segment, its key times and 1 / its duration, kept at hand so that
+            // a sample that stays in it costs one comparison.
+            let last_seg = n - 2;
             let mut seg = 0;
-            let mut inv_h = 1.0 / (times[1] - times[0]);
+            let (mut seg_start, mut seg_end) = (times[0], times[1]);
+            let mut inv_h = 1.0 / (seg_end - seg_start);
             for k in 0.. {
                 let t = first + k as f64 / fps;
                 // Grid points within a millionth of a frame of the end are the end.
@@ -324,14 +328,17 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
                 // time away: at 100 s that is 4 µs, on a joint turning at one turn a second
                 // 5e-4 degrees.
                 let at = t32 as f64;
-                while seg + 2 < n && times[seg + 1] <= at {
-                    seg += 1;
-                    inv_h = 1.0 / (times[seg + 1] - times[seg]);
+                if at >= seg_end && seg < last_seg {
+                    while seg < last_seg && times[seg + 1] <= at {
+                        seg += 1;
+                    }
+                    (seg_start, seg_end) = (times[seg], times[seg + 1]);
+                    inv_h = 1.0 / (seg_end - seg_start);
                 }
-                if at == times[seg] {
+                if at == seg_start {
                     visit.key(seg, t32);
                 } else {
-                    let u = ((at - times[seg]) * inv_h).clamp(0.0, 1.0);
+                    let u = ((at - seg_start) * inv_h).clamp(0.0, 1.0);
                     visit.inner(seg, &Basis::at(u), t32);
                 }
                 last = t32;
