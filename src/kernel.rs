@@ -339,13 +339,15 @@ fn bake_into(
     );
     let dim = curve.dim();
     if (1..=4).contains(&dim) {
+        let bases = bases_for(rule);
+        let target = Target::new(curve, rule, &bases, stored, times);
         crate::lanes::widest(
             #[inline(always)]
             || match dim {
-                1 => by_shape::<1>(curve, rule, stored, times, out, exact),
-                2 => by_shape::<2>(curve, rule, stored, times, out, exact),
-                3 => by_shape::<3>(curve, rule, stored, times, out, exact),
-                _ => by_shape::<4>(curve, rule, stored, times, out, exact),
+                1 => target.by_shape::<1>(out, exact),
+                2 => target.by_shape::<2>(out, exact),
+                3 => target.by_shape::<3>(out, exact),
+                _ => target.by_shape::<4>(out, exact),
             },
         )
     } else {
@@ -364,55 +366,65 @@ fn bake_into(
     }
 }
 
-#[inline(always)]
-fn by_shape<const D: usize>(
-    curve: &Curve<'_>,
-    rule: Rule,
-    stored: &[f64],
-    times: &[f32],
-    out: &mut [f32],
-    exact: impl Exact,
-) -> usize {
-    let values = curve.keys.values;
-    // Under ΔU, the basis at each interior parameter (the same on every segment).
-    let bases = match rule {
+/// Under ΔU, the basis at each interior parameter (the same on every segment); none by
+/// frame rate.
+fn bases_for(rule: Rule) -> Vec<Basis> {
+    match rule {
         Rule::Du(du) => du_bases(du),
         Rule::Fps(_) => Vec::new(),
-    };
-    let target = Target {
-        curve,
-        rule,
-        bases: &bases,
-        stored,
-        times,
-    };
-    match (&curve.shape, curve.keys.space) {
-        (Shape::Linear, Space::Vector) => {
-            let weights = BlockWeights::new(&bases, |b| [1.0 - b.u, b.u]);
-            target.fill::<D>(&mut LinearVector { values, weights }, out, exact)
+    }
+}
+
+impl<'a> Target<'a> {
+    fn new(
+        curve: &'a Curve<'a>,
+        rule: Rule,
+        bases: &'a [Basis],
+        stored: &'a [f64],
+        times: &'a [f32],
+    ) -> Self {
+        Target {
+            curve,
+            rule,
+            bases,
+            stored,
+            times,
         }
-        (Shape::Hermite { outgoing, incoming }, Space::Vector) => {
-            let weights = BlockWeights::new(&bases, Basis::weights);
-            let mut kernel = HermiteVector {
-                values,
-                outgoing,
-                incoming,
-                weights,
-            };
-            target.fill::<D>(&mut kernel, out, exact)
-        }
-        (Shape::Linear, Space::Quaternion) => {
-            let mut kernel = Slerp {
-                curve,
-                signs: StoredSigns::new(curve, stored),
-                us: bases.iter().map(|b| b.u).collect(),
-                weights: vec![[0.0; 2]; bases.len()],
-            };
-            target.fill::<D>(&mut kernel, out, exact)
-        }
-        _ => {
-            let signs = StoredSigns::new(curve, stored);
-            target.fill::<D>(&mut ThroughCurve { curve, signs }, out, exact)
+    }
+
+    /// Fills `out` by the kernel of the curve's shape and space.
+    #[inline(always)]
+    fn by_shape<const D: usize>(&self, out: &mut [f32], exact: impl Exact) -> usize {
+        let (curve, bases) = (self.curve, self.bases);
+        let values = curve.keys.values;
+        match (&curve.shape, curve.keys.space) {
+            (Shape::Linear, Space::Vector) => {
+                let weights = BlockWeights::new(bases, |b| [1.0 - b.u, b.u]);
+                self.fill::<D>(&mut LinearVector { values, weights }, out, exact)
+            }
+            (Shape::Hermite { outgoing, incoming }, Space::Vector) => {
+                let weights = BlockWeights::new(bases, Basis::weights);
+                let mut kernel = HermiteVector {
+                    values,
+                    outgoing,
+                    incoming,
+                    weights,
+                };
+                self.fill::<D>(&mut kernel, out, exact)
+            }
+            (Shape::Linear, Space::Quaternion) => {
+                let mut kernel = Slerp {
+                    curve,
+                    signs: StoredSigns::new(curve, self.stored),
+                    us: bases.iter().map(|b| b.u).collect(),
+                    weights: vec![[0.0; 2]; bases.len()],
+                };
+                self.fill::<D>(&mut kernel, out, exact)
+            }
+            _ => {
+                let signs = StoredSigns::new(curve, self.stored);
+                self.fill::<D>(&mut ThroughCurve { curve, signs }, out, exact)
+            }
         }
     }
 }
@@ -709,9 +721,11 @@ mod tests {
                 let mut wide = vec![0.0f32; times32.len() * curve.dim()];
                 let mut baseline = wide.clone();
                 bake_values(curve, rule, stored, &times32, &mut wide);
+                let bases = bases_for(rule);
+                let target = Target::new(curve, rule, &bases, stored, &times32);
                 let written = match curve.dim() {
-                    3 => by_shape::<3>(curve, rule, stored, &times32, &mut baseline, ()),
-                    _ => by_shape::<4>(curve, rule, stored, &times32, &mut baseline, ()),
+                    3 => target.by_shape::<3>(&mut baseline, ()),
+                    _ => target.by_shape::<4>(&mut baseline, ()),
                 };
                 assert_eq!(written, times32.len());
                 let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
