@@ -277,12 +277,18 @@ pub fn bake_values(curve: &Curve<'_>, rule: Rule, stored: &[f64], times: &[f32],
     debug_assert_eq!(written, times.len());
 }
 
+/// Whether [`bake_values_exact`] gives exact values for `curve` under `rule`: by frame rate,
+/// up to four components. (Under ΔU the vector kernels compute in f32; more components go
+/// through the curve's general evaluator.)
+pub fn gives_exact(curve: &Curve<'_>, rule: Rule) -> bool {
+    matches!(rule, Rule::Fps(_)) && curve.dim() <= 4
+}
+
 /// [`bake_values`] by frame rate, also writing into `exact` (`times.len() * dim` f64s) each
 /// sample's value before it is rounded to f32: the curve's value at the sample's time (up
 /// to the sign of a quaternion), which measuring the baking error then reads instead of
 /// evaluating the curve again. Returns false, `exact` left as it was, where the bake has no
-/// such values to give: under ΔU (whose vector kernels compute in f32) and for more than
-/// four components.
+/// such values to give ([`gives_exact`]).
 pub fn bake_values_exact(
     curve: &Curve<'_>,
     rule: Rule,
@@ -291,7 +297,7 @@ pub fn bake_values_exact(
     out: &mut [f32],
     exact: &mut [f64],
 ) -> bool {
-    if !matches!(rule, Rule::Fps(_)) || curve.dim() > 4 {
+    if !gives_exact(curve, rule) {
         bake_values(curve, rule, stored, times, out);
         return false;
     }
@@ -375,6 +381,26 @@ fn bases_for(rule: Rule) -> Vec<Basis> {
     }
 }
 
+#[inline(always)]
+fn put<const D: usize>(out: &mut [f32], at: usize, v: [f64; D]) {
+    let slot: &mut [f32; D] = (&mut out[at * D..(at + 1) * D])
+        .try_into()
+        .expect("D floats");
+    for c in 0..D {
+        slot[c] = v[c] as f32;
+    }
+}
+
+/// What every kernel fills: the samples of `rule` at `times` on `curve`, with the keys
+/// copied from `stored`; `bases` are [`du_bases`] under ΔU (empty by frame rate).
+struct Target<'a> {
+    curve: &'a Curve<'a>,
+    rule: Rule,
+    bases: &'a [Basis],
+    stored: &'a [f64],
+    times: &'a [f32],
+}
+
 impl<'a> Target<'a> {
     fn new(
         curve: &'a Curve<'a>,
@@ -427,29 +453,7 @@ impl<'a> Target<'a> {
             }
         }
     }
-}
 
-#[inline(always)]
-fn put<const D: usize>(out: &mut [f32], at: usize, v: [f64; D]) {
-    let slot: &mut [f32; D] = (&mut out[at * D..(at + 1) * D])
-        .try_into()
-        .expect("D floats");
-    for c in 0..D {
-        slot[c] = v[c] as f32;
-    }
-}
-
-/// What every kernel fills: the samples of `rule` at `times` on `curve`, with the keys
-/// copied from `stored`; `bases` are [`du_bases`] under ΔU (empty by frame rate).
-struct Target<'a> {
-    curve: &'a Curve<'a>,
-    rule: Rule,
-    bases: &'a [Basis],
-    stored: &'a [f64],
-    times: &'a [f32],
-}
-
-impl Target<'_> {
     /// Fills `out` by `kernel` (and `exact`, by frame rate); returns the samples written.
     #[inline(always)]
     fn fill<const D: usize>(

@@ -688,19 +688,33 @@ fn bake_and_measure(
         static EXACT: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     EXACT.with_borrow_mut(|buffer| {
-        if buffer.len() < values.len() {
-            buffer.resize(values.len(), 0.0);
+        // Only where the bake gives exact values (by frame rate) is the buffer filled.
+        let mut exact = crate::kernel::gives_exact(curve, rule).then(|| {
+            if buffer.len() < values.len() {
+                buffer.resize(values.len(), 0.0);
+            }
+            &mut buffer[..values.len()]
+        });
+        match exact {
+            Some(ref mut exact) => {
+                let kept = crate::kernel::bake_values_exact(
+                    curve,
+                    rule,
+                    &track.values,
+                    times,
+                    values,
+                    exact,
+                );
+                debug_assert!(kept, "gives_exact said so");
+            }
+            None => crate::kernel::bake_values(curve, rule, &track.values, times, values),
         }
-        let exact = &mut buffer[..values.len()];
-        let kept =
-            crate::kernel::bake_values_exact(curve, rule, &track.values, times, values, exact);
         let samples = SampleView {
             times,
             values,
             dim: track.dim,
         };
-        let stats =
-            measure::baking_error(curve, samples, track.location.path, kept.then_some(exact));
+        let stats = measure::baking_error(curve, samples, track.location.path, exact.as_deref());
         if buffer.len() > EXACT_KEPT {
             *buffer = Vec::new();
         }

@@ -253,18 +253,11 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
     if times.is_empty() {
         return Err(Error::invalid("has no keys").at(format!("accessor {input_index}")));
     }
-    // Each check first over every key without stopping (a loop the compiler vectorizes),
-    // then, only where it fails, again to find the key to name.
-    if !all_finite(&times) {
-        let k = times.iter().position(|t| !t.is_finite()).unwrap_or(0);
+    if let Some(k) = first_failing(times.iter(), |t| t.is_finite()) {
         return Err(Error::invalid(format!("key time {k} is not finite"))
             .at(format!("accessor {input_index}")));
     }
-    let increasing = times.windows(2).fold(true, |ok, w| ok & (w[1] > w[0]));
-    if let Some(k) = (!increasing)
-        .then(|| times.windows(2).position(|w| w[1] <= w[0]))
-        .flatten()
-    {
+    if let Some(k) = first_failing(times.windows(2), |w| w[1] > w[0]) {
         return Err(Error::invalid(format!(
             "key times must increase: key {} is at {} s, key {} at {} s",
             k,
@@ -314,10 +307,7 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
             floats / (n * per_key)
         }
     };
-    if let Some(k) = (!all_finite(&output.values))
-        .then(|| output.values.iter().position(|v| !v.is_finite()))
-        .flatten()
-    {
+    if let Some(k) = first_failing(output.values.iter(), |v| v.is_finite()) {
         return Err(Error::invalid(format!(
             "value {} of key {} is not finite",
             k % dim,
@@ -340,9 +330,15 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
     })
 }
 
-/// Whether every float is finite, checked without stopping early.
-fn all_finite<T: Copy + Into<f64>>(values: &[T]) -> bool {
-    values.iter().fold(true, |ok, &v| ok & v.into().is_finite())
+/// The position of the first item that fails `ok`, if any. Every item is checked first in
+/// a pass that does not stop early (a loop the compiler vectorizes, where a search stopping
+/// at the first failure is not); only if one fails is it looked for, to be named.
+fn first_failing<I: Iterator + Clone>(items: I, ok: impl Fn(I::Item) -> bool) -> Option<usize> {
+    if items.clone().fold(true, |all, item| all & ok(item)) {
+        None
+    } else {
+        items.map(ok).position(|passed| !passed)
+    }
 }
 
 /// A channel's output floats as f64 key values, and for CUBICSPLINE (`per_key` 3) its
