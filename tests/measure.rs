@@ -4,6 +4,7 @@
 mod common;
 
 use common::testdata;
+use gltf_resample::kernel;
 use gltf_resample::load::Asset;
 use gltf_resample::measure;
 use gltf_resample::methods::{by_name, Ends, Input, Method};
@@ -139,10 +140,35 @@ fn baking_error_matches_brute_force_by_frame_rate_and_by_du() {
                 // At 47 fps the samples fall between the keys: every key is a kink to find.
                 for rule in [Rule::Fps(47.0), Rule::Du(0.3)] {
                     let samples = sampling::bake(&curve, rule, &track.values);
-                    let got = measure::baking_error(&curve, samples.view(), location.path, None);
                     let (max, rms) = brute_baking_error(&curve, &samples, location.path, 2000);
                     let what = format!("{file} {name} {:?} {rule:?}", location.path);
                     assert!(max > 0.0, "{what}: nothing to measure");
+                    // The measure evaluating the curve at the samples itself, and, by frame
+                    // rate, the one reading the bake's own f64 values there (the pipeline's).
+                    let mut measured = vec![(
+                        "evaluated",
+                        measure::baking_error(&curve, samples.view(), location.path, None),
+                    )];
+                    if kernel::gives_exact(&curve, rule) {
+                        let mut values = vec![0.0f32; samples.values.len()];
+                        let mut exact = vec![f64::NAN; values.len()];
+                        assert!(kernel::bake_values_exact(
+                            &curve,
+                            rule,
+                            &track.values,
+                            &samples.times,
+                            &mut values,
+                            &mut exact,
+                        ));
+                        assert_eq!(values, samples.values, "{what}: the same bake");
+                        let view = sampling::SampleView {
+                            times: &samples.times,
+                            values: &values,
+                            dim: samples.dim,
+                        };
+                        let got = measure::baking_error(&curve, view, location.path, Some(&exact));
+                        measured.push(("from the bake's values", got));
+                    }
                     // Exact for vectors; for rotations the angle between two slerp arcs is
                     // all but a parabola across a piece, found to within 0.1 %.
                     let under = if location.path == Path::Rotation {
@@ -150,18 +176,20 @@ fn baking_error_matches_brute_force_by_frame_rate_and_by_du() {
                     } else {
                         1e-9
                     };
-                    assert!(
-                        got.max >= max * (1.0 - under) && got.max <= max * (1.0 + 1e-3),
-                        "{what}: max {} vs brute {max}",
-                        got.max
-                    );
-                    // (Under ΔU a LINEAR curve's samples are exact but for f32 rounding: the
-                    // absolute term is for that noise.)
-                    assert!(
-                        (got.rms - rms).abs() <= 2e-3 * rms + 1e-9,
-                        "{what}: rms {} vs brute {rms}",
-                        got.rms
-                    );
+                    for (how, got) in measured {
+                        assert!(
+                            got.max >= max * (1.0 - under) && got.max <= max * (1.0 + 1e-3),
+                            "{what}, {how}: max {} vs brute {max}",
+                            got.max
+                        );
+                        // (Under ΔU a LINEAR curve's samples are exact but for f32 rounding:
+                        // the absolute term is for that noise.)
+                        assert!(
+                            (got.rms - rms).abs() <= 2e-3 * rms + 1e-9,
+                            "{what}, {how}: rms {} vs brute {rms}",
+                            got.rms
+                        );
+                    }
                 }
             }
         }
