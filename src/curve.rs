@@ -288,7 +288,7 @@ pub fn normalize(q: &mut [f64]) {
 
 /// 1/√len_sq for a squared length within 1e-6 of 1 ([`normalize`]'s series).
 #[inline(always)]
-fn near_unit_scale(len_sq: f64) -> f64 {
+pub(crate) fn near_unit_scale(len_sq: f64) -> f64 {
     let r = 1.0 - len_sq;
     1.0 + r * (0.5 + 0.375 * r)
 }
@@ -364,6 +364,8 @@ pub struct Arc {
     /// a = acos(|q0·q1|); 0 when the two are (nearly) equal.
     angle: f64,
     inv_sin: f64,
+    /// cos a = |q0·q1|.
+    cos: f64,
     /// sign(q0·q1): -1 takes q1's antipode, the shorter way.
     sign: f64,
 }
@@ -377,6 +379,7 @@ impl Arc {
             Arc {
                 angle: 0.0,
                 inv_sin: 0.0,
+                cos,
                 sign,
             }
         } else {
@@ -384,6 +387,7 @@ impl Arc {
             Arc {
                 angle,
                 inv_sin: 1.0 / sin(angle),
+                cos,
                 sign,
             }
         }
@@ -419,57 +423,95 @@ impl Arc {
         combine_unit(w0, q0, w1, q1)
     }
 
-    /// The weights of q0 and q1 at each parameter of `us` (in (0, 1)), into `weights`:
-    /// exactly [`Arc::weights`] there. On an arc of at most [`SMALL_ANGLE`], where every
-    /// angle the sines see takes the first tier of [`sin`], the loop has no branch, so the
-    /// compiler vectorizes it.
+    /// `w0·q0 + w1·q1` at u, not normalized: the point of the arc's plane that slerp
+    /// normalizes.
     #[inline(always)]
-    pub fn weights_at(&self, us: &[f64], weights: &mut [[f64; 2]]) {
-        if self.angle == 0.0 || self.angle > SMALL_ANGLE {
-            for (w, &u) in weights.iter_mut().zip(us) {
-                let (w0, w1) = self.weights(u);
-                *w = [w0, w1];
-            }
+    pub fn combination<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
+        let (w0, w1) = self.weights(u);
+        std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c])
+    }
+
+    /// Calls `put` with [`Arc::combination`] at u = du, 2·du, …, n·du in turn, by the
+    /// recurrence of sines rather than two sines a point. Written as a turn in the arc's
+    /// plane, w0(u)·q0 + w1(u)·q1 = cos(u·a)·q0 + sin(u·a)·r with r = (±q1 − cos a·q0)/sin a
+    /// (sin((1-u)a) = sin a·cos(ua) − cos a·sin(ua)), so each component is
+    /// A·sin(u·a) + B·cos(u·a) and at equal steps
+    /// p_{j+1} = 2cos(du·a)·p_j − p_{j−1}: one multiply and one subtraction a component.
+    /// It starts from p_0 = q0 and p_1 = cos(du·a)·q0 + sin(du·a)·r, and its rounding,
+    /// growing as j², is cut off by restarting from points computed directly every
+    /// [`RESTART`] steps: under 10⁻¹² of the result, far below the f32 it is written in.
+    #[inline(always)]
+    pub fn run<const D: usize>(
+        &self,
+        q0: &[f64; D],
+        q1: &[f64; D],
+        du: f64,
+        n: usize,
+        mut put: impl FnMut([f64; D]),
+    ) {
+        if n == 0 {
             return;
         }
-        for (w, &u) in weights.iter_mut().zip(us) {
-            *w = [
-                sin_small((1.0 - u) * self.angle) * self.inv_sin,
-                self.sign * sin_small(u * self.angle) * self.inv_sin,
-            ];
+        // cos(du·a) as 1 - 2·sin²(du·a/2), exact to f64 however small the step.
+        let half = sin(0.5 * du * self.angle);
+        let cos_step = 1.0 - 2.0 * half * half;
+        let factor = 2.0 * cos_step;
+        let mut before = *q0;
+        let mut at: [f64; D] = if self.angle == 0.0 {
+            self.combination(q0, q1, du) // (nearly) equal ends: weights linear in u
+        } else {
+            let sin_step = sin(du * self.angle);
+            let k = sin_step * self.inv_sin;
+            // cos(du·a)·q0 + sin(du·a)·r.
+            std::array::from_fn(|c| cos_step * q0[c] + k * (self.sign * q1[c] - self.cos * q0[c]))
+        };
+        // Two chains, odd and even steps, each by the recurrence at twice the step
+        // (2cos(2·du·a) = factor² − 2): independent, so a core runs them side by side
+        // instead of waiting on one multiply and subtraction after another.
+        let factor2 = factor * factor - 2.0;
+        let mut j = 0;
+        loop {
+            // From p_j (`before`) and p_{j+1} (`at`): the odd chain p_{j−1}, p_{j+1} and
+            // the even chain p_j, p_{j+2}.
+            let mut odd = (std::array::from_fn(|c| factor * before[c] - at[c]), at);
+            let mut even = (before, std::array::from_fn(|c| factor * at[c] - before[c]));
+            let stop = (j + RESTART).min(n);
+            while j + 2 <= stop {
+                put(odd.1);
+                put(even.1);
+                odd = (
+                    odd.1,
+                    std::array::from_fn(|c| factor2 * odd.1[c] - odd.0[c]),
+                );
+                even = (
+                    even.1,
+                    std::array::from_fn(|c| factor2 * even.1[c] - even.0[c]),
+                );
+                j += 2;
+            }
+            if j < stop {
+                // The last of an odd count (a restart follows only after an even one).
+                put(odd.1);
+                j += 1;
+            }
+            if j == n {
+                return;
+            }
+            // Restart from two points computed directly.
+            before = self.combination(q0, q1, j as f64 * du);
+            at = self.combination(q0, q1, (j + 1) as f64 * du);
         }
     }
 }
+
+/// Steps of [`Arc::run`]'s recurrence between two points computed directly.
+pub const RESTART: usize = 64;
 
 /// `w0·q0 + w1·q1`, normalized.
 #[inline(always)]
 pub fn combine_unit<const D: usize>(w0: f64, q0: &[f64; D], w1: f64, q1: &[f64; D]) -> [f64; D] {
     let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
     normalize(&mut out);
-    out
-}
-
-/// [`combine_unit`] of slerp weights between keys that [`slerps_near_unit`] accepts, where
-/// [`normalize`] always takes its series: the same floats, with no root, division or
-/// branch, so that a loop of these vectorizes without computing a root for every sample
-/// to select from.
-#[inline(always)]
-pub(crate) fn combine_near_unit<const D: usize>(
-    w0: f64,
-    q0: &[f64; D],
-    w1: f64,
-    q1: &[f64; D],
-) -> [f64; D] {
-    let mut out = [0.0; D];
-    let mut len_sq = 0.0;
-    for c in 0..D {
-        out[c] = w0 * q0[c] + w1 * q1[c];
-        len_sq += out[c] * out[c];
-    }
-    let scale = near_unit_scale(len_sq);
-    for x in &mut out {
-        *x *= scale;
-    }
     out
 }
 
@@ -601,29 +643,39 @@ mod tests {
     }
 
     #[test]
-    fn arc_weights_at_many_parameters_are_the_weights_at_each() {
-        // Arcs in each tier of the sine, and none.
+    fn arc_run_is_the_textbook_slerp_at_every_step() {
+        // Arcs in each tier of the sine, and none; keys unit and 0.1 % long (the recurrence
+        // is linear: it needs no unit keys); steps from one per segment to a thousand
+        // (several restarts).
         for angle in [0.0, 1e-5, 0.01, 0.125, 0.13, 0.3, 1.0, 1.5] {
-            let (s, c) = f64::sin_cos(0.5 * angle);
-            let q0 = [0.0, 0.0, 0.0, 1.0];
-            let q1 = [0.0, s, 0.0, -c];
-            let arc = Arc::between(&q0, &q1);
-            for du in [0.5, 0.1, 0.01, 0.001] {
-                let us = crate::sampling::interior_parameters(du);
-                let mut weights = vec![[f64::NAN; 2]; us.len()];
-                arc.weights_at(&us, &mut weights);
-                for (&u, w) in us.iter().zip(&weights) {
-                    let (w0, w1) = arc.weights(u);
-                    assert_eq!(*w, [w0, w1], "angle {angle}, u {u}");
-                }
-                // And those are the slerp weights, sin((1-u)a)/sin a and -sin(ua)/sin a
-                // (q1 is stored on the far hemisphere).
-                if angle > 0.0 {
-                    let a = arc.angle;
-                    for (&u, w) in us.iter().zip(&weights) {
-                        let want = [((1.0 - u) * a).sin() / a.sin(), -(u * a).sin() / a.sin()];
-                        for k in 0..2 {
-                            assert!((w[k] - want[k]).abs() < 1e-12, "angle {angle}, u {u}");
+            for stretch in [1.0, 1.001] {
+                let (s, c) = f64::sin_cos(0.5 * angle);
+                let q0 = [0.0, 0.0, 0.0, stretch];
+                let q1 = [0.0, s * stretch, 0.0, -c * stretch];
+                let arc = Arc::between(&q0, &q1);
+                for du in [0.5, 0.1, 0.03, 0.001] {
+                    let n = crate::sampling::interior_parameters(du).len();
+                    let mut got = Vec::new();
+                    arc.run(&q0, &q1, du, n, |p| got.push(p));
+                    assert_eq!(got.len(), n);
+                    for (j, p) in got.iter().enumerate() {
+                        let u = (j + 1) as f64 * du;
+                        // Independently: sin((1-u)a)/sin a·q0 - sin(ua)/sin a·q1 (q1 is
+                        // stored on the far hemisphere), by the library's sines, or the
+                        // lerp for equal ends.
+                        let a = (q0[3] * q1[3] + q0[1] * q1[1]).abs().min(1.0).acos();
+                        let (w0, w1) = if arc.angle == 0.0 {
+                            (1.0 - u, -u)
+                        } else {
+                            (((1.0 - u) * a).sin() / a.sin(), -(u * a).sin() / a.sin())
+                        };
+                        for k in 0..4 {
+                            let want = w0 * q0[k] + w1 * q1[k];
+                            assert!(
+                                (p[k] - want).abs() < 1e-12,
+                                "angle {angle}, stretch {stretch}, du {du}, step {j}: {} vs {want}",
+                                p[k]
+                            );
                         }
                     }
                 }

@@ -12,7 +12,7 @@
 use glam::Vec4;
 
 use crate::curve::{
-    combine_near_unit, combine_unit, element, slerps_near_unit, Basis, Curve, Shape, Space,
+    element, near_unit_scale, normalize, slerps_near_unit, Basis, Curve, Shape, Space,
 };
 use crate::lanes::WriteAhead;
 use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
@@ -165,9 +165,9 @@ impl<const D: usize> Kernel<D> for HermiteVector<'_> {
 struct Slerp<'c> {
     curve: &'c Curve<'c>,
     signs: StoredSigns<'c>,
-    /// The ΔU parameters, and room for each segment's weights at them.
-    us: Vec<f64>,
-    weights: Vec<[f64; 2]>,
+    /// The ΔU step (0 by frame rate, where blocks are not used).
+    du: f64,
+    unit: UnitKeys,
 }
 
 /// The sign of each segment's samples ([`stored_sign`]), found once a segment.
@@ -186,10 +186,11 @@ impl<'c> StoredSigns<'c> {
         }
     }
 
+    /// The sign of segment `seg`, of `D` components.
     #[inline(always)]
-    fn of(&mut self, seg: usize) -> f64 {
+    fn of<const D: usize>(&mut self, seg: usize) -> f64 {
         if self.last.0 != seg {
-            self.last = (seg, stored_sign(self.curve, self.stored, seg));
+            self.last = (seg, stored_sign::<D>(self.curve, self.stored, seg));
         }
         self.last.1
     }
@@ -198,36 +199,82 @@ impl<'c> StoredSigns<'c> {
 impl<const D: usize> Kernel<D> for Slerp<'_> {
     #[inline(always)]
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
-        let sign = self.signs.of(seg);
+        let sign = self.signs.of::<D>(seg);
         self.curve.slerp_segment::<D>(seg, b.u).map(|x| x * sign)
     }
 
-    /// Under ΔU: the arc's weights at every parameter first ([`crate::curve::Arc::weights_at`],
-    /// a loop without branches), then the samples.
+    /// Under ΔU: the arc's points at the block's equally spaced parameters by the recurrence
+    /// of [`crate::curve::Arc::run`], each normalized as [`Kernel::eval`] normalizes it (by
+    /// the series where both keys are unit to f32, [`slerps_near_unit`], chosen once a
+    /// segment), to within an ulp of its f32.
     #[inline(always)]
-    fn block(&mut self, seg: usize, _: &[Basis], out: &mut [f32]) {
-        let sign = self.signs.of(seg);
+    fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
+        let sign = self.signs.of::<D>(seg);
         let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
-        arc.weights_at(&self.us, &mut self.weights);
-        // Two loops, one combination each: chosen once a segment, not per sample.
-        if slerps_near_unit(q0) && slerps_near_unit(q1) {
-            for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
-                put_signed(slot, combine_near_unit(w[0], q0, w[1], q1), sign);
+        let mut slots = out[..bases.len() * D].chunks_exact_mut(D);
+        let mut put = |v: [f64; D]| {
+            if let Some(slot) = slots.next() {
+                for c in 0..D {
+                    slot[c] = v[c] as f32;
+                }
             }
+        };
+        let unit = self.unit.both(seg, q0, q1);
+        // The segment's sign on both keys (exact, and the arc between them the same): the
+        // points come out in the stored key's hemisphere.
+        let (q0, q1) = (&scaled(*q0, sign), &scaled(*q1, sign));
+        if unit {
+            arc.run(q0, q1, self.du, bases.len(), |p| {
+                put(scaled(p, near_unit_scale(length_squared(&p))));
+            });
         } else {
-            for (slot, w) in out.chunks_exact_mut(D).zip(&self.weights) {
-                put_signed(slot, combine_unit(w[0], q0, w[1], q1), sign);
-            }
+            arc.run(q0, q1, self.du, bases.len(), |mut p| {
+                normalize(&mut p);
+                put(p);
+            });
         }
     }
 }
 
-/// `sign·v` as f32 into `slot`.
-#[inline(always)]
-fn put_signed<const D: usize>(slot: &mut [f32], v: [f64; D], sign: f64) {
-    for c in 0..D {
-        slot[c] = (v[c] * sign) as f32;
+/// Whether both keys of a segment are unit to f32 ([`slerps_near_unit`]), the second
+/// remembered for the next segment, whose first key it is.
+struct UnitKeys {
+    /// The segment last asked about, and whether its second key is unit.
+    last: (usize, bool),
+}
+
+impl UnitKeys {
+    #[inline(always)]
+    fn both<const D: usize>(&mut self, seg: usize, q0: &[f64; D], q1: &[f64; D]) -> bool {
+        let first = if seg > 0 && self.last.0 == seg - 1 {
+            self.last.1
+        } else {
+            slerps_near_unit(q0)
+        };
+        let second = slerps_near_unit(q1);
+        self.last = (seg, second);
+        first && second
     }
+}
+
+/// `v·k`.
+#[inline(always)]
+fn scaled<const D: usize>(v: [f64; D], k: f64) -> [f64; D] {
+    v.map(|x| x * k)
+}
+
+/// |v|², summed as (v0² + v2²) + (v1² + v3²): two lanes at a time, as vector registers
+/// hold them.
+#[inline(always)]
+fn length_squared<const D: usize>(v: &[f64; D]) -> f64 {
+    let (mut even, mut odd) = (0.0, 0.0);
+    for c in (0..D).step_by(2) {
+        even += v[c] * v[c];
+    }
+    for c in (1..D).step_by(2) {
+        odd += v[c] * v[c];
+    }
+    even + odd
 }
 
 /// Anything else (quaternions: normalized Hermite; STEP) through the curve's own
@@ -240,7 +287,7 @@ struct ThroughCurve<'c> {
 impl<const D: usize> Kernel<D> for ThroughCurve<'_> {
     #[inline]
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
-        let sign = self.signs.of(seg);
+        let sign = self.signs.of::<D>(seg);
         let mut v = [0.0; D];
         self.curve.eval_basis(seg, b, &mut v);
         v.map(|x| x * sign)
@@ -250,18 +297,16 @@ impl<const D: usize> Kernel<D> for ThroughCurve<'_> {
 /// The sign that takes the curve's (hemisphere-aligned) key `k` to the stored one: interior
 /// samples of segment k are written in the stored key's hemisphere, so the output reads like
 /// the input. Always 1 for vectors.
-fn stored_sign(curve: &Curve<'_>, stored: &[f64], k: usize) -> f64 {
+#[inline(always)]
+fn stored_sign<const D: usize>(curve: &Curve<'_>, stored: &[f64], k: usize) -> f64 {
     if curve.keys.space != Space::Quaternion {
         return 1.0;
     }
-    let dim = curve.dim();
-    let d: f64 = curve
-        .keys
-        .value(k)
-        .iter()
-        .zip(&stored[k * dim..(k + 1) * dim])
-        .map(|(a, b)| a * b)
-        .sum();
+    let (key, as_stored) = (element::<D>(curve.keys.values, k), element::<D>(stored, k));
+    let mut d = 0.0;
+    for c in 0..D {
+        d += key[c] * as_stored[c];
+    }
     if d < 0.0 {
         -1.0
     } else {
@@ -442,8 +487,13 @@ impl<'a> Target<'a> {
                 let mut kernel = Slerp {
                     curve,
                     signs: StoredSigns::new(curve, self.stored),
-                    us: bases.iter().map(|b| b.u).collect(),
-                    weights: vec![[0.0; 2]; bases.len()],
+                    du: match self.rule {
+                        Rule::Du(du) => du,
+                        Rule::Fps(_) => 0.0,
+                    },
+                    unit: UnitKeys {
+                        last: (usize::MAX, false),
+                    },
                 };
                 self.fill::<D>(&mut kernel, out, exact)
             }
@@ -772,16 +822,24 @@ mod tests {
             for seg in 0..times.len() - 1 {
                 for (j, _) in du_bases(du).iter().enumerate() {
                     let u = (j + 1) as f64 * du;
-                    let sign = stored_sign(&curve, values, seg);
+                    let sign = stored_sign::<4>(&curve, values, seg);
                     expected.push(curve.slerp_segment::<4>(seg, u).map(|x| x * sign));
                 }
                 expected.push(element::<4>(values, seg + 1));
             }
             assert_eq!(expected.len(), sample_times.len(), "ΔU {du}");
-            // The same weights, the same sums: the same floats.
+            // The recurrence is the same slerp to f64 rounding: each float is the f64 value
+            // rounded to nearest, unless that value lies within 1e-12 of halfway between
+            // two floats.
             for (k, want) in expected.iter().enumerate() {
-                let want = want.map(|x| x as f32);
-                assert_eq!(out[4 * k..4 * k + 4], want, "ΔU {du}, sample {k}");
+                for c in 0..4 {
+                    let (got, want) = (out[4 * k + c], want[c]);
+                    let half_ulp = 0.5 * ((want as f32).abs().next_up() - (want as f32).abs());
+                    assert!(
+                        (got as f64 - want).abs() <= half_ulp as f64 + 1e-12,
+                        "ΔU {du}, sample {k}: {got} vs {want}"
+                    );
+                }
             }
         }
     }
