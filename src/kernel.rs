@@ -15,7 +15,7 @@ use crate::curve::{
     element, near_unit_scale, normalize, slerps_near_unit, Basis, Curve, Shape, Space,
 };
 use crate::lanes::WriteAhead;
-use crate::sampling::{du_bases, du_interior, walk, Rule, Visit};
+use crate::sampling::{du_bases, du_interior, walk_samples, Rule, Visit};
 
 /// A curve's value on one segment at one basis, as `D` components.
 trait Kernel<const D: usize> {
@@ -412,7 +412,7 @@ fn bake_into(
             at: 0,
             scratch: &mut scratch,
         };
-        walk(curve.keys.times, rule, &mut writer);
+        walk_samples(curve.keys.times, rule, times, &mut writer);
         writer.at / dim
     }
 }
@@ -594,7 +594,7 @@ impl<'a> Target<'a> {
                     exact,
                     at: 0,
                 };
-                walk(key_times, rule, &mut fixed);
+                walk_samples(key_times, rule, times, &mut fixed);
                 fixed.at
             }
         }
@@ -633,7 +633,7 @@ impl Visit for DynamicWriter<'_> {
 mod tests {
     use super::*;
     use crate::curve::Keys;
-    use crate::sampling::sample_times;
+    use crate::sampling::{sample_times, walk};
 
     /// Unit quaternions about varied axes, apart by angles from nothing to past π/2
     /// (one pair opposite in sign: the shorter arc).

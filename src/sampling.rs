@@ -307,12 +307,7 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
             let (first, end) = (times[0], times[n - 1]);
             let end32 = end as f32;
             let mut last = f32::NEG_INFINITY;
-            // The current segment, its key times and 1 / its duration, kept at hand so that
-            // a sample that stays in it costs one comparison.
-            let last_seg = n - 2;
-            let mut seg = 0;
-            let (mut seg_start, mut seg_end) = (times[0], times[1]);
-            let mut inv_h = 1.0 / (seg_end - seg_start);
+            let mut place = FramePlace::new(times);
             for k in 0.. {
                 let t = first + k as f64 / fps;
                 // Grid points within a millionth of a frame of the end are the end.
@@ -323,27 +318,76 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
                 if t32 <= last || t32 >= end32 {
                     continue;
                 }
-                // The sample is stored at t32, so it is the curve's value at t32 (a player
-                // reaches it there), not at the grid time t, up to half an f32 ulp of the
-                // time away: at 100 s that is 4 µs, on a joint turning at one turn a second
-                // 5e-4 degrees.
-                let at = t32 as f64;
-                if at >= seg_end && seg < last_seg {
-                    while seg < last_seg && times[seg + 1] <= at {
-                        seg += 1;
-                    }
-                    (seg_start, seg_end) = (times[seg], times[seg + 1]);
-                    inv_h = 1.0 / (seg_end - seg_start);
-                }
-                if at == seg_start {
-                    visit.key(seg, t32);
-                } else {
-                    let u = ((at - seg_start) * inv_h).clamp(0.0, 1.0);
-                    visit.inner(seg, &Basis::at(u), t32);
-                }
+                place.visit(t32, visit);
                 last = t32;
             }
             visit.key(n - 1, end32);
+        }
+    }
+}
+
+/// [`walk`] over sample times already taken by the same rule over the same keys
+/// ([`sample_times`]), as a bake is given them: the same visits in the same order, without
+/// working out the frame grid again (a division and its checks a sample) when the rule is
+/// a frame rate.
+pub(crate) fn walk_samples(key_times: &[f64], rule: Rule, samples: &[f32], visit: &mut impl Visit) {
+    let Rule::Fps(_) = rule else {
+        return walk(key_times, rule, visit);
+    };
+    // The last sample is the last key; every one before it is one `walk` took off the grid.
+    let Some((&end32, grid)) = samples.split_last() else {
+        return;
+    };
+    let mut place = FramePlace::new(key_times);
+    for &t32 in grid {
+        place.visit(t32, visit);
+    }
+    visit.key(key_times.len() - 1, end32);
+}
+
+/// Where the frame-rate walk is among the keys: the current segment, its key times and
+/// 1 / its duration, kept at hand so that a sample that stays in it costs one comparison.
+struct FramePlace<'a> {
+    times: &'a [f64],
+    last_seg: usize,
+    seg: usize,
+    seg_start: f64,
+    seg_end: f64,
+    inv_h: f64,
+}
+
+impl<'a> FramePlace<'a> {
+    fn new(times: &'a [f64]) -> Self {
+        let (seg_start, seg_end) = (times[0], times[1]);
+        FramePlace {
+            times,
+            last_seg: times.len() - 2,
+            seg: 0,
+            seg_start,
+            seg_end,
+            inv_h: 1.0 / (seg_end - seg_start),
+        }
+    }
+
+    /// Visits the sample at `t32` (after the previous one, before the last key).
+    #[inline(always)]
+    fn visit(&mut self, t32: f32, visit: &mut impl Visit) {
+        // The sample is stored at t32, so it is the curve's value at t32 (a player reaches
+        // it there), not at the grid time it rounds from, up to half an f32 ulp of the time
+        // away: at 100 s that is 4 µs, on a joint turning at one turn a second 5e-4 degrees.
+        let at = t32 as f64;
+        if at >= self.seg_end && self.seg < self.last_seg {
+            while self.seg < self.last_seg && self.times[self.seg + 1] <= at {
+                self.seg += 1;
+            }
+            (self.seg_start, self.seg_end) = (self.times[self.seg], self.times[self.seg + 1]);
+            self.inv_h = 1.0 / (self.seg_end - self.seg_start);
+        }
+        if at == self.seg_start {
+            visit.key(self.seg, t32);
+        } else {
+            let u = ((at - self.seg_start) * self.inv_h).clamp(0.0, 1.0);
+            visit.inner(self.seg, &Basis::at(u), t32);
         }
     }
 }
@@ -456,6 +500,55 @@ mod tests {
             let mut walked = Vec::new();
             walk(&times, Rule::Du(du), &mut walked);
             assert_eq!(sample_times(&times, Rule::Du(du)), walked, "ΔU {du}");
+        }
+    }
+
+    #[test]
+    fn walking_the_taken_samples_visits_what_the_grid_walk_visits() {
+        // Every visit (key or inner, segment, parameter, time) of the frame-grid walk, and
+        // of the walk over the samples it took, on uneven keys (some closer than f32
+        // resolves, some on the grid), at rates that put samples on, between and around
+        // keys.
+        #[derive(Debug, PartialEq)]
+        enum Seen {
+            Key(usize, f32),
+            Inner(usize, u64, f32),
+        }
+        #[derive(Debug, Default, PartialEq)]
+        struct Visits(Vec<Seen>);
+        impl Visit for Visits {
+            fn key(&mut self, k: usize, t: f32) {
+                self.0.push(Seen::Key(k, t));
+            }
+            fn inner(&mut self, seg: usize, b: &Basis, t: f32) {
+                self.0.push(Seen::Inner(seg, b.u.to_bits(), t));
+            }
+        }
+        let mut rng = crate::rng::SplitMix64::new(11);
+        let mut t = 3.0;
+        let times: Vec<f64> = (0..400)
+            .map(|k| {
+                t += match k % 9 {
+                    4 => 1e-7,
+                    6 => 0.25,
+                    _ => 0.04 * (0.5 + rng.next_f64()),
+                };
+                t as f32 as f64
+            })
+            .collect();
+        for fps in [4.0, 24.0, 30.0, 120.0, 1000.0] {
+            let rule = Rule::Fps(fps);
+            let mut on_grid = Visits::default();
+            walk(&times, rule, &mut on_grid);
+            let mut on_samples = Visits::default();
+            walk_samples(&times, rule, &sample_times(&times, rule), &mut on_samples);
+            assert_eq!(on_grid, on_samples, "{fps} fps");
+            // Keys inside the span that fall on a sample are visited as keys.
+            let inner_keys = on_grid
+                .0
+                .iter()
+                .filter(|s| matches!(s, Seen::Key(k, _) if *k > 0 && *k < 399));
+            assert!(fps < 1000.0 || inner_keys.count() > 0, "{fps} fps");
         }
     }
 
