@@ -154,7 +154,7 @@ fn fit_and_measure(
         tally.dense.add_interval(h, measure::SUBDIVISIONS, |u| {
             curve.eval(t0 + u * h, &mut a);
             source.eval_segment(seg, u, &mut b);
-            measure::difference(path, &a, &b)
+            measure::difference_squared(path, &a, &b)
         });
     }
     let run = || {

@@ -53,19 +53,21 @@ pub struct Accumulator {
 }
 
 impl Accumulator {
-    /// Adds an interval of duration `dt`, on which `err(s)` is the error at fraction s,
-    /// sampled at `n` + 1 points (n even). Returns the largest sample and its index, for
-    /// [`Accumulator::refine`].
+    /// Adds an interval of duration `dt`, on which `err_sq(s)` is the squared error at
+    /// fraction s, sampled at `n` + 1 points (n even): squared, as the integral needs it,
+    /// so that no point pays for a square root that the sum would square again. Returns the
+    /// largest error (the root of the largest square, the same float as the largest root)
+    /// and its index, for [`Accumulator::refine`].
     pub fn add_interval(
         &mut self,
         dt: f64,
         n: usize,
-        mut err: impl FnMut(f64) -> f64,
+        mut err_sq: impl FnMut(f64) -> f64,
     ) -> (f64, usize) {
         let mut simpson = 0.0;
-        let (mut best, mut best_j) = (0.0, 0);
+        let (mut best_sq, mut best_j) = (0.0, 0);
         for j in 0..=n {
-            let ej = err(j as f64 / n as f64);
+            let e_sq = err_sq(j as f64 / n as f64);
             let w = if j == 0 || j == n {
                 1.0
             } else if j % 2 == 1 {
@@ -73,11 +75,12 @@ impl Accumulator {
             } else {
                 2.0
             };
-            simpson += w * ej * ej;
-            if ej > best {
-                (best, best_j) = (ej, j);
+            simpson += w * e_sq;
+            if e_sq > best_sq {
+                (best_sq, best_j) = (e_sq, j);
             }
         }
+        let best = best_sq.sqrt();
         self.max = self.max.max(best);
         self.integral_sq += simpson * dt / (3.0 * n as f64);
         self.duration += dt;
@@ -323,6 +326,11 @@ impl<'c, 's> BakeProbe<'c, 's> {
 
     /// The error at fraction s of the current interval.
     fn err(&mut self, s: f64) -> f64 {
+        self.err_squared(s).sqrt()
+    }
+
+    /// The squared error at fraction s of the current interval.
+    fn err_squared(&mut self, s: f64) -> f64 {
         let t = self.ta + s * (self.tb - self.ta);
         if s == 0.0 || s == 1.0 || self.straddles {
             // At the ends of an interval, the value at that time (the key's own, where a
@@ -341,7 +349,7 @@ impl<'c, 's> BakeProbe<'c, 's> {
                 }
             }
         }
-        difference(self.path, &self.baked, &self.on_curve)
+        difference_squared(self.path, &self.baked, &self.on_curve)
     }
 }
 
@@ -444,8 +452,14 @@ impl<const D: usize> HermitePiece<D> {
     /// The baking error at fraction s of the piece: the playback against the curve.
     #[inline(always)]
     fn err(&self, path: Path, s: f64) -> f64 {
+        self.err_squared(path, s).sqrt()
+    }
+
+    /// The square of [`HermitePiece::err`].
+    #[inline(always)]
+    fn err_squared(&self, path: Path, s: f64) -> f64 {
         let (on_curve, played) = self.at(s);
-        difference(path, &played, &on_curve)
+        difference_squared(path, &played, &on_curve)
     }
 
     /// The curve and the playback at fraction s of the piece.
@@ -511,8 +525,9 @@ fn dense_hermite<const D: usize>(
                 // ever be at the ends.
                 acc.add_endpoints(end - start, piece.err(path, 0.0), piece.err(path, 1.0));
             } else {
-                let (best, j) =
-                    acc.add_interval(end - start, BAKING_SUBDIVISIONS, |s| piece.err(path, s));
+                let (best, j) = acc.add_interval(end - start, BAKING_SUBDIVISIONS, |s| {
+                    piece.err_squared(path, s)
+                });
                 candidates.push((best, pieces.len(), j));
                 pieces.push(place);
             }
@@ -545,7 +560,7 @@ fn dense_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) ->
             acc.add_endpoints(dt, e0, e1);
             continue;
         }
-        let (best, j) = acc.add_interval(dt, BAKING_SUBDIVISIONS, |s| probe.err(s));
+        let (best, j) = acc.add_interval(dt, BAKING_SUBDIVISIONS, |s| probe.err_squared(s));
         candidates.push((best, k, j));
     }
     refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates, |k, s| {
@@ -822,12 +837,12 @@ fn piecewise_rotation<const D: usize>(
             // unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are measured densely
             // on the arcs' own formulas.
             if !(unit_keys.1 && is_unit(&playback.va) && is_unit(&playback.vb)) {
-                let mut err = |s: f64| {
+                let err_sq = |s: f64| {
                     let t = x.t + s * dt;
-                    difference(path, &played_at(playback, t), &curve_at(seg, t))
+                    difference_squared(path, &played_at(playback, t), &curve_at(seg, t))
                 };
-                let (_, j) = acc.add_interval(dt, SUBDIVISIONS, &mut err);
-                acc.refine(j, SUBDIVISIONS, err);
+                let (_, j) = acc.add_interval(dt, SUBDIVISIONS, err_sq);
+                acc.refine(j, SUBDIVISIONS, |s| err_sq(s).sqrt());
                 return;
             }
             // (Ends unit to 1e-6 tilt the sum by under 1e-6 of the piece's angle; `difference`
@@ -868,17 +883,19 @@ fn dense_deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: Path) -> Erro
     let dim = curve.dim();
     let mut acc = Accumulator::default();
     let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
-    let mut err = |seg: usize, u: f64| {
+    let mut err_sq = |seg: usize, u: f64| {
         curve.eval_segment(seg, u, &mut a);
         reference.eval_segment(seg, u, &mut b);
-        difference(path, &a, &b)
+        difference_squared(path, &a, &b)
     };
     let mut candidates = Vec::with_capacity(curve.segments());
     for seg in 0..curve.segments() {
-        let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err(seg, u));
+        let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err_sq(seg, u));
         candidates.push((best, seg, j));
     }
-    refine_top(&mut acc, SUBDIVISIONS, candidates, &mut err);
+    refine_top(&mut acc, SUBDIVISIONS, candidates, |seg, u| {
+        err_sq(seg, u).sqrt()
+    });
     acc.finish()
 }
 
@@ -900,19 +917,19 @@ fn hermite_deviation<const D: usize>(
         );
         HermitePiece::<D>::new(&curve.keys, tangents, seg, (t0, t1), (t0, r0), (t1, r1))
     };
-    let err = |piece: &HermitePiece<D>, u: f64| {
+    let err_sq = |piece: &HermitePiece<D>, u: f64| {
         let (on_curve, on_reference) = piece.at(u);
-        difference(path, &on_curve, &on_reference)
+        difference_squared(path, &on_curve, &on_reference)
     };
     let mut acc = Accumulator::default();
     let mut candidates = Vec::with_capacity(curve.segments());
     for seg in 0..curve.segments() {
         let piece = piece_of(seg);
-        let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err(&piece, u));
+        let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err_sq(&piece, u));
         candidates.push((best, seg, j));
     }
     refine_top(&mut acc, SUBDIVISIONS, candidates, |seg, u| {
-        err(&piece_of(seg), u)
+        err_sq(&piece_of(seg), u).sqrt()
     });
     acc.finish()
 }
@@ -1140,14 +1157,15 @@ mod tests {
     fn rms_and_max_of_known_functions() {
         // e(s) = s on [0, 2]: max 1, mean square ∫ s² = 1/3.
         let mut acc = Accumulator::default();
-        acc.add_interval(2.0, SUBDIVISIONS, |s| s);
+        acc.add_interval(2.0, SUBDIVISIONS, |s| s * s);
         let st = acc.finish();
         assert!((st.max - 1.0).abs() < 1e-15);
         assert!((st.rms - (1.0f64 / 3.0).sqrt()).abs() < 1e-12);
-        // A sharp peak between grid points is found by the refinement: e(s) = 1 - 40|s - 0.53|.
+        // A sharp peak between grid points is found by the refinement: e(s) = 1 / (1 +
+        // 100 (s - 0.53)²), 0.92 at the nearest grid point.
         let mut acc = Accumulator::default();
-        let f = |s: f64| 1.0 - ((s - 0.53) * 3.0).powi(2);
-        let (_, j) = acc.add_interval(1.0, SUBDIVISIONS, f);
+        let f = |s: f64| 1.0 / (1.0 + 100.0 * (s - 0.53) * (s - 0.53));
+        let (_, j) = acc.add_interval(1.0, SUBDIVISIONS, |s| f(s) * f(s));
         assert!(
             acc.finish().max < 1.0 - 1e-4,
             "the grid alone misses the peak"
