@@ -22,25 +22,35 @@ trap 'rm -rf "$tmp"' EXIT
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 
+# Runs a command, appending "wall-seconds peak-KiB" to file $1. GNU time's own %e counts
+# hundredths of a second, too coarse for a 0.07 s run, so the wall time is read from the
+# clock in nanoseconds around it (GNU time's fork and exec, about a millisecond, counted
+# for every tool alike); GNU time gives the peak memory.
+timed() {
+  local out=$1; shift
+  local start end
+  start=$(date +%s%N)
+  /usr/bin/time -f "%M" -o "$tmp/t" "$@"
+  end=$(date +%s%N)
+  echo "$(awk -v ns=$((end - start)) 'BEGIN {printf "%.4f", ns / 1e9}') $(cat "$tmp/t")" >> "$out"
+}
+
 printf '%-8s %-16s %12s %12s\n' keys tool "wall (s)" "peak (MiB)"
 for keys in $sizes; do
   in="$tmp/big$keys.glb"
   python3 tools/make_big_anim.py "$in" --nodes 100 --keys "$keys" --jitter 0.3
   : > "$tmp/ours" ; : > "$tmp/ours-q" ; : > "$tmp/gltfpack"
   for _ in $(seq "$runs"); do
-    /usr/bin/time -f "%e %M" -o "$tmp/t" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
-      --paths all --method source --fps 120 2>/dev/null
-    cat "$tmp/t" >> "$tmp/ours"
-    /usr/bin/time -f "%e %M" -o "$tmp/t" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
+    timed "$tmp/ours" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
+      --paths all --method source --fps 120 >/dev/null 2>&1
+    timed "$tmp/ours-q" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
       --paths all --method source --fps 120 -q
-    cat "$tmp/t" >> "$tmp/ours-q"
-    /usr/bin/time -f "%e %M" -o "$tmp/t" gltfpack -i "$in" -o "$tmp/gltfpack.glb" -af 120 -noq >/dev/null
-    cat "$tmp/t" >> "$tmp/gltfpack"
+    timed "$tmp/gltfpack" gltfpack -i "$in" -o "$tmp/gltfpack.glb" -af 120 -noq >/dev/null
   done
   for tool in ours ours-q gltfpack; do
     wall=$(cut -d' ' -f1 "$tmp/$tool" | median)
     mem=$(cut -d' ' -f2 "$tmp/$tool" | median)
-    printf '%-8s %-16s %12.2f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
+    printf '%-8s %-16s %12.3f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
     eval "${tool//-/_}_wall=$wall ${tool//-/_}_mem=$mem"
   done
   for tool in ours ours_q; do
