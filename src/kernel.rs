@@ -27,10 +27,7 @@ trait Kernel<const D: usize> {
     #[inline(always)]
     fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
         for (slot, b) in out.chunks_exact_mut(D).zip(bases) {
-            let v = self.eval(seg, b);
-            for c in 0..D {
-                slot[c] = v[c] as f32;
-            }
+            write_f32(slot, self.eval(seg, b));
         }
     }
 }
@@ -214,9 +211,7 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
         let mut slots = out[..bases.len() * D].chunks_exact_mut(D);
         let mut put = |v: [f64; D]| {
             if let Some(slot) = slots.next() {
-                for c in 0..D {
-                    slot[c] = v[c] as f32;
-                }
+                write_f32(slot, v);
             }
         };
         let unit = self.unit.both(seg, q0, q1);
@@ -426,13 +421,17 @@ fn bases_for(rule: Rule) -> Vec<Basis> {
     }
 }
 
+/// Sample `at` of `out` (`D` floats a sample): `v` rounded to f32.
 #[inline(always)]
 fn put<const D: usize>(out: &mut [f32], at: usize, v: [f64; D]) {
-    let slot: &mut [f32; D] = (&mut out[at * D..(at + 1) * D])
-        .try_into()
-        .expect("D floats");
-    for c in 0..D {
-        slot[c] = v[c] as f32;
+    write_f32(&mut out[at * D..(at + 1) * D], v);
+}
+
+/// `v` rounded to f32 into `slot`, `D` floats long.
+#[inline(always)]
+fn write_f32<const D: usize>(slot: &mut [f32], v: [f64; D]) {
+    for (o, x) in slot.iter_mut().zip(v) {
+        *o = x as f32;
     }
 }
 
