@@ -564,17 +564,28 @@ impl<'a> Target<'a> {
                 struct Fixed<'o, 'k, K, X, const D: usize> {
                     kernel: &'k mut K,
                     stored: &'o [f64],
-                    /// The curve's keys, for the exact values at keys.
+                    /// The curve's keys and their times, for the exact values at keys.
                     keys: &'o [f64],
+                    key_times: &'o [f64],
                     out: &'o mut [f32],
                     exact: X,
                     at: usize,
                 }
                 impl<K: Kernel<D>, X: Exact, const D: usize> Visit for Fixed<'_, '_, K, X, D> {
                     #[inline(always)]
-                    fn key(&mut self, k: usize, _: f32) {
+                    fn key(&mut self, k: usize, t32: f32) {
                         put::<D>(self.out, self.at, element::<D>(self.stored, k));
-                        self.exact.put(self.at, &element::<D>(self.keys, k));
+                        // The last key's time may round down to the f32 the sample is
+                        // stored at: the curve there is just short of the key.
+                        let t = t32 as f64;
+                        let on_curve = if k > 0 && t < self.key_times[k] {
+                            let (start, end) = (self.key_times[k - 1], self.key_times[k]);
+                            let u = ((t - start) / (end - start)).clamp(0.0, 1.0);
+                            self.kernel.eval(k - 1, &Basis::at(u))
+                        } else {
+                            element::<D>(self.keys, k)
+                        };
+                        self.exact.put(self.at, &on_curve);
                         self.at += 1;
                     }
                     #[inline(always)]
@@ -589,6 +600,7 @@ impl<'a> Target<'a> {
                     kernel,
                     stored,
                     keys: key_values,
+                    key_times,
                     out,
                     exact,
                     at: 0,

@@ -24,6 +24,9 @@
 
 use serde::Serialize;
 
+mod from_exact;
+mod metric;
+
 use crate::curve::{element, fraction, Arc, Curve, Shape, Space};
 use crate::sampling::SampleView;
 use crate::track::Path;
@@ -102,17 +105,9 @@ impl Accumulator {
     /// values and, where they bend down, the vertex of their parabola.
     #[inline]
     pub fn add_three_squared(&mut self, dt: f64, a: f64, m: f64, b: f64) {
-        let mut max = larger(larger(a, m), b);
-        // p(s) = a + lin·s + quad·s² through the three values.
-        let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
-        if quad < 0.0 {
-            let s = -lin / (2.0 * quad);
-            if s > 0.0 && s < 1.0 {
-                max = larger(max, a + lin * s + quad * s * s);
-            }
-        }
+        let (max, integral) = three_squared(dt, a, m, b, true);
         self.max_sq = larger(self.max_sq, max);
-        self.integral_sq += (a + 4.0 * m + b) * dt * (1.0 / 6.0);
+        self.integral_sq += integral;
         self.duration += dt;
     }
 
@@ -121,6 +116,14 @@ impl Accumulator {
         self.max = self.max.max(e0).max(e1);
         self.integral_sq += 0.5 * (e0 * e0 + e1 * e1) * dt;
         self.duration += dt;
+    }
+
+    /// Adds what `other` accumulated.
+    pub fn absorb(&mut self, other: &Accumulator) {
+        self.max = self.max.max(other.max);
+        self.max_sq = larger(self.max_sq, other.max_sq);
+        self.integral_sq += other.integral_sq;
+        self.duration += other.duration;
     }
 
     pub fn finish(&self) -> ErrorStats {
@@ -134,6 +137,26 @@ impl Accumulator {
             rms,
         }
     }
+}
+
+/// [`Accumulator::add_three_squared`]'s largest value and integral of an interval; the
+/// vertex is looked at only if the squared error `may_bend` down inside (it cannot where
+/// it is a convex function of time, the square of a distance that changes linearly).
+#[inline(always)]
+fn three_squared(dt: f64, a: f64, m: f64, b: f64, may_bend: bool) -> (f64, f64) {
+    let mut max = larger(larger(a, m), b);
+    if !may_bend {
+        return (max, (a + 4.0 * m + b) * dt * (1.0 / 6.0));
+    }
+    // p(s) = a + lin·s + quad·s² through the three values; its vertex is computed whether
+    // or not it counts, so that this is free of branches (and four intervals can run as one
+    // vector).
+    let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
+    let s = -lin / (2.0 * quad);
+    if quad < 0.0 && s > 0.0 && s < 1.0 {
+        max = larger(max, a + lin * s + quad * s * s);
+    }
+    (max, (a + 4.0 * m + b) * dt * (1.0 / 6.0))
 }
 
 /// The larger of two errors, as one comparison (`f64::max` also orders NaN, which the
@@ -188,54 +211,41 @@ pub fn difference(path: Path, value: &[f64], reference: &[f64]) -> f64 {
 /// an inverse sine): what integrals of squared error and comparisons need.
 #[inline(always)]
 pub fn difference_squared(path: Path, value: &[f64], reference: &[f64]) -> f64 {
-    let pairs = || value.iter().zip(reference);
-    match path {
-        Path::Translation => pairs().map(|(a, b)| (a - b) * (a - b)).sum(),
-        Path::Rotation => {
-            // The rotation between them turns by 2φ, φ = atan2(|q∧r|, |q·r|): exact for
-            // any norms and, through the wedge's own components (Lagrange's identity), with
-            // no cancellation at small angles, where 1 - (q·r)² would lose half the digits.
-            let (q, r) = (value, reference);
-            let mut wedge_sq = 0.0;
-            for i in 0..q.len() {
-                for j in i + 1..q.len() {
-                    let w = q[i] * r[j] - q[j] * r[i];
-                    wedge_sq += w * w;
-                }
+    // One formula for every caller: that of the plain intervals' loops.
+    #[inline(always)]
+    fn by_path<const D: usize>(path: Path, value: &[f64], reference: &[f64]) -> f64 {
+        let (v, r): (&[f64; D], &[f64; D]) = match (value.try_into(), reference.try_into()) {
+            (Ok(v), Ok(r)) => (v, r),
+            _ => panic!("{D} components each"),
+        };
+        match path {
+            Path::Translation => metric::measured::<D, metric::Distance>(v, r),
+            Path::Rotation => {
+                assert!(D == 4, "a rotation has four components");
+                metric::measured::<D, metric::Angle>(v, r)
             }
-            let norms_sq =
-                q.iter().map(|x| x * x).sum::<f64>() * r.iter().map(|x| x * x).sum::<f64>();
-            let sin_sq = wedge_sq / norms_sq.max(f64::MIN_POSITIVE);
-            let phi_sq = if sin_sq < 1e-4 {
-                asin_squared(sin_sq)
-            } else {
-                let dot: f64 = pairs().map(|(a, b)| a * b).sum();
-                wedge_sq.sqrt().atan2(dot.abs()).powi(2)
-            };
-            const DEGREES_SQ: f64 =
-                (2.0 * 180.0 / std::f64::consts::PI) * (2.0 * 180.0 / std::f64::consts::PI);
-            DEGREES_SQ * phi_sq
+            Path::Scale => metric::measured::<D, metric::Ratio>(v, r),
+            Path::Weights => metric::measured::<D, metric::Largest>(v, r),
         }
-        Path::Scale => pairs()
-            .map(|(a, b)| {
-                let d = (a - b) * (a - b);
-                if *b == 0.0 {
-                    d
-                } else {
-                    d / (b * b)
-                }
-            })
-            .fold(0.0, f64::max),
-        Path::Weights => pairs().map(|(a, b)| (a - b) * (a - b)).fold(0.0, f64::max),
     }
-}
-
-/// asin(x)² from x² < 1e-4, by its series (errors are mostly tiny angles: four terms are
-/// exact to f64 there, and need neither a square root nor an inverse sine).
-#[inline(always)]
-fn asin_squared(x_sq: f64) -> f64 {
-    // asin²(x) = x² + x⁴/3 + 8x⁶/45 + 4x⁸/35 + ...
-    x_sq * (1.0 + x_sq * (1.0 / 3.0 + x_sq * (8.0 / 45.0 + x_sq * (4.0 / 35.0))))
+    match value.len() {
+        1 => by_path::<1>(path, value, reference),
+        2 => by_path::<2>(path, value, reference),
+        3 => by_path::<3>(path, value, reference),
+        4 => by_path::<4>(path, value, reference),
+        _ => {
+            // Many morph weights (a rotation has four components).
+            assert!(
+                path == Path::Weights,
+                "{path:?} of {} components",
+                value.len()
+            );
+            value
+                .iter()
+                .zip(reference)
+                .fold(0.0, |so_far, (a, b)| larger(so_far, (a - b) * (a - b)))
+        }
+    }
 }
 
 /// Intervals whose coarse maximum is within this fraction of the largest one are refined:
@@ -599,21 +609,6 @@ fn lerp<const D: usize>(a: &[f64; D], b: &[f64; D], s: f64) -> [f64; D] {
     std::array::from_fn(|c| a[c] + s * (b[c] - a[c]))
 }
 
-/// The middle of a lerp piece from `a` to `b`.
-#[inline(always)]
-fn mean<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; D] {
-    std::array::from_fn(|c| 0.5 * (a[c] + b[c]))
-}
-
-/// The direction of the middle of a slerp piece between unit quaternions `a` and `b`
-/// (which turns at constant speed): their sum, taken in one hemisphere.
-#[inline(always)]
-fn arc_middle<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; D] {
-    let dot: f64 = (0..D).map(|c| a[c] * b[c]).sum();
-    let sign = if dot < 0.0 { -1.0 } else { 1.0 };
-    std::array::from_fn(|c| a[c] + sign * b[c])
-}
-
 /// Whether a quaternion is unit to f32 precision (so that slerp from it turns evenly).
 fn is_unit(q: &[f64]) -> bool {
     (q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-6
@@ -648,8 +643,12 @@ impl<const D: usize> Playback<D> {
 /// slerp pieces, so each piece's error is known from its ends and its middle:
 ///
 /// - vectors ([`piecewise_vector`]): the error is a linear function of time, so the largest
-///   difference (a distance, or the largest component) is at an end and the squared
-///   distance is a quadratic, which Simpson's rule on ends and middle integrates exactly;
+///   distance is at an end and its square a quadratic, which Simpson's rule on ends and
+///   middle integrates exactly (translation). Scale's relative difference is a ratio of
+///   linear functions and the largest component of scale or weights has a kink where
+///   another component takes over: there the same three points give the integral to within
+///   a few parts in a thousand at errors of 10 % (a test checks it against brute force),
+///   and the vertex of their parabola refines the largest value;
 /// - quaternions ([`piecewise_rotation`]): the angle between two slerp arcs between unit
 ///   quaternions, smooth and all but linear across a piece; it is taken at the ends and the
 ///   middle (each arc's middle is the normalized sum of its ends), its largest value refined
@@ -657,7 +656,9 @@ impl<const D: usize> Playback<D> {
 ///   rule. Pieces of slerp from keys that are not unit are measured densely instead.
 ///
 /// The cost is a few operations per break, against dozens of evaluations per interval for
-/// dense sampling.
+/// dense sampling. Given the bake's values at the samples (`exact`, by frame rate), the
+/// intervals are measured a chunk of samples at a time, as vectors ([`from_exact`]), and
+/// the walk over the breaks is left only slerp from keys or samples that are not unit.
 fn piecewise_error(
     curve: &Curve<'_>,
     samples: SampleView<'_>,
@@ -705,16 +706,23 @@ fn key_at<const D: usize>(keys: &crate::curve::Keys<'_>, k: usize) -> [f64; D] {
 /// sample's played value the sample; the others are `curve_at(seg, t)` (at a sample's
 /// time, or sample k's value in `exact` if given) and `played_at(playback, t)` (at a key's).
 /// Returns the squared error at the first sample, which no piece ends at.
+///
+/// Intervals (k - 1, k) with `measured[k]` set (plain, [`from_exact`], and measured
+/// already by [`from_exact::add_from_exact`]; `measured` is empty or one flag a sample, and only
+/// given with `exact`) are passed over.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn walk_breaks<const D: usize>(
     keys: &crate::curve::Keys<'_>,
     samples: SampleView<'_>,
     path: Path,
     exact: Option<&[f64]>,
+    measured: &[bool],
     curve_at: impl Fn(usize, f64) -> [f64; D],
     played_at: impl Fn(&Playback<D>, f64) -> [f64; D],
     mut piece: impl FnMut(&Break<D>, &Break<D>, usize, &Playback<D>),
 ) -> f64 {
+    debug_assert!(measured.is_empty() || (exact.is_some() && measured.len() == samples.len()));
     let key_times = keys.times;
     let last_seg = key_times.len() - 2;
     // The next key strictly after the current break.
@@ -722,8 +730,28 @@ fn walk_breaks<const D: usize>(
     let t0 = samples.times[0] as f64;
     let mut x = Break::new(path, t0, curve_at(0, t0), sample_at(&samples, 0));
     let first_err = x.err;
+    // Whether `x` is behind: the last interval was passed over.
+    let mut passed = false;
     for k in 1..samples.len() {
         let t = samples.times[k] as f64;
+        if !measured.is_empty() && measured[k] {
+            // No key strictly inside; one at t is passed with it.
+            while key < key_times.len() && key_times[key] <= t {
+                key += 1;
+            }
+            passed = true;
+            continue;
+        }
+        if let (true, Some(exact)) = (passed, exact) {
+            let before = samples.times[k - 1] as f64;
+            x = Break::new(
+                path,
+                before,
+                element(exact, k - 1),
+                sample_at(&samples, k - 1),
+            );
+            passed = false;
+        }
         // The playback from the previous sample (the last break) to this one.
         let playback = Playback {
             ta: x.t,
@@ -768,11 +796,21 @@ fn piecewise_vector<const D: usize>(
 ) -> ErrorStats {
     let key_times = keys.times;
     let mut acc = Accumulator::default();
+    let measured = match exact {
+        Some(exact) => {
+            match from_exact::add_from_exact::<D>(&mut acc, path, keys, samples, exact, |_| true) {
+                Some(left) => left,
+                None => return acc.finish(),
+            }
+        }
+        None => Vec::new(),
+    };
     let first = walk_breaks::<D>(
         keys,
         samples,
         path,
         exact,
+        &measured,
         #[inline(always)]
         |seg, t| {
             let u = fraction(t, key_times[seg], key_times[seg + 1]);
@@ -782,16 +820,9 @@ fn piecewise_vector<const D: usize>(
         |p, t| lerp(&p.va, &p.vb, fraction(t, p.ta, p.tb)),
         #[inline(always)]
         |x, y, _, _| {
-            let em = if path == Path::Translation {
-                // The error vector is linear across the piece: its square at the middle is
-                // (|e_x|² + 2·e_x·e_y + |e_y|²) / 4, with no value to evaluate.
-                let dot: f64 = (0..D)
-                    .map(|c| (x.played[c] - x.curve[c]) * (y.played[c] - y.curve[c]))
-                    .sum();
-                0.25 * (x.err + y.err + 2.0 * dot)
-            } else {
-                difference_squared(path, &mean(&x.played, &y.played), &mean(&x.curve, &y.curve))
-            };
+            let ends = (x.err, y.err);
+            let em =
+                metric::middle_squared(path, (&x.played, &y.played), (&x.curve, &y.curve), ends);
             acc.add_three_squared(y.t - x.t, x.err, em, y.err);
         },
     );
@@ -817,11 +848,29 @@ fn piecewise_rotation<const D: usize>(
     // Whether the keys of the last segment seen are unit (keys are read once a segment).
     let mut unit_keys = (usize::MAX, false);
     let mut acc = Accumulator::default();
+    let unit_segment = |seg: usize| is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1));
+    let measured = match exact {
+        Some(exact) => {
+            match from_exact::add_from_exact::<D>(
+                &mut acc,
+                path,
+                keys,
+                samples,
+                exact,
+                unit_segment,
+            ) {
+                Some(left) => left,
+                None => return acc.finish(),
+            }
+        }
+        None => Vec::new(),
+    };
     let first = walk_breaks::<D>(
         keys,
         samples,
         path,
         exact,
+        &measured,
         curve_at,
         played_at,
         |x, y, seg, playback| {
@@ -847,11 +896,9 @@ fn piecewise_rotation<const D: usize>(
             }
             // (Ends unit to 1e-6 tilt the sum by under 1e-6 of the piece's angle; `difference`
             // normalizes, so the sums serve as they are.)
-            let (mid_played, mid_curve) = (
-                arc_middle(&x.played, &y.played),
-                arc_middle(&x.curve, &y.curve),
-            );
-            let em = difference_squared(path, &mid_played, &mid_curve);
+            let ends = (x.err, y.err);
+            let em =
+                metric::middle_squared(path, (&x.played, &y.played), (&x.curve, &y.curve), ends);
             acc.add_three_squared(dt, x.err, em, y.err);
         },
     );
@@ -1103,6 +1150,125 @@ mod tests {
                 assert!(given.max > 0.0, "{path:?}: keys between frames cut corners");
                 for (a, b) in [(given.max, evaluated.max), (given.rms, evaluated.rms)] {
                     assert!((a - b).abs() <= 1e-12 * b, "{path:?}: {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn intervals_measured_from_the_bake_measure_as_the_walk() {
+        // Random LINEAR curves of every path and width, keys at jittered times (some on the
+        // frames, some closer than the frames), baked at rates giving more and fewer samples
+        // than keys; quaternion keys unit or, in one segment in three, not quite. Measured
+        // from the bake's values (plain and keyed intervals, `plain`, the rest by the walk)
+        // against the walk evaluating the curve everywhere, and against brute force.
+        let mut rng = crate::rng::SplitMix64::new(5);
+        for case in 0..40 {
+            let quaternion = case % 4 == 3;
+            let dim = if quaternion { 4 } else { 1 + case % 4 };
+            let n = 3 + (rng.next_u64() % 40) as usize;
+            let mut times = vec![0.25 * (rng.next_f64() - 0.5)];
+            for k in 1..n {
+                let step = match rng.next_u64() % 4 {
+                    0 => 1.0 / 30.0,
+                    1 => 0.004 + 0.01 * rng.next_f64(),
+                    _ => 0.02 + 0.1 * rng.next_f64(),
+                };
+                // Every other case puts its keys on a 1/30 s grid, where frames fall on them.
+                let t = times[k - 1] + step;
+                times.push(if case % 2 == 0 {
+                    (t * 30.0).round().max(k as f64) / 30.0
+                } else {
+                    t
+                });
+            }
+            times.dedup();
+            let n = times.len();
+            if n < 2 {
+                continue;
+            }
+            let mut values: Vec<f64> = Vec::new();
+            for k in 0..n {
+                let mut v: Vec<f64> = (0..dim).map(|_| 2.0 * rng.next_f64() - 1.0).collect();
+                if quaternion {
+                    // A turn of up to about 25 degrees from the key before.
+                    if k > 0 {
+                        let before = &values[(k - 1) * 4..k * 4];
+                        v.iter_mut()
+                            .zip(before)
+                            .for_each(|(x, b)| *x = b + 0.1 * *x);
+                    }
+                    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    let off = if k % 3 == 1 { 1.0 + 1e-3 } else { 1.0 };
+                    v.iter_mut()
+                        .for_each(|x| *x = (*x / norm * off) as f32 as f64);
+                } else {
+                    // (Away from zero: a relative scale error is a ratio, which Simpson's rule
+                    // integrates well only where it changes slowly.)
+                    v.iter_mut().for_each(|x| *x = 2.0 + 0.3 * *x);
+                }
+                values.extend(v);
+            }
+            let keys = crate::curve::Keys {
+                times: &times,
+                values: &values,
+                dim,
+                space: if quaternion {
+                    Space::Quaternion
+                } else {
+                    Space::Vector
+                },
+            };
+            let curve = Curve::new(keys, Shape::Linear);
+            for fps in [7.0, 30.0, 120.0] {
+                let rule = crate::sampling::Rule::Fps(fps);
+                let times32 = crate::sampling::sample_times(&times, rule);
+                let mut out = vec![0.0f32; times32.len() * dim];
+                let mut exact = vec![f64::NAN; out.len()];
+                assert!(crate::kernel::bake_values_exact(
+                    &curve, rule, &values, &times32, &mut out, &mut exact
+                ));
+                let samples = SampleView {
+                    times: &times32,
+                    values: &out,
+                    dim,
+                };
+                let paths: &[Path] = if quaternion {
+                    &[Path::Rotation]
+                } else {
+                    &[Path::Translation, Path::Scale, Path::Weights]
+                };
+                for &path in paths {
+                    let given = baking_error(&curve, samples, path, Some(&exact));
+                    let walked = baking_error(&curve, samples, path, None);
+                    let what = format!("case {case}, {path:?}, {dim} wide, {n} keys, {fps} fps");
+                    for (a, b) in [(given.max, walked.max), (given.rms, walked.rms)] {
+                        assert!((a - b).abs() <= 1e-9 * b + 1e-300, "{what}: {a} vs {b}");
+                    }
+                    if fps > 7.0 {
+                        // (Brute force at the lowest rate only: it is slow.)
+                        continue;
+                    }
+                    let brute = brute_baking_error(&curve, samples, path);
+                    assert!(
+                        given.max >= brute.max * (1.0 - 1e-9),
+                        "{what}: {given:?} {brute:?}"
+                    );
+                    // Simpson's rule on ends and middle is exact for a distance; a ratio
+                    // (scale) and the largest of several components (scale, weights, whose
+                    // square has a kink where the largest changes) are not parabolas
+                    // across a piece: within 2 % here, where errors reach 25 %.
+                    // (Brute force sums midpoints across the kinks at keys: 1e-4 of its own.)
+                    let within = if path == Path::Translation {
+                        1e-4
+                    } else {
+                        2e-2
+                    };
+                    let off = (given.rms - brute.rms).abs();
+                    assert!(
+                        off <= within * brute.rms + 1e-12,
+                        "{what}: {given:?} {brute:?}"
+                    );
                 }
             }
         }
