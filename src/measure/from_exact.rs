@@ -54,17 +54,22 @@ fn kinds_of(
     let n = sample_times.len();
     let last_seg = key_times.len() - 2;
     let time = |k: usize| sample_times[k] as f64;
-    let (t0, span) = (time(0), time(n - 1) - time(0));
+    // The grid's rate, from the samples before the last (which is the last key, off the
+    // grid of a frame rate).
+    let on_grid = n.saturating_sub(2).max(1);
+    let t0 = time(0);
+    let span = time(on_grid) - t0;
     let per_second = if span > 0.0 {
-        (n - 1) as f64 / span
+        on_grid as f64 / span
     } else {
         0.0
     };
-    // The first sample at or after time t (n if none).
+    // The first sample at or after time t (n if none): where the grid puts it (rounded up,
+    // by truncating and adding one), then a step or two.
     let first_at = |t: f64| {
-        let guess = ((t - t0) * per_second).ceil();
+        let guess = (t - t0) * per_second;
         let mut k = if guess > 0.0 {
-            (guess as usize).min(n)
+            (guess as usize + 1).min(n)
         } else {
             0
         };
