@@ -1108,6 +1108,29 @@ mod tests {
         }
     }
 
+    /// `curve` baked at `fps` as the pipeline bakes it: the sample times, the f32 values and
+    /// the f64 values before rounding.
+    fn baked_by_frame_rate(curve: &Curve<'_>, fps: f64) -> (Vec<f32>, Vec<f32>, Vec<f64>) {
+        let rule = crate::sampling::Rule::Fps(fps);
+        let times32 = crate::sampling::sample_times(curve.keys.times, rule);
+        let mut out = vec![0.0f32; times32.len() * curve.dim()];
+        let mut exact = vec![f64::NAN; out.len()];
+        let values = curve.keys.values;
+        assert!(crate::kernel::bake_values_exact(
+            curve, rule, values, &times32, &mut out, &mut exact
+        ));
+        (times32, out, exact)
+    }
+
+    /// The paths a LINEAR curve of quaternions, or of vectors, is measured as.
+    fn linear_paths(quaternion: bool) -> &'static [Path] {
+        if quaternion {
+            &[Path::Rotation]
+        } else {
+            &[Path::Translation, Path::Scale, Path::Weights]
+        }
+    }
+
     #[test]
     fn the_bakes_exact_values_measure_as_the_curve_evaluated_again() {
         // LINEAR curves baked by frame rate (keys between the frames): the measure reading
@@ -1126,25 +1149,14 @@ mod tests {
                 space,
             };
             let curve = Curve::new(keys, Shape::Linear);
-            let rule = crate::sampling::Rule::Fps(7.0);
-            let times32 = crate::sampling::sample_times(&times, rule);
-            let mut out = vec![0.0f32; times32.len() * dim];
-            let mut exact = vec![f64::NAN; out.len()];
-            assert!(crate::kernel::bake_values_exact(
-                &curve, rule, &values, &times32, &mut out, &mut exact
-            ));
+            let (times32, out, exact) = baked_by_frame_rate(&curve, 7.0);
             assert!(exact.iter().all(|x| x.is_finite()), "every value written");
             let samples = SampleView {
                 times: &times32,
                 values: &out,
                 dim,
             };
-            let paths: &[Path] = if quaternion {
-                &[Path::Rotation]
-            } else {
-                &[Path::Translation, Path::Scale, Path::Weights]
-            };
-            for &path in paths {
+            for &path in linear_paths(quaternion) {
                 let given = baking_error(&curve, samples, path, Some(&exact));
                 let evaluated = baking_error(&curve, samples, path, None);
                 assert!(given.max > 0.0, "{path:?}: keys between frames cut corners");
@@ -1221,24 +1233,13 @@ mod tests {
             };
             let curve = Curve::new(keys, Shape::Linear);
             for fps in [7.0, 30.0, 120.0] {
-                let rule = crate::sampling::Rule::Fps(fps);
-                let times32 = crate::sampling::sample_times(&times, rule);
-                let mut out = vec![0.0f32; times32.len() * dim];
-                let mut exact = vec![f64::NAN; out.len()];
-                assert!(crate::kernel::bake_values_exact(
-                    &curve, rule, &values, &times32, &mut out, &mut exact
-                ));
+                let (times32, out, exact) = baked_by_frame_rate(&curve, fps);
                 let samples = SampleView {
                     times: &times32,
                     values: &out,
                     dim,
                 };
-                let paths: &[Path] = if quaternion {
-                    &[Path::Rotation]
-                } else {
-                    &[Path::Translation, Path::Scale, Path::Weights]
-                };
-                for &path in paths {
+                for &path in linear_paths(quaternion) {
                     let given = baking_error(&curve, samples, path, Some(&exact));
                     let walked = baking_error(&curve, samples, path, None);
                     let what = format!("case {case}, {path:?}, {dim} wide, {n} keys, {fps} fps");
