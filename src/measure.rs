@@ -149,13 +149,14 @@ fn three_squared(dt: f64, a: f64, m: f64, b: f64, may_bend: bool) -> (f64, f64) 
         return (max, (a + 4.0 * m + b) * dt * (1.0 / 6.0));
     }
     // p(s) = a + lin·s + quad·s² through the three values; its vertex is computed whether
-    // or not it counts, so that this is free of branches (and four intervals can run as one
-    // vector).
+    // or not it counts, and chosen by `&`, not `&&`, so that this is free of branches: four
+    // intervals run as one vector, and a piece on its own is not held up by a test that
+    // follows no pattern the CPU could predict.
     let (lin, quad) = (4.0 * m - 3.0 * a - b, 2.0 * (a + b) - 4.0 * m);
     let s = -lin / (2.0 * quad);
-    if quad < 0.0 && s > 0.0 && s < 1.0 {
-        max = larger(max, a + lin * s + quad * s * s);
-    }
+    let vertex = a + lin * s + quad * s * s;
+    let bends = (quad < 0.0) & (s > 0.0) & (s < 1.0) & (vertex > max);
+    max = if bends { vertex } else { max };
     (max, (a + 4.0 * m + b) * dt * (1.0 / 6.0))
 }
 
