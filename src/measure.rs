@@ -1173,8 +1173,8 @@ mod tests {
         // Random LINEAR curves of every path and width, keys at jittered times (some on the
         // frames, some closer than the frames), baked at rates giving more and fewer samples
         // than keys; quaternion keys unit or, in one segment in three, not quite. Measured
-        // from the bake's values (plain and keyed intervals, `plain`, the rest by the walk)
-        // against the walk evaluating the curve everywhere, and against brute force.
+        // from the bake's values (plain and keyed intervals by `from_exact`, the rest by the
+        // walk) against the walk evaluating the curve everywhere, and against brute force.
         let mut rng = crate::rng::SplitMix64::new(5);
         for case in 0..40 {
             let quaternion = case % 4 == 3;

@@ -296,9 +296,10 @@ impl<const D: usize> Arrays<D> {
         std::array::from_fn(|c| self.curve[c][j])
     }
 
-    /// Takes samples `from..=to` and measures them. Every loop but the last runs over the
-    /// whole arrays, a count known when compiled (so that it runs without bounds checks, as
-    /// vectors); what lies past `len` (zeros, or the last chunk's samples) is never summed.
+    /// Takes samples `from..=to` and measures them. Every loop but the two that replace
+    /// stand-ins runs over the whole arrays, a count known when compiled (so that it runs
+    /// without bounds checks, as vectors); what lies past `len` (zeros, or the last chunk's
+    /// samples) is never summed.
     #[inline(always)]
     fn measure<M: Metric<D>>(
         &mut self,
@@ -384,8 +385,9 @@ impl Default for Sums {
 const LANES: usize = 4;
 
 impl Sums {
-    /// Adds the intervals ending at samples 1.. of `arrays` (`times` their times, from
-    /// sample 0) that `plain` marks and that are measurable, and unmarks the others.
+    /// Adds the plain intervals ending at samples 1.. of `arrays` (`times` their times,
+    /// from sample 0; `kinds` theirs), and hands to the walk those whose samples are not
+    /// measurable. Returns whether it did.
     #[inline(always)]
     fn add<const D: usize, M: Metric<D>>(
         &mut self,
