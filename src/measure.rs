@@ -708,9 +708,9 @@ fn key_at<const D: usize>(keys: &crate::curve::Keys<'_>, k: usize) -> [f64; D] {
 /// time, or sample k's value in `exact` if given) and `played_at(playback, t)` (at a key's).
 /// Returns the squared error at the first sample, which no piece ends at.
 ///
-/// Intervals (k - 1, k) with `measured[k]` set (plain, [`from_exact`], and measured
-/// already by [`from_exact::add_from_exact`]; `measured` is empty or one flag a sample, and only
-/// given with `exact`) are passed over.
+/// Intervals (k - 1, k) with `measured[k]` set, measured already by [`from_exact`] (plain,
+/// or cut at the keys inside them), are passed over; `measured` is empty or one flag a
+/// sample, and only given with `exact`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn walk_breaks<const D: usize>(
@@ -736,7 +736,7 @@ fn walk_breaks<const D: usize>(
     for k in 1..samples.len() {
         let t = samples.times[k] as f64;
         if !measured.is_empty() && measured[k] {
-            // No key strictly inside; one at t is passed with it.
+            // Measured already: the keys inside it, and one at t, are passed with it.
             while key < key_times.len() && key_times[key] <= t {
                 key += 1;
             }
@@ -787,6 +787,23 @@ fn walk_breaks<const D: usize>(
     first_err
 }
 
+/// What [`from_exact`] measures of a LINEAR curve, where the bake gave its values at the
+/// samples (`exact`), into `acc`: the flags of the intervals it measured, for the walk to
+/// pass over (none without `exact`), or `None` if it measured them all.
+fn measure_from_exact<const D: usize>(
+    acc: &mut Accumulator,
+    path: Path,
+    keys: &crate::curve::Keys<'_>,
+    samples: SampleView<'_>,
+    exact: Option<&[f64]>,
+    fits: impl FnMut(usize) -> bool,
+) -> Option<Vec<bool>> {
+    match exact {
+        Some(exact) => from_exact::add_from_exact::<D>(acc, path, keys, samples, exact, fits),
+        None => Some(Vec::new()),
+    }
+}
+
 /// [`piecewise_error`] of a vector curve: between consecutive breaks the error
 /// e(t) = played(t) - curve(t) is one linear function of time.
 fn piecewise_vector<const D: usize>(
@@ -797,14 +814,9 @@ fn piecewise_vector<const D: usize>(
 ) -> ErrorStats {
     let key_times = keys.times;
     let mut acc = Accumulator::default();
-    let measured = match exact {
-        Some(exact) => {
-            match from_exact::add_from_exact::<D>(&mut acc, path, keys, samples, exact, |_| true) {
-                Some(left) => left,
-                None => return acc.finish(),
-            }
-        }
-        None => Vec::new(),
+    let Some(measured) = measure_from_exact::<D>(&mut acc, path, keys, samples, exact, |_| true)
+    else {
+        return acc.finish();
     };
     let first = walk_breaks::<D>(
         keys,
@@ -850,21 +862,10 @@ fn piecewise_rotation<const D: usize>(
     let mut unit_keys = (usize::MAX, false);
     let mut acc = Accumulator::default();
     let unit_segment = |seg: usize| is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1));
-    let measured = match exact {
-        Some(exact) => {
-            match from_exact::add_from_exact::<D>(
-                &mut acc,
-                path,
-                keys,
-                samples,
-                exact,
-                unit_segment,
-            ) {
-                Some(left) => left,
-                None => return acc.finish(),
-            }
-        }
-        None => Vec::new(),
+    let Some(measured) =
+        measure_from_exact::<D>(&mut acc, path, keys, samples, exact, unit_segment)
+    else {
+        return acc.finish();
     };
     let first = walk_breaks::<D>(
         keys,
@@ -1109,18 +1110,24 @@ mod tests {
         }
     }
 
-    /// `curve` baked at `fps` as the pipeline bakes it: the sample times, the f32 values and
-    /// the f64 values before rounding.
-    fn baked_by_frame_rate(curve: &Curve<'_>, fps: f64) -> (Vec<f32>, Vec<f32>, Vec<f64>) {
+    /// `curve` baked at `fps` as the pipeline bakes it: the samples, and their f64 values
+    /// before rounding.
+    fn baked_by_frame_rate(curve: &Curve<'_>, fps: f64) -> (crate::sampling::Samples, Vec<f64>) {
         let rule = crate::sampling::Rule::Fps(fps);
-        let times32 = crate::sampling::sample_times(curve.keys.times, rule);
-        let mut out = vec![0.0f32; times32.len() * curve.dim()];
-        let mut exact = vec![f64::NAN; out.len()];
-        let values = curve.keys.values;
+        let times = crate::sampling::sample_times(curve.keys.times, rule);
+        let mut values = vec![0.0f32; times.len() * curve.dim()];
+        let mut exact = vec![f64::NAN; values.len()];
+        let stored = curve.keys.values;
         assert!(crate::kernel::bake_values_exact(
-            curve, rule, values, &times32, &mut out, &mut exact
+            curve,
+            rule,
+            stored,
+            &times,
+            &mut values,
+            &mut exact
         ));
-        (times32, out, exact)
+        let dim = curve.dim();
+        (crate::sampling::Samples { times, values, dim }, exact)
     }
 
     /// The paths a LINEAR curve of quaternions, or of vectors, is measured as.
@@ -1150,13 +1157,9 @@ mod tests {
                 space,
             };
             let curve = Curve::new(keys, Shape::Linear);
-            let (times32, out, exact) = baked_by_frame_rate(&curve, 7.0);
+            let (baked, exact) = baked_by_frame_rate(&curve, 7.0);
             assert!(exact.iter().all(|x| x.is_finite()), "every value written");
-            let samples = SampleView {
-                times: &times32,
-                values: &out,
-                dim,
-            };
+            let samples = baked.view();
             for &path in linear_paths(quaternion) {
                 let given = baking_error(&curve, samples, path, Some(&exact));
                 let evaluated = baking_error(&curve, samples, path, None);
@@ -1234,12 +1237,8 @@ mod tests {
             };
             let curve = Curve::new(keys, Shape::Linear);
             for fps in [7.0, 30.0, 120.0] {
-                let (times32, out, exact) = baked_by_frame_rate(&curve, fps);
-                let samples = SampleView {
-                    times: &times32,
-                    values: &out,
-                    dim,
-                };
+                let (baked, exact) = baked_by_frame_rate(&curve, fps);
+                let samples = baked.view();
                 for &path in linear_paths(quaternion) {
                     let given = baking_error(&curve, samples, path, Some(&exact));
                     let walked = baking_error(&curve, samples, path, None);
