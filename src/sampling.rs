@@ -164,9 +164,9 @@ pub fn sample_times(key_times: &[f64], rule: Rule) -> Vec<f32> {
 /// [`sample_times`] into a buffer the caller keeps (cleared first).
 pub fn sample_times_into(key_times: &[f64], rule: Rule, out: &mut Vec<f32>) {
     out.clear();
-    let Rule::Du(du) = rule else {
-        walk(key_times, rule, out);
-        return;
+    let du = match rule {
+        Rule::Du(du) => du,
+        Rule::Fps(fps) => return fps_times(key_times, fps, out),
     };
     let bases = du_bases(du);
     crate::lanes::widest(
@@ -287,7 +287,8 @@ pub(crate) trait Visit {
 
 /// Visits every sample `rule` takes over keys at `times`, in order. The one place that
 /// decides where samples go, shared by [`sample_times`] and the kernels
-/// ([`crate::kernel::bake_values`]).
+/// ([`crate::kernel::bake_values`]); by frame rate, [`frame_grid`] decides, and
+/// [`sample_times`] runs it alone.
 pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
     let n = times.len();
     match rule {
@@ -304,32 +305,71 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
             }
         }
         Rule::Fps(fps) => {
-            let (first, end) = (times[0], times[n - 1]);
-            let end32 = end as f32;
-            let mut last = f32::NEG_INFINITY;
             let mut place = FramePlace::new(times);
-            for k in 0.. {
-                let t = first + k as f64 / fps;
-                // Grid points within a millionth of a frame of the end are the end.
-                if t >= end - 1e-6 / fps {
-                    break;
-                }
-                let t32 = t as f32;
-                if t32 <= last || t32 >= end32 {
-                    continue;
-                }
-                place.visit(t32, visit);
-                last = t32;
-            }
-            visit.key(n - 1, end32);
+            frame_grid(times, fps, |t32| place.visit(t32, visit));
+            visit.key(n - 1, times[n - 1] as f32);
         }
     }
+}
+
+/// The frame-rate rule's samples before the last key: the times t_0 + k/fps rounded to
+/// f32, each strictly after the one before and before the last key's f32 time, handed to
+/// `keep` in order. (The last key itself always follows.)
+#[inline(always)]
+fn frame_grid(times: &[f64], fps: f64, mut keep: impl FnMut(f32)) {
+    let (first, end) = (times[0], times[times.len() - 1]);
+    let end32 = end as f32;
+    let mut last = f32::NEG_INFINITY;
+    for k in 0.. {
+        let t = first + k as f64 / fps;
+        // Grid points within a millionth of a frame of the end are the end.
+        if t >= end - 1e-6 / fps {
+            break;
+        }
+        let t32 = t as f32;
+        if t32 <= last || t32 >= end32 {
+            continue;
+        }
+        keep(t32);
+        last = t32;
+    }
+}
+
+/// [`sample_times_into`] by frame rate: [`frame_grid`] and the last key, written by index
+/// into spare capacity and the length set once (see [`du_times`]), with nothing else to
+/// work out a sample (a walk would also find each sample's segment, which the times do
+/// not need).
+fn fps_times(key_times: &[f64], fps: f64, out: &mut Vec<f32>) {
+    let first = key_times[0];
+    let end = key_times[key_times.len() - 1];
+    let planned = planned_samples(Rule::Fps(fps), key_times.len(), first, end);
+    if planned > MAX_SAMPLES {
+        // (Refused before baking; kept correct here all the same.)
+        frame_grid(key_times, fps, |t| out.push(t));
+        out.push(end as f32);
+        return;
+    }
+    let len = out.len();
+    out.reserve(planned as usize);
+    let spare = &mut out.spare_capacity_mut()[..planned as usize];
+    let mut at = 0;
+    frame_grid(key_times, fps, |t| {
+        spare[at].write(t);
+        at += 1;
+    });
+    spare[at].write(end as f32);
+    // SAFETY: `spare[..at + 1]`, the elements past the old length, were all written above.
+    unsafe { out.set_len(len + at + 1) };
 }
 
 /// [`walk`] over sample times already taken by the same rule over the same keys
 /// ([`sample_times`]), as a bake is given them: the same visits in the same order, without
 /// working out the frame grid again (a division and its checks a sample) when the rule is
 /// a frame rate.
+///
+/// Inlined into its callers, so that a bake compiled with wider vector lanes
+/// ([`crate::lanes::widest`]) evaluates its samples with them too.
+#[inline(always)]
 pub(crate) fn walk_samples(key_times: &[f64], rule: Rule, samples: &[f32], visit: &mut impl Visit) {
     let Rule::Fps(_) = rule else {
         return walk(key_times, rule, visit);
