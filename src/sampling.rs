@@ -335,31 +335,15 @@ fn frame_grid(times: &[f64], fps: f64, mut keep: impl FnMut(f32)) {
     }
 }
 
-/// [`sample_times_into`] by frame rate: [`frame_grid`] and the last key, written by index
-/// into spare capacity and the length set once (see [`du_times`]), with nothing else to
-/// work out a sample (a walk would also find each sample's segment, which the times do
-/// not need).
+/// [`sample_times_into`] by frame rate: [`frame_grid`] and the last key, with nothing else
+/// to work out a sample (a walk would also find each sample's segment, which the times do
+/// not need). The room for them is reserved first, up to the bound a bake is refused above.
 fn fps_times(key_times: &[f64], fps: f64, out: &mut Vec<f32>) {
-    let first = key_times[0];
     let end = key_times[key_times.len() - 1];
-    let planned = planned_samples(Rule::Fps(fps), key_times.len(), first, end);
-    if planned > MAX_SAMPLES {
-        // (Refused before baking; kept correct here all the same.)
-        frame_grid(key_times, fps, |t| out.push(t));
-        out.push(end as f32);
-        return;
-    }
-    let len = out.len();
-    out.reserve(planned as usize);
-    let spare = &mut out.spare_capacity_mut()[..planned as usize];
-    let mut at = 0;
-    frame_grid(key_times, fps, |t| {
-        spare[at].write(t);
-        at += 1;
-    });
-    spare[at].write(end as f32);
-    // SAFETY: `spare[..at + 1]`, the elements past the old length, were all written above.
-    unsafe { out.set_len(len + at + 1) };
+    let planned = planned_samples(Rule::Fps(fps), key_times.len(), key_times[0], end);
+    out.reserve(planned.min(MAX_SAMPLES) as usize);
+    frame_grid(key_times, fps, |t| out.push(t));
+    out.push(end as f32);
 }
 
 /// [`walk`] over sample times already taken by the same rule over the same keys
