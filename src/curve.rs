@@ -541,6 +541,56 @@ pub fn combine_unit<const D: usize>(w0: f64, q0: &[f64; D], w1: f64, q1: &[f64; 
     out
 }
 
+/// The largest `1 - |q0·q1|` for which [`slerp_by_series`] holds: arcs up to about 2.5°
+/// (consecutive samples of a bake by frame rate are rarely further apart).
+pub(crate) const SERIES_ARC: f64 = 1.0 / 1024.0;
+
+/// [`Arc::eval_fixed`] with no branch, for the loops that run four slerps a vector, and
+/// whether it holds: for arcs with y = 1 - |q0·q1| up to [`SERIES_ARC`] (elsewhere the point
+/// is meaningless). With a = acos(1 - y), the weights are
+/// `sin(u·a)/sin(a) = u·S(u²a²)/S(a²)`, S(z) = sin(√z)/√z, by series in y alone: no inverse
+/// cosine, root or sine, and at a = 0 the lerp limit itself. The normalization is
+/// [`normalize`]'s, chosen by a select.
+#[inline(always)]
+pub(crate) fn slerp_by_series<const D: usize>(
+    q0: &[f64; D],
+    q1: &[f64; D],
+    u: f64,
+) -> ([f64; D], bool) {
+    let mut d = 0.0;
+    for c in 0..D {
+        d += q0[c] * q1[c];
+    }
+    let sign = if d < 0.0 { -1.0 } else { 1.0 };
+    let y = 1.0 - d.abs().min(1.0);
+    // acos(1 - y)² = 2·Σ (2y)ⁿ / (n²·C(2n, n)), through y⁵: each term is under y/2 of the
+    // one before, so the first left out is below 3e-17 of the sum for y <= 2⁻¹⁰.
+    let a_sq =
+        y * (2.0 + y * (1.0 / 3.0 + y * (4.0 / 45.0 + y * (1.0 / 35.0 + y * (16.0 / 1575.0)))));
+    let inv = 1.0 / sinc_of_squared(a_sq);
+    let v = 1.0 - u;
+    let w0 = v * sinc_of_squared(v * v * a_sq) * inv;
+    let w1 = sign * u * sinc_of_squared(u * u * a_sq) * inv;
+    let p: [f64; D] = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
+    let mut len_sq = 0.0;
+    for x in &p {
+        len_sq += x * x;
+    }
+    let scale = if (1.0 - len_sq).abs() < 1e-6 {
+        near_unit_scale(len_sq)
+    } else {
+        1.0 / len_sq.sqrt()
+    };
+    (p.map(|x| x * scale), y <= SERIES_ARC)
+}
+
+/// sin(√z)/√z for 0 <= z <= 2·[`SERIES_ARC`]: through z⁴, the first term left out below
+/// 1e-21.
+#[inline(always)]
+fn sinc_of_squared(z: f64) -> f64 {
+    1.0 - z * (1.0 / 6.0 - z * (1.0 / 120.0 - z * (1.0 / 5_040.0 - z * (1.0 / 362_880.0))))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -707,6 +757,49 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn series_slerp_is_the_textbook_slerp_on_short_arcs() {
+        // Arcs from none to just past the series' limit, keys unit and 1e-7 or 1e-3 long
+        // (stored f32 keys, and not quite unit ones), the second on either hemisphere, at
+        // fractions across [0, 1]: against slerp by the library's inverse cosine and sines,
+        // normalized; and not claimed past the limit.
+        let limit = (1.0 - SERIES_ARC).acos();
+        let mut worst: f64 = 0.0;
+        for k in 0..=400 {
+            let angle = 1.01 * limit * (k as f64 / 400.0).powi(2);
+            for stretch in [1.0, 1.0 + 1e-7, 1.0 + 1e-3] {
+                for far_side in [1.0, -1.0] {
+                    let (s, c) = f64::sin_cos(angle);
+                    let q0 = [0.6 * stretch, 0.0, 0.0, 0.8 * stretch];
+                    // A turn of `angle` from q0 in the plane of q0 and (0, 1, 0, 0).
+                    let q1 = [0.6 * c, s, 0.0, 0.8 * c].map(|x| x * far_side);
+                    for u in [0.0, 0.01, 0.3, 0.5, 0.77, 1.0] {
+                        let (got, holds) = slerp_by_series(&q0, &q1, u);
+                        let d: f64 = (0..4).map(|i| q0[i] * q1[i]).sum();
+                        assert_eq!(holds, 1.0 - d.abs().min(1.0) <= SERIES_ARC, "{angle}");
+                        if !holds {
+                            continue;
+                        }
+                        let a = d.abs().min(1.0).acos();
+                        let (w0, w1) = if a == 0.0 {
+                            (1.0 - u, u)
+                        } else {
+                            (((1.0 - u) * a).sin() / a.sin(), (u * a).sin() / a.sin())
+                        };
+                        let mut want: [f64; 4] =
+                            std::array::from_fn(|i| w0 * q0[i] + far_side * w1 * q1[i]);
+                        let len = want.iter().map(|x| x * x).sum::<f64>().sqrt();
+                        want.iter_mut().for_each(|x| *x /= len);
+                        for i in 0..4 {
+                            worst = worst.max((got[i] - want[i]).abs());
+                        }
+                    }
+                }
+            }
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
     }
 
     #[test]

@@ -171,6 +171,7 @@ fn add_chunks<const D: usize, M: Metric<D>>(
     let mut arrays = Arrays::<D>::new();
     let mut sums = Sums::default();
     let mut pieces = Accumulator::default();
+    let mut lanes = KeyedLanes::<D>::new();
     let mut keyed = intervals.keyed;
     // Each chunk takes samples first - 1 ..= last and measures the intervals ending at
     // first..=last.
@@ -183,17 +184,28 @@ fn add_chunks<const D: usize, M: Metric<D>>(
         let in_chunk = keyed.partition_point(|&(k, _)| k <= last);
         for &(k, key) in &keyed[..in_chunk] {
             let kind = &mut intervals.kinds[k];
-            if *kind == Interval::Keyed
-                && !add_keyed::<D, M>(&mut pieces, &arrays, times, k - (first - 1), (keys, key))
-            {
+            if *kind != Interval::Keyed {
+                continue;
+            }
+            let j = k - (first - 1);
+            if lanes.takes(&arrays, times, j, (keys, key)) {
+                lanes.push(&arrays, times, j, (keys, key));
+                if lanes.len == KEYED {
+                    lanes.add::<M>(&mut pieces, &arrays, times, keys);
+                }
+            } else if !add_keyed::<D, M>(&mut pieces, &arrays, times, j, (keys, key)) {
                 *kind = Interval::Walk;
                 left = true;
             }
         }
+        // (Before the arrays take the next chunk: the lanes measure some intervals one by
+        // one, from the arrays.)
+        lanes.add::<M>(&mut pieces, &arrays, times, keys);
         keyed = &keyed[in_chunk..];
         first = last + 1;
     }
-    sums.add_to(acc);
+    sums.lanes.add_to(acc);
+    lanes.sums.add_to(acc);
     acc.absorb(&pieces);
     left
 }
@@ -356,9 +368,7 @@ impl<const D: usize> Arrays<D> {
 /// Per-lane sums of [`Accumulator::add_three_squared`], four intervals a vector, and each
 /// chunk's parts (kept from chunk to chunk, so that they are not zeroed for every one).
 struct Sums {
-    max_sq: [f64; LANES],
-    integral_sq: [f64; LANES],
-    duration: [f64; LANES],
+    lanes: LaneSums,
     /// Whether each interval of the chunk is summed.
     take: [bool; SPAN],
     /// Each interval's duration, then the part of it summed.
@@ -370,9 +380,7 @@ struct Sums {
 impl Default for Sums {
     fn default() -> Self {
         Sums {
-            max_sq: [0.0; LANES],
-            integral_sq: [0.0; LANES],
-            duration: [0.0; LANES],
+            lanes: LaneSums::default(),
             take: [false; SPAN],
             dt: [0.0; SPAN],
             part_max_sq: [0.0; SPAN],
@@ -427,15 +435,35 @@ impl Sums {
             integral_sq[j] = weight * integral;
             dt[j] *= weight;
         }
-        for group in 0..CHUNK / LANES {
+        self.lanes.add(&max_sq[1..], &integral_sq[1..], &dt[1..]);
+        left
+    }
+}
+
+/// Sums of [`Accumulator::add_three_squared`]'s parts in [`LANES`] lanes, four intervals a
+/// vector.
+#[derive(Default)]
+struct LaneSums {
+    max_sq: [f64; LANES],
+    integral_sq: [f64; LANES],
+    duration: [f64; LANES],
+}
+
+impl LaneSums {
+    /// Adds intervals' parts, given in whole groups of [`LANES`] (any left over are not).
+    #[inline(always)]
+    fn add(&mut self, max_sq: &[f64], integral_sq: &[f64], duration: &[f64]) {
+        let groups = max_sq
+            .chunks_exact(LANES)
+            .zip(integral_sq.chunks_exact(LANES))
+            .zip(duration.chunks_exact(LANES));
+        for ((max_sq, integral_sq), duration) in groups {
             for lane in 0..LANES {
-                let j = 1 + group * LANES + lane;
-                self.max_sq[lane] = larger(self.max_sq[lane], max_sq[j]);
-                self.integral_sq[lane] += integral_sq[j];
-                self.duration[lane] += dt[j];
+                self.max_sq[lane] = larger(self.max_sq[lane], max_sq[lane]);
+                self.integral_sq[lane] += integral_sq[lane];
+                self.duration[lane] += duration[lane];
             }
         }
-        left
     }
 
     fn add_to(&self, acc: &mut Accumulator) {
@@ -444,5 +472,168 @@ impl Sums {
             acc.integral_sq += self.integral_sq[l];
             acc.duration += self.duration[l];
         }
+    }
+}
+
+/// Keyed intervals held by [`KeyedLanes`] at a time.
+const KEYED: usize = 64;
+
+/// Keyed intervals with one key inside, gathered to be measured side by side, four a
+/// vector: each is two pieces (sample to key, key to sample), the same steps as a plain
+/// interval's twice, after the playback's value at the key. Those whose steps meet a
+/// stand-in ([`Metric::FAR`]) or a slerp too long for its series are measured one by one
+/// ([`add_keyed`]).
+struct KeyedLanes<const D: usize> {
+    /// How many lanes are taken.
+    len: usize,
+    /// The played and the curve's values at the samples before (`0`) and after (`1`),
+    /// and the key's.
+    played0: [[f64; KEYED]; D],
+    played1: [[f64; KEYED]; D],
+    curve0: [[f64; KEYED]; D],
+    curve1: [[f64; KEYED]; D],
+    key: [[f64; KEYED]; D],
+    /// The key's fraction of the interval, and the pieces' durations.
+    fraction: [f64; KEYED],
+    before: [f64; KEYED],
+    after: [f64; KEYED],
+    /// The squared errors at the two samples.
+    err0: [f64; KEYED],
+    err1: [f64; KEYED],
+    /// Each lane's interval (its sample in the chunk) and key.
+    at: [(usize, usize); KEYED],
+    /// Each lane's parts, then those summed.
+    part_max_sq: [f64; KEYED],
+    part_integral_sq: [f64; KEYED],
+    part_duration: [f64; KEYED],
+    sums: LaneSums,
+}
+
+impl<const D: usize> KeyedLanes<D> {
+    fn new() -> Self {
+        // Lanes past `len` keep what they held (at first, unit vectors): finite values,
+        // whose parts are computed and not summed.
+        let unit = std::array::from_fn(|c| [if c == 0 { 1.0 } else { 0.0 }; KEYED]);
+        KeyedLanes {
+            len: 0,
+            played0: unit,
+            played1: unit,
+            curve0: unit,
+            curve1: unit,
+            key: unit,
+            fraction: [0.5; KEYED],
+            before: [0.0; KEYED],
+            after: [0.0; KEYED],
+            err0: [0.0; KEYED],
+            err1: [0.0; KEYED],
+            at: [(0, 0); KEYED],
+            part_max_sq: [0.0; KEYED],
+            part_integral_sq: [0.0; KEYED],
+            part_duration: [0.0; KEYED],
+            sums: LaneSums::default(),
+        }
+    }
+
+    /// Whether the lanes take the keyed interval ending at sample `j` of `arrays` (whose
+    /// first key inside is `key`): if it holds only that key and its samples are measurable.
+    #[inline(always)]
+    fn takes(
+        &self,
+        arrays: &Arrays<D>,
+        times: &[f32],
+        j: usize,
+        (keys, key): (&Keys<'_>, usize),
+    ) -> bool {
+        let alone = keys
+            .times
+            .get(key + 1)
+            .is_none_or(|&next| next >= times[j] as f64);
+        alone && arrays.measurable[j - 1] && arrays.measurable[j]
+    }
+
+    /// Takes the keyed interval ending at sample `j` of `arrays` into the next lane.
+    #[inline(always)]
+    fn push(
+        &mut self,
+        arrays: &Arrays<D>,
+        times: &[f32],
+        j: usize,
+        (keys, key): (&Keys<'_>, usize),
+    ) {
+        let i = self.len;
+        let value = element::<D>(keys.values, key);
+        for (c, v) in value.into_iter().enumerate() {
+            self.played0[c][i] = arrays.played[c][j - 1];
+            self.played1[c][i] = arrays.played[c][j];
+            self.curve0[c][i] = arrays.curve[c][j - 1];
+            self.curve1[c][i] = arrays.curve[c][j];
+            self.key[c][i] = v;
+        }
+        let (t0, t, t1) = (times[j - 1] as f64, keys.times[key], times[j] as f64);
+        self.fraction[i] = fraction(t, t0, t1);
+        self.before[i] = t - t0;
+        self.after[i] = t1 - t;
+        self.err0[i] = arrays.at_sample[j - 1];
+        self.err1[i] = arrays.at_sample[j];
+        self.at[i] = (j, key);
+        self.len += 1;
+    }
+
+    /// Measures the intervals taken, adds them, and empties the lanes; those the loop
+    /// cannot measure go to [`add_keyed`], into `pieces`, from `arrays` (still the chunk
+    /// they were taken from).
+    #[inline(always)]
+    fn add<M: Metric<D>>(
+        &mut self,
+        pieces: &mut Accumulator,
+        arrays: &Arrays<D>,
+        times: &[f32],
+        keys: &Keys<'_>,
+    ) {
+        if self.len == 0 {
+            return;
+        }
+        let lane =
+            |a: &[[f64; KEYED]; D], i: usize| -> [f64; D] { std::array::from_fn(|c| a[c][i]) };
+        let mut measured = [false; KEYED];
+        for (i, measured) in measured.iter_mut().enumerate() {
+            let (p0, p1) = (lane(&self.played0, i), lane(&self.played1, i));
+            let (c0, c1, key) = (
+                lane(&self.curve0, i),
+                lane(&self.curve1, i),
+                lane(&self.key, i),
+            );
+            let (e0, e1) = (self.err0[i], self.err1[i]);
+            let (at_key, holds) = M::played_in_lanes(&p0, &p1, self.fraction[i]);
+            let e = M::squared(&at_key, &key);
+            let m0 = M::middle((&p0, &at_key), (&c0, &key), (e0, e));
+            let m1 = M::middle((&at_key, &p1), (&key, &c1), (e, e1));
+            let (max0, integral0) = super::three_squared(self.before[i], e0, m0, e, M::MAY_BEND);
+            let (max1, integral1) = super::three_squared(self.after[i], e, m1, e1, M::MAY_BEND);
+            // (`&`, not `&&`, and selects, not branches: this runs as vectors.)
+            let take = holds & (e < M::FAR) & (m0 < M::FAR) & (m1 < M::FAR) & (i < self.len);
+            *measured = take;
+            self.part_max_sq[i] = if take { larger(max0, max1) } else { 0.0 };
+            self.part_integral_sq[i] = if take { integral0 + integral1 } else { 0.0 };
+            self.part_duration[i] = if take {
+                self.before[i] + self.after[i]
+            } else {
+                0.0
+            };
+        }
+        self.sums.add(
+            &self.part_max_sq,
+            &self.part_integral_sq,
+            &self.part_duration,
+        );
+        for (&(j, key), _) in self.at[..self.len]
+            .iter()
+            .zip(&measured)
+            .filter(|(_, &measured)| !measured)
+        {
+            let added = add_keyed::<D, M>(pieces, arrays, times, j, (keys, key));
+            debug_assert!(added, "the lanes take measurable samples only");
+        }
+        self.len = 0;
     }
 }

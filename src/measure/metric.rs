@@ -43,6 +43,12 @@ pub(super) trait Metric<const D: usize> {
     fn played_at(a: &[f64; D], b: &[f64; D], s: f64) -> [f64; D] {
         std::array::from_fn(|c| a[c] + s * (b[c] - a[c]))
     }
+    /// [`Self::played_at`] free of branches, for the loops that run four intervals a vector,
+    /// and whether it holds there (always, but for slerp on arcs too long for its series).
+    #[inline(always)]
+    fn played_in_lanes(a: &[f64; D], b: &[f64; D], s: f64) -> ([f64; D], bool) {
+        (Self::played_at(a, b, s), true)
+    }
     /// Whether a played value can be measured by [`Self::middle`] (slerp turns evenly only
     /// from unit quaternions).
     fn measurable(_played: &[f64; D]) -> bool {
@@ -182,6 +188,10 @@ impl<const D: usize> Metric<D> for Angle {
     #[inline(always)]
     fn played_at(a: &[f64; D], b: &[f64; D], s: f64) -> [f64; D] {
         Arc::between(a, b).eval_fixed(a, b, s)
+    }
+    #[inline(always)]
+    fn played_in_lanes(a: &[f64; D], b: &[f64; D], s: f64) -> ([f64; D], bool) {
+        crate::curve::slerp_by_series(a, b, s)
     }
     #[inline(always)]
     fn measurable(played: &[f64; D]) -> bool {
