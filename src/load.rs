@@ -64,15 +64,28 @@ impl Asset {
             let at = offset_in(json, &bytes);
             (at..at + json.len(), None)
         };
-        let json: Value = serde_json::from_slice(&bytes[json_range])
-            .map_err(|e| Error::format(format!("not glTF JSON: {e}")))?;
+        // The document twice, side by side: as JSON values (which the writer edits and
+        // writes back, unknown fields and all) and as glTF's types (which everything else
+        // reads). From the bytes both times: the types from a copy of the values take twice
+        // as long (1.0 against 0.5 ms for an 86 KB document, whose values take 1.6 ms).
+        let text = &bytes[json_range];
+        let (json, root) = rayon::join(
+            || serde_json::from_slice::<Value>(text),
+            || serde_json::from_slice::<Root>(text),
+        );
+        let json = json.map_err(|e| Error::format(format!("not glTF JSON: {e}")))?;
         if !json.is_object() {
             return Err(Error::format(
                 "not glTF JSON: the top level is not an object",
             ));
         }
-        let root: Root = serde_json::from_value(json.clone())
-            .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?;
+        // Where the bytes fail as glTF's types, the values decide: they take the last of
+        // repeated keys, which the types' own reading refuses.
+        let root: Root = match root {
+            Ok(root) => root,
+            Err(_) => serde_json::from_value(json.clone())
+                .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?,
+        };
         validate(&root)?;
         let mut asset = Asset {
             path: path.to_path_buf(),
@@ -412,6 +425,22 @@ fn percent_decode(s: &str) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_repeated_key_counts_once_its_last_value() {
+        // JSON allows repeated keys; the values keep the last, and so must the types
+        // (whose own reading of the bytes refuses them).
+        let text =
+            br#"{"asset": {"version": "2.0"}, "asset": {"version": "2.0", "generator": "second"}}"#;
+        let asset = Asset::from_bytes(Path::new("repeated.gltf"), text).unwrap();
+        assert_eq!(asset.root.asset.generator.as_deref(), Some("second"));
+        assert_eq!(asset.json["asset"]["generator"], "second");
+        // A document that is not glTF still says so.
+        let Err(err) = Asset::from_bytes(Path::new("bad.gltf"), br#"{"asset": 3}"#) else {
+            panic!("a number for an asset loaded");
+        };
+        assert!(err.to_string().contains("not a glTF 2.0 document"), "{err}");
+    }
 
     #[test]
     fn data_uris_decode_with_or_without_padding() {
