@@ -1172,6 +1172,67 @@ mod tests {
     }
 
     #[test]
+    fn long_takes_measure_from_the_bake_as_the_walk() {
+        // Motion-capture-like LINEAR channels: 1500 keys about 1/30 s apart (jittered),
+        // baked at 120 and 240 fps, so that chunks hold many keyed intervals (more than the
+        // vector lanes take at once), and at 24 fps, where most intervals hold several keys.
+        // Rotations turn smoothly with a few fast stretches (arcs between samples past the
+        // slerp series' reach); keys are stored f32 values.
+        let mut rng = crate::rng::SplitMix64::new(11);
+        let n = 1500;
+        let mut times = Vec::with_capacity(n);
+        for k in 0..n {
+            times.push((k as f64 + 0.3 * (rng.next_f64() - 0.5)) / 30.0);
+        }
+        for quaternion in [false, true] {
+            let dim = if quaternion { 4 } else { 3 };
+            let mut values = Vec::with_capacity(n * dim);
+            for (k, &t) in times.iter().enumerate() {
+                let speed = if (k / 100) % 5 == 4 { 40.0 } else { 1.0 };
+                let a = speed * 0.7 * t + 0.05 * rng.next_f64();
+                if quaternion {
+                    let (s, c) = (0.5 * a).sin_cos();
+                    let axis = [0.6 * (0.3 * t).cos(), 0.6 * (0.3 * t).sin(), 0.8];
+                    let q = [s * axis[0], s * axis[1], s * axis[2], c];
+                    let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    values.extend(q.map(|x| (x / len) as f32 as f64));
+                } else {
+                    values.extend(
+                        [2.0 + a.sin(), 2.0 + 0.5 * a.cos(), 2.5 + 0.1 * a]
+                            .map(|x| x as f32 as f64),
+                    );
+                }
+            }
+            let keys = crate::curve::Keys {
+                times: &times,
+                values: &values,
+                dim,
+                space: if quaternion {
+                    Space::Quaternion
+                } else {
+                    Space::Vector
+                },
+            };
+            let curve = Curve::new(keys, Shape::Linear);
+            for fps in [24.0, 120.0, 240.0] {
+                let (baked, exact) = baked_by_frame_rate(&curve, fps);
+                let samples = baked.view();
+                for &path in linear_paths(quaternion) {
+                    let given = baking_error(&curve, samples, path, Some(&exact));
+                    let walked = baking_error(&curve, samples, path, None);
+                    assert!(given.max > 0.0, "{path:?} at {fps} fps");
+                    for (a, b) in [(given.max, walked.max), (given.rms, walked.rms)] {
+                        assert!(
+                            (a - b).abs() <= 1e-9 * b,
+                            "{path:?} at {fps} fps: {a} vs {b}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn intervals_measured_from_the_bake_measure_as_the_walk() {
         // Random LINEAR curves of every path and width, keys at jittered times (some on the
         // frames, some closer than the frames), baked at rates giving more and fewer samples
