@@ -1131,6 +1131,43 @@ mod tests {
     }
 
     /// The paths a LINEAR curve of quaternions, or of vectors, is measured as.
+    /// The keys of a test curve: quaternions, or vectors of `dim` components.
+    fn linear_keys<'a>(
+        times: &'a [f64],
+        values: &'a [f64],
+        dim: usize,
+        quaternion: bool,
+    ) -> crate::curve::Keys<'a> {
+        crate::curve::Keys {
+            times,
+            values,
+            dim,
+            space: if quaternion {
+                Space::Quaternion
+            } else {
+                Space::Vector
+            },
+        }
+    }
+
+    /// The baking error of `samples` (baked from `curve` by frame rate, `exact` the bake's
+    /// values) measured from the bake, checked against the walk that evaluates the curve
+    /// everywhere.
+    fn from_bake_as_walked(
+        curve: &Curve<'_>,
+        samples: SampleView<'_>,
+        exact: &[f64],
+        path: Path,
+        what: &str,
+    ) -> ErrorStats {
+        let given = baking_error(curve, samples, path, Some(exact));
+        let walked = baking_error(curve, samples, path, None);
+        for (a, b) in [(given.max, walked.max), (given.rms, walked.rms)] {
+            assert!((a - b).abs() <= 1e-9 * b + 1e-300, "{what}: {a} vs {b}");
+        }
+        given
+    }
+
     fn linear_paths(quaternion: bool) -> &'static [Path] {
         if quaternion {
             &[Path::Rotation]
@@ -1203,30 +1240,14 @@ mod tests {
                     );
                 }
             }
-            let keys = crate::curve::Keys {
-                times: &times,
-                values: &values,
-                dim,
-                space: if quaternion {
-                    Space::Quaternion
-                } else {
-                    Space::Vector
-                },
-            };
-            let curve = Curve::new(keys, Shape::Linear);
+            let curve = Curve::new(linear_keys(&times, &values, dim, quaternion), Shape::Linear);
             for fps in [24.0, 120.0, 240.0] {
                 let (baked, exact) = baked_by_frame_rate(&curve, fps);
                 let samples = baked.view();
                 for &path in linear_paths(quaternion) {
-                    let given = baking_error(&curve, samples, path, Some(&exact));
-                    let walked = baking_error(&curve, samples, path, None);
-                    assert!(given.max > 0.0, "{path:?} at {fps} fps");
-                    for (a, b) in [(given.max, walked.max), (given.rms, walked.rms)] {
-                        assert!(
-                            (a - b).abs() <= 1e-9 * b,
-                            "{path:?} at {fps} fps: {a} vs {b}"
-                        );
-                    }
+                    let what = format!("{path:?} at {fps} fps");
+                    let given = from_bake_as_walked(&curve, samples, &exact, path, &what);
+                    assert!(given.max > 0.0, "{what}");
                 }
             }
         }
@@ -1286,27 +1307,13 @@ mod tests {
                 }
                 values.extend(v);
             }
-            let keys = crate::curve::Keys {
-                times: &times,
-                values: &values,
-                dim,
-                space: if quaternion {
-                    Space::Quaternion
-                } else {
-                    Space::Vector
-                },
-            };
-            let curve = Curve::new(keys, Shape::Linear);
+            let curve = Curve::new(linear_keys(&times, &values, dim, quaternion), Shape::Linear);
             for fps in [7.0, 30.0, 120.0] {
                 let (baked, exact) = baked_by_frame_rate(&curve, fps);
                 let samples = baked.view();
                 for &path in linear_paths(quaternion) {
-                    let given = baking_error(&curve, samples, path, Some(&exact));
-                    let walked = baking_error(&curve, samples, path, None);
                     let what = format!("case {case}, {path:?}, {dim} wide, {n} keys, {fps} fps");
-                    for (a, b) in [(given.max, walked.max), (given.rms, walked.rms)] {
-                        assert!((a - b).abs() <= 1e-9 * b + 1e-300, "{what}: {a} vs {b}");
-                    }
+                    let given = from_bake_as_walked(&curve, samples, &exact, path, &what);
                     if fps > 7.0 {
                         // (Brute force at the lowest rate only: it is slow.)
                         continue;
