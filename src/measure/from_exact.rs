@@ -11,9 +11,11 @@
 //! few dozen operations. So the samples are taken [`CHUNK`] at a time into one array per
 //! component, and each step (the error at every sample, at every interval's middle, the
 //! sums) is one loop over those arrays, which the compiler runs four intervals a vector.
-//! The intervals that hold keys are then cut at them, piece by piece ([`add_keyed`]); the
-//! walk ([`super::walk_breaks`]) is left only the slerp intervals whose keys or samples are
-//! not unit.
+//! The intervals that hold keys are then cut at them: those holding one key (the usual case
+//! by frame rate, keys being rarer than frames) are gathered and measured side by side, four
+//! a vector too ([`KeyedLanes`]), the rest piece by piece ([`add_keyed`]); the walk
+//! ([`super::walk_breaks`]) is left only the slerp intervals whose keys or samples are not
+//! unit.
 
 use super::metric::{measured, middle_measured, Angle, Distance, Largest, Metric, Ratio};
 use crate::curve::{element, fraction, Keys};
