@@ -70,7 +70,7 @@ impl Staged {
 }
 
 /// A file that asks the kernel to start writing its pages to disk every
-/// [`EarlyWriteback::EVERY`] bytes, without waiting (Linux's `sync_file_range` with
+/// `EarlyWriteback::EVERY` (4 MiB) bytes, without waiting (Linux's `sync_file_range` with
 /// `SYNC_FILE_RANGE_WRITE`): the disk then writes while the rest is computed, and the
 /// `fsync` that makes the file durable before it is renamed into place waits only for the
 /// last stretch. Elsewhere a plain file.

@@ -218,7 +218,7 @@ const MAP_FROM: u64 = 1 << 20;
 
 impl FileBytes {
     /// The bytes of the file at `path`: mapped if it is a regular file of at least
-    /// [`MAP_FROM`] bytes (read if the system will not map it), read otherwise.
+    /// `MAP_FROM` (1 MiB) bytes (read if the system will not map it), read otherwise.
     pub fn of(path: &Path) -> std::io::Result<FileBytes> {
         Self::mapped_from(path, MAP_FROM)
     }
