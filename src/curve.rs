@@ -274,16 +274,22 @@ pub fn element<const D: usize>(values: &[f64], k: usize) -> [f64; D] {
 #[inline(always)]
 pub fn normalize(q: &mut [f64]) {
     let len_sq: f64 = q.iter().map(|x| x * x).sum();
-    // Slerp between stored (f32, all but unit) keys lands within 1e-6 of unit length: there
-    // 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64, with no root or division.
-    let inv = if (1.0 - len_sq).abs() < 1e-6 {
+    if len_sq > 0.0 {
+        let inv = unit_scale(len_sq);
+        q.iter_mut().for_each(|x| *x *= inv);
+    }
+}
+
+/// 1/√len_sq for a positive squared length, as [`normalize`] scales by it. Slerp between
+/// stored (f32, all but unit) keys lands within 1e-6 of unit length: there
+/// 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64, with no root or division.
+#[inline(always)]
+pub(crate) fn unit_scale(len_sq: f64) -> f64 {
+    if (1.0 - len_sq).abs() < 1e-6 {
         near_unit_scale(len_sq)
-    } else if len_sq > 0.0 {
-        1.0 / len_sq.sqrt()
     } else {
-        return;
-    };
-    q.iter_mut().for_each(|x| *x *= inv);
+        1.0 / len_sq.sqrt()
+    }
 }
 
 /// 1/√len_sq for a squared length within 1e-6 of 1 ([`normalize`]'s series).
@@ -550,7 +556,7 @@ pub(crate) const SERIES_ARC: f64 = 1.0 / 1024.0;
 /// is meaningless). With a = acos(1 - y), the weights are
 /// `sin(u·a)/sin(a) = u·S(u²a²)/S(a²)`, S(z) = sin(√z)/√z, by series in y alone: no inverse
 /// cosine, root or sine, and at a = 0 the lerp limit itself. The normalization is
-/// [`normalize`]'s, chosen by a select.
+/// [`normalize`]'s ([`unit_scale`]; the points of such short arcs are never zero).
 #[inline(always)]
 pub(crate) fn slerp_by_series<const D: usize>(
     q0: &[f64; D],
@@ -576,11 +582,7 @@ pub(crate) fn slerp_by_series<const D: usize>(
     for x in &p {
         len_sq += x * x;
     }
-    let scale = if (1.0 - len_sq).abs() < 1e-6 {
-        near_unit_scale(len_sq)
-    } else {
-        1.0 / len_sq.sqrt()
-    };
+    let scale = unit_scale(len_sq);
     (p.map(|x| x * scale), y <= SERIES_ARC)
 }
 
