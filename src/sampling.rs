@@ -264,19 +264,6 @@ pub(crate) fn du_interior(
     }
 }
 
-/// A walk that only collects the sample times.
-impl Visit for Vec<f32> {
-    #[inline]
-    fn key(&mut self, _: usize, t: f32) {
-        self.push(t);
-    }
-
-    #[inline]
-    fn inner(&mut self, _: usize, _: &Basis, t: f32) {
-        self.push(t);
-    }
-}
-
 /// What a walk over the samples of a rule sees, in order.
 pub(crate) trait Visit {
     /// A sample at key `k` (at time `t`, the key's own time rounded to f32).
@@ -456,6 +443,18 @@ pub fn for_each_series_sample(curve: &Curve<'_>, du: f64, mut emit: impl FnMut(&
 mod tests {
     use super::*;
     use crate::curve::{Keys, Shape};
+
+    /// A walk that only collects the sample times: the reference [`du_times`] is checked
+    /// against (by frame rate, `Visits` compares the walks themselves).
+    impl Visit for Vec<f32> {
+        fn key(&mut self, _: usize, t: f32) {
+            self.push(t);
+        }
+
+        fn inner(&mut self, _: usize, _: &Basis, t: f32) {
+            self.push(t);
+        }
+    }
 
     #[test]
     fn the_rule_of_notes_md() {
