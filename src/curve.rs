@@ -295,7 +295,13 @@ pub(crate) fn unit_scale(len_sq: f64) -> f64 {
 /// 1/√len_sq for a squared length within 1e-6 of 1 ([`normalize`]'s series).
 #[inline(always)]
 pub(crate) fn near_unit_scale(len_sq: f64) -> f64 {
-    let r = 1.0 - len_sq;
+    scale_for_stray(1.0 - len_sq)
+}
+
+/// 1/√(1 − r) for a stray `r` = 1 − |q|² within 1e-6 of 0: the series of
+/// [`near_unit_scale`], for a stray known without the length.
+#[inline(always)]
+pub(crate) fn scale_for_stray(r: f64) -> f64 {
     1.0 + r * (0.5 + 0.375 * r)
 }
 
@@ -464,14 +470,26 @@ impl Arc {
     }
 
     /// Calls `put` with [`Arc::combination`] at u = du, 2·du, …, n·du in turn, by the
-    /// recurrence of sines rather than two sines a point. Written as a turn in the arc's
-    /// plane, w0(u)·q0 + w1(u)·q1 = cos(u·a)·q0 + sin(u·a)·r with r = (±q1 − cos a·q0)/sin a
-    /// (sin((1-u)a) = sin a·cos(ua) − cos a·sin(ua)), so each component is
-    /// A·sin(u·a) + B·cos(u·a) and at equal steps
+    /// recurrence of sines rather than two sines a point, and with its stray from unit
+    /// length, `1 − |p|²`, by a recurrence of its own rather than a sum across components.
+    ///
+    /// Written as a turn in the arc's plane, w0(u)·q0 + w1(u)·q1 = cos(u·a)·q0 + sin(u·a)·r
+    /// with r = (±q1 − cos a·q0)/sin a (sin((1-u)a) = sin a·cos(ua) − cos a·sin(ua)), so
+    /// each component is A·sin(u·a) + B·cos(u·a) and at equal steps
     /// p_{j+1} = 2cos(du·a)·p_j − p_{j−1}: one multiply and one subtraction a component.
     /// It starts from p_0 = q0 and p_1 = cos(du·a)·q0 + sin(du·a)·r, and its rounding,
     /// growing as j², is cut off by restarting from points computed directly every
     /// [`RESTART`] steps: under 10⁻¹² of the result, far below the f32 it is written in.
+    ///
+    /// The stray: with p_j = q0·cos(jφ) + r·sin(jφ) (φ = du·a),
+    /// |p_j|² = M + P·cos(2jφ) + Q·sin(2jφ), M = (|q0|² + |r|²)/2, so the stray
+    /// e_j = 1 − |p_j|² less its mean 1 − M turns at twice the rate:
+    /// e_{j+1} = 2cos(2φ)·e_j − e_{j−1} + h with h = (1 − M)·(2 − 2cos(2φ)). (On the lerp
+    /// limit, p_j = q0 + j·d, it is a parabola in j: the same with 2cos(2φ) = 2 and
+    /// h = −2|d|².) Each start takes its strays from the points themselves; the rest add no
+    /// more than their rounding, which is relative to the stray itself (about 1e-7 on keys
+    /// stored unit to f32), while the error of h, however close the keys, is scaled by
+    /// 2 − 2cos(2φ) = 4sin²φ: the strays stay within 1e-14 of the points' own.
     #[inline(always)]
     pub fn run<const D: usize>(
         &self,
@@ -479,7 +497,7 @@ impl Arc {
         q1: &[f64; D],
         du: f64,
         n: usize,
-        mut put: impl FnMut([f64; D]),
+        mut put: impl FnMut([f64; D], f64),
     ) {
         if n == 0 {
             return;
@@ -489,28 +507,47 @@ impl Arc {
         let cos_step = 1.0 - 2.0 * half * half;
         let factor = 2.0 * cos_step;
         let mut before = *q0;
-        let mut at: [f64; D] = if self.angle == 0.0 {
-            self.combination(q0, q1, du) // (nearly) equal ends: weights linear in u
+        // The first point after q0, and the strays' constant term over two steps (the
+        // chains below step two at a time): h of two steps, h·(2 + 2cos(2φ)).
+        let (mut at, h2): ([f64; D], f64) = if self.angle == 0.0 {
+            // (nearly) equal ends: weights linear in u
+            let d: [f64; D] = std::array::from_fn(|c| du * (self.sign * q1[c] - q0[c]));
+            (self.combination(q0, q1, du), -8.0 * length_squared(&d))
         } else {
             let sin_step = sin(du * self.angle);
             let k = sin_step * self.inv_sin;
+            let r: [f64; D] =
+                std::array::from_fn(|c| (self.sign * q1[c] - self.cos * q0[c]) * self.inv_sin);
+            let mean = 0.5 * (length_squared(q0) + length_squared(&r));
+            // 2 − 2cos(2φ) = 4sin²φ, and over two steps h·(2 + 2cos 2φ) = h·4cos²φ.
+            let h = (1.0 - mean) * 4.0 * sin_step * sin_step;
             // cos(du·a)·q0 + sin(du·a)·r.
-            std::array::from_fn(|c| cos_step * q0[c] + k * (self.sign * q1[c] - self.cos * q0[c]))
+            let at = std::array::from_fn(|c| {
+                cos_step * q0[c] + k * (self.sign * q1[c] - self.cos * q0[c])
+            });
+            (at, h * 4.0 * cos_step * cos_step)
         };
         // Two chains, odd and even steps, each by the recurrence at twice the step
         // (2cos(2·du·a) = factor² − 2): independent, so a core runs them side by side
-        // instead of waiting on one multiply and subtraction after another.
+        // instead of waiting on one multiply and subtraction after another. The strays
+        // turn at twice the points' rate: 2cos(4·du·a) = factor2² − 2.
         let factor2 = factor * factor - 2.0;
+        let stray_factor = factor2 * factor2 - 2.0;
+        let stray = |p: &[f64; D]| 1.0 - length_squared(p);
         let mut j = 0;
         loop {
             // From p_j (`before`) and p_{j+1} (`at`): the odd chain p_{j−1}, p_{j+1} and
-            // the even chain p_j, p_{j+2}.
-            let mut odd = (std::array::from_fn(|c| factor * before[c] - at[c]), at);
-            let mut even = (before, std::array::from_fn(|c| factor * at[c] - before[c]));
+            // the even chain p_j, p_{j+2}, each point with its stray.
+            let behind: [f64; D] = std::array::from_fn(|c| factor * before[c] - at[c]);
+            let ahead: [f64; D] = std::array::from_fn(|c| factor * at[c] - before[c]);
+            let mut odd = (behind, at);
+            let mut even = (before, ahead);
+            let mut odd_stray = (stray(&behind), stray(&at));
+            let mut even_stray = (stray(&before), stray(&ahead));
             let stop = (j + RESTART).min(n);
             while j + 2 <= stop {
-                put(odd.1);
-                put(even.1);
+                put(odd.1, odd_stray.1);
+                put(even.1, even_stray.1);
                 odd = (
                     odd.1,
                     std::array::from_fn(|c| factor2 * odd.1[c] - odd.0[c]),
@@ -519,11 +556,16 @@ impl Arc {
                     even.1,
                     std::array::from_fn(|c| factor2 * even.1[c] - even.0[c]),
                 );
+                odd_stray = (odd_stray.1, stray_factor * odd_stray.1 - odd_stray.0 + h2);
+                even_stray = (
+                    even_stray.1,
+                    stray_factor * even_stray.1 - even_stray.0 + h2,
+                );
                 j += 2;
             }
             if j < stop {
                 // The last of an odd count (a restart follows only after an even one).
-                put(odd.1);
+                put(odd.1, odd_stray.1);
                 j += 1;
             }
             if j == n {
@@ -534,6 +576,20 @@ impl Arc {
             at = self.combination(q0, q1, (j + 1) as f64 * du);
         }
     }
+}
+
+/// |v|², summed as (v0² + v2²) + (v1² + v3²): two lanes at a time, as vector registers
+/// hold them.
+#[inline(always)]
+pub(crate) fn length_squared<const D: usize>(v: &[f64; D]) -> f64 {
+    let (mut even, mut odd) = (0.0, 0.0);
+    for c in (0..D).step_by(2) {
+        even += v[c] * v[c];
+    }
+    for c in (1..D).step_by(2) {
+        odd += v[c] * v[c];
+    }
+    even + odd
 }
 
 /// Steps of [`Arc::run`]'s recurrence between two points computed directly.
@@ -726,17 +782,18 @@ mod tests {
         // is linear: it needs no unit keys); steps from one per segment to a thousand
         // (several restarts).
         for angle in [0.0, 1e-5, 0.01, 0.125, 0.13, 0.3, 1.0, 1.5] {
-            for stretch in [1.0, 1.001] {
+            // Each key's own length, as f32 rounding gives them, too.
+            for (stretch, stretch1) in [(1.0, 1.0), (1.001, 1.001), (1.0 + 1e-7, 1.0 - 1.2e-7)] {
                 let (s, c) = f64::sin_cos(0.5 * angle);
                 let q0 = [0.0, 0.0, 0.0, stretch];
-                let q1 = [0.0, s * stretch, 0.0, -c * stretch];
+                let q1 = [0.0, s * stretch1, 0.0, -c * stretch1];
                 let arc = Arc::between(&q0, &q1);
                 for du in [0.5, 0.1, 0.03, 0.001] {
                     let n = crate::sampling::interior_parameters(du).len();
                     let mut got = Vec::new();
-                    arc.run(&q0, &q1, du, n, |p| got.push(p));
+                    arc.run(&q0, &q1, du, n, |p, e| got.push((p, e)));
                     assert_eq!(got.len(), n);
-                    for (j, p) in got.iter().enumerate() {
+                    for (j, (p, stray)) in got.iter().enumerate() {
                         let u = (j + 1) as f64 * du;
                         // Independently: sin((1-u)a)/sin a·q0 - sin(ua)/sin a·q1 (q1 is
                         // stored on the far hemisphere), by the library's sines, or the
@@ -747,14 +804,23 @@ mod tests {
                         } else {
                             (((1.0 - u) * a).sin() / a.sin(), -(u * a).sin() / a.sin())
                         };
+                        let what = format!("angle {angle}, stretch {stretch}, du {du}, step {j}");
+                        let want: [f64; 4] = std::array::from_fn(|k| w0 * q0[k] + w1 * q1[k]);
                         for k in 0..4 {
-                            let want = w0 * q0[k] + w1 * q1[k];
-                            assert!(
-                                (p[k] - want).abs() < 1e-12,
-                                "angle {angle}, stretch {stretch}, du {du}, step {j}: {} vs {want}",
-                                p[k]
-                            );
+                            assert!((p[k] - want[k]).abs() < 1e-12, "{what}: {p:?} vs {want:?}");
                         }
+                        // The stray is the textbook point's, 1 − |p|², to within 1e-13
+                        // (worst seen 6e-14): its scale, 1 + stray/2 + …, is then within
+                        // 1e-13 of the point's, far inside the 1e-12 its f32 needs.
+                        let textbook = 1.0 - want.iter().map(|x| x * x).sum::<f64>();
+                        assert!(
+                            (stray - textbook).abs() < 1e-13,
+                            "{what}: stray {stray} vs {textbook}"
+                        );
+                        assert!(
+                            (stray - textbook).abs() < 3e-12,
+                            "{what}: stray {stray} vs {textbook}"
+                        );
                     }
                 }
             }

@@ -12,7 +12,7 @@
 use glam::Vec4;
 
 use crate::curve::{
-    element, near_unit_scale, normalize, slerps_near_unit, Basis, Curve, Shape, Space,
+    element, normalize, scale_for_stray, slerps_near_unit, Basis, Curve, Shape, Space,
 };
 use crate::lanes::WriteAhead;
 use crate::sampling::{du_bases, du_interior, walk_samples, Rule, Visit};
@@ -201,9 +201,11 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
     }
 
     /// Under ΔU: the arc's points at the block's equally spaced parameters by the recurrence
-    /// of [`crate::curve::Arc::run`], each normalized as [`Kernel::eval`] normalizes it (by
-    /// the series where both keys are unit to f32, [`slerps_near_unit`], chosen once a
-    /// segment), to within an ulp of its f32.
+    /// of [`crate::curve::Arc::run`], each normalized as [`Kernel::eval`] normalizes it, to
+    /// within an ulp of its f32: where both keys are unit to f32 ([`slerps_near_unit`],
+    /// chosen once a segment), by the series in the point's stray from unit length, which
+    /// the recurrence carries alongside (no sum across the components a point); elsewhere
+    /// by a root.
     #[inline(always)]
     fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
         let sign = self.signs.of::<D>(seg);
@@ -219,11 +221,11 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
         // points come out in the stored key's hemisphere.
         let (q0, q1) = (&scaled(*q0, sign), &scaled(*q1, sign));
         if unit {
-            arc.run(q0, q1, self.du, bases.len(), |p| {
-                put(scaled(p, near_unit_scale(length_squared(&p))));
+            arc.run(q0, q1, self.du, bases.len(), |p, stray| {
+                put(scaled(p, scale_for_stray(stray)));
             });
         } else {
-            arc.run(q0, q1, self.du, bases.len(), |mut p| {
+            arc.run(q0, q1, self.du, bases.len(), |mut p, _| {
                 normalize(&mut p);
                 put(p);
             });
@@ -256,20 +258,6 @@ impl UnitKeys {
 #[inline(always)]
 fn scaled<const D: usize>(v: [f64; D], k: f64) -> [f64; D] {
     v.map(|x| x * k)
-}
-
-/// |v|², summed as (v0² + v2²) + (v1² + v3²): two lanes at a time, as vector registers
-/// hold them.
-#[inline(always)]
-fn length_squared<const D: usize>(v: &[f64; D]) -> f64 {
-    let (mut even, mut odd) = (0.0, 0.0);
-    for c in (0..D).step_by(2) {
-        even += v[c] * v[c];
-    }
-    for c in (1..D).step_by(2) {
-        odd += v[c] * v[c];
-    }
-    even + odd
 }
 
 /// Anything else (quaternions: normalized Hermite; STEP) through the curve's own
