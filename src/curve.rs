@@ -489,7 +489,7 @@ impl Arc {
     /// h = −2|d|².) Each start takes its strays from the points themselves; the rest add no
     /// more than their rounding, which is relative to the stray itself (about 1e-7 on keys
     /// stored unit to f32), while the error of h, however close the keys, is scaled by
-    /// 2 − 2cos(2φ) = 4sin²φ: the strays stay within 1e-14 of the points' own.
+    /// 2 − 2cos(2φ) = 4sin²φ: the strays stay within 1e-13 of the exact points' (tested).
     #[inline(always)]
     pub fn run<const D: usize>(
         &self,
@@ -815,10 +815,6 @@ mod tests {
                         let textbook = 1.0 - want.iter().map(|x| x * x).sum::<f64>();
                         assert!(
                             (stray - textbook).abs() < 1e-13,
-                            "{what}: stray {stray} vs {textbook}"
-                        );
-                        assert!(
-                            (stray - textbook).abs() < 3e-12,
                             "{what}: stray {stray} vs {textbook}"
                         );
                     }
