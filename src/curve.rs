@@ -486,7 +486,9 @@ impl Arc {
     /// e_j = 1 − |p_j|² less its mean 1 − M turns at twice the rate:
     /// e_{j+1} = 2cos(2φ)·e_j − e_{j−1} + h with h = (1 − M)·(2 − 2cos(2φ)). (On the lerp
     /// limit, p_j = q0 + j·d, it is a parabola in j: the same with 2cos(2φ) = 2 and
-    /// h = −2|d|².) Each start takes its strays from the points themselves; the rest add no
+    /// h = −2|d|².) The first start takes its strays from M, P = (|q0|² − |r|²)/2 and
+    /// Q = q0·r, with no sum across a point's components; restarts (on the lerp limit, every
+    /// start) take them from their points. The rest add no
     /// more than their rounding, which is relative to the stray itself (about 1e-7 on keys
     /// stored unit to f32), while the error of h, however close the keys, is scaled by
     /// 2 − 2cos(2φ) = 4sin²φ: the strays stay within 1e-13 of the exact points' (tested).
@@ -507,25 +509,38 @@ impl Arc {
         let cos_step = 1.0 - 2.0 * half * half;
         let factor = 2.0 * cos_step;
         let mut before = *q0;
-        // The first point after q0, and the strays' constant term over two steps (the
-        // chains below step two at a time): h of two steps, h·(2 + 2cos(2φ)).
-        let (mut at, h2): ([f64; D], f64) = if self.angle == 0.0 {
+        // The first point after q0; the strays' constant term over two steps (the chains
+        // below step two at a time), h·(2 + 2cos(2φ)); and, off the lerp limit, the strays
+        // the two chains start from.
+        let (mut at, h2, mut first_strays) = if self.angle == 0.0 {
             // (nearly) equal ends: weights linear in u
             let d: [f64; D] = std::array::from_fn(|c| du * (self.sign * q1[c] - q0[c]));
-            (self.combination(q0, q1, du), -8.0 * length_squared(&d))
+            let at = self.combination(q0, q1, du);
+            (at, -8.0 * length_squared(&d), None)
         } else {
             let sin_step = sin(du * self.angle);
             let k = sin_step * self.inv_sin;
             let r: [f64; D] =
                 std::array::from_fn(|c| (self.sign * q1[c] - self.cos * q0[c]) * self.inv_sin);
-            let mean = 0.5 * (length_squared(q0) + length_squared(&r));
+            let (q0_sq, r_sq) = (length_squared(q0), length_squared(&r));
+            let mean = 0.5 * (q0_sq + r_sq);
             // 2 − 2cos(2φ) = 4sin²φ, and over two steps h·(2 + 2cos 2φ) = h·4cos²φ.
             let h = (1.0 - mean) * 4.0 * sin_step * sin_step;
+            // e_j = (1 − M) − P·cos(2jφ) − Q·sin(2jφ) at j = −1, 1 (the odd chain's start)
+            // and 0, 2 (the even chain's).
+            let (p, q) = (0.5 * (q0_sq - r_sq), dot(q0, &r));
+            let (cos2, sin2) = (1.0 - 2.0 * sin_step * sin_step, 2.0 * sin_step * cos_step);
+            let (cos4, sin4) = (1.0 - 2.0 * sin2 * sin2, 2.0 * sin2 * cos2);
+            let e = |cos: f64, sin: f64| (1.0 - mean) - p * cos - q * sin;
+            let strays = (
+                (e(cos2, -sin2), e(cos2, sin2)),
+                (e(1.0, 0.0), e(cos4, sin4)),
+            );
             // cos(du·a)·q0 + sin(du·a)·r.
             let at = std::array::from_fn(|c| {
                 cos_step * q0[c] + k * (self.sign * q1[c] - self.cos * q0[c])
             });
-            (at, h * 4.0 * cos_step * cos_step)
+            (at, h * 4.0 * cos_step * cos_step, Some(strays))
         };
         // Two chains, odd and even steps, each by the recurrence at twice the step
         // (2cos(2·du·a) = factor² − 2): independent, so a core runs them side by side
@@ -542,8 +557,12 @@ impl Arc {
             let ahead: [f64; D] = std::array::from_fn(|c| factor * at[c] - before[c]);
             let mut odd = (behind, at);
             let mut even = (before, ahead);
-            let mut odd_stray = (stray(&behind), stray(&at));
-            let mut even_stray = (stray(&before), stray(&ahead));
+            let (mut odd_stray, mut even_stray) = first_strays.take().unwrap_or_else(|| {
+                (
+                    (stray(&behind), stray(&at)),
+                    (stray(&before), stray(&ahead)),
+                )
+            });
             let stop = (j + RESTART).min(n);
             while j + 2 <= stop {
                 put(odd.1, odd_stray.1);
@@ -588,6 +607,19 @@ pub(crate) fn length_squared<const D: usize>(v: &[f64; D]) -> f64 {
     }
     for c in (1..D).step_by(2) {
         odd += v[c] * v[c];
+    }
+    even + odd
+}
+
+/// v·w.
+#[inline(always)]
+fn dot<const D: usize>(v: &[f64; D], w: &[f64; D]) -> f64 {
+    let (mut even, mut odd) = (0.0, 0.0);
+    for c in (0..D).step_by(2) {
+        even += v[c] * w[c];
+    }
+    for c in (1..D).step_by(2) {
+        odd += v[c] * w[c];
     }
     even + odd
 }
