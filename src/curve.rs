@@ -488,9 +488,9 @@ impl Arc {
     /// limit, p_j = q0 + j·d, it is a parabola in j: the same with 2cos(2φ) = 2 and
     /// h = −2|d|².) The first start takes its strays from M, P = (|q0|² − |r|²)/2 and
     /// Q = q0·r, with no sum across a point's components; restarts (on the lerp limit, every
-    /// start) take them from their points. The rest add no
-    /// more than their rounding, which is relative to the stray itself (about 1e-7 on keys
-    /// stored unit to f32), while the error of h, however close the keys, is scaled by
+    /// start) take them from their points. The steps after a start add no more than their
+    /// rounding, which is relative to the stray itself (about 1e-7 on keys stored unit to
+    /// f32), while the error of h, however close the keys, is scaled by
     /// 2 − 2cos(2φ) = 4sin²φ: the strays stay within 1e-13 of the exact points' (tested).
     #[inline(always)]
     pub fn run<const D: usize>(
@@ -531,7 +531,7 @@ impl Arc {
             let (p, q) = (0.5 * (q0_sq - r_sq), dot(q0, &r));
             let (cos2, sin2) = (1.0 - 2.0 * sin_step * sin_step, 2.0 * sin_step * cos_step);
             let (cos4, sin4) = (1.0 - 2.0 * sin2 * sin2, 2.0 * sin2 * cos2);
-            let e = |cos: f64, sin: f64| (1.0 - mean) - p * cos - q * sin;
+            let e = |cos_2j: f64, sin_2j: f64| (1.0 - mean) - p * cos_2j - q * sin_2j;
             let strays = (
                 (e(cos2, -sin2), e(cos2, sin2)),
                 (e(1.0, 0.0), e(cos4, sin4)),
