@@ -597,21 +597,14 @@ impl Arc {
     }
 }
 
-/// |v|², summed as (v0² + v2²) + (v1² + v3²): two lanes at a time, as vector registers
-/// hold them.
+/// |v|², as [`dot`] sums it.
 #[inline(always)]
 pub(crate) fn length_squared<const D: usize>(v: &[f64; D]) -> f64 {
-    let (mut even, mut odd) = (0.0, 0.0);
-    for c in (0..D).step_by(2) {
-        even += v[c] * v[c];
-    }
-    for c in (1..D).step_by(2) {
-        odd += v[c] * v[c];
-    }
-    even + odd
+    dot(v, v)
 }
 
-/// v·w.
+/// v·w, summed as (v0·w0 + v2·w2) + (v1·w1 + v3·w3): two lanes at a time, as vector
+/// registers hold them.
 #[inline(always)]
 fn dot<const D: usize>(v: &[f64; D], w: &[f64; D]) -> f64 {
     let (mut even, mut odd) = (0.0, 0.0);
