@@ -285,21 +285,16 @@ pub fn normalize(q: &mut [f64]) {
 /// 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64, with no root or division.
 #[inline(always)]
 pub(crate) fn unit_scale(len_sq: f64) -> f64 {
-    if (1.0 - len_sq).abs() < 1e-6 {
-        near_unit_scale(len_sq)
+    let stray = 1.0 - len_sq;
+    if stray.abs() < 1e-6 {
+        scale_for_stray(stray)
     } else {
         1.0 / len_sq.sqrt()
     }
 }
 
-/// 1/√len_sq for a squared length within 1e-6 of 1 ([`normalize`]'s series).
-#[inline(always)]
-pub(crate) fn near_unit_scale(len_sq: f64) -> f64 {
-    scale_for_stray(1.0 - len_sq)
-}
-
-/// 1/√(1 − r) for a stray `r` = 1 − |q|² within 1e-6 of 0: the series of
-/// [`near_unit_scale`], for a stray known without the length.
+/// 1/√(1 − r) for a stray `r` = 1 − |q|² within 1e-6 of 0: [`unit_scale`]'s series, also
+/// for a stray known without the length (`Arc::run` carries it by a recurrence).
 #[inline(always)]
 pub(crate) fn scale_for_stray(r: f64) -> f64 {
     1.0 + r * (0.5 + 0.375 * r)
