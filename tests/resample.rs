@@ -443,3 +443,54 @@ fn external_images_are_embedded_so_the_output_loads_anywhere() {
         assert_eq!(out.json["asset"], doc["asset"]);
     }
 }
+
+#[test]
+fn slerp_bakes_of_real_rotations_are_the_curve_rounded_to_f32() {
+    use gltf_resample::load::Asset;
+    use gltf_resample::methods::{by_name, Ends, Input};
+    use gltf_resample::sampling::{self, Rule};
+    use gltf_resample::track;
+
+    // Fox's LINEAR rotations, keys stored as f32 (each a little off unit length), baked by
+    // ΔU through the recurrence of sines and of the points' strays from unit length (ΔU 0.01
+    // restarts it within each segment): every float is the curve's own slerp at its
+    // parameter (normalized from the point's summed length), in the stored key's
+    // hemisphere, rounded to nearest unless that lies within 1e-12 of halfway between two
+    // floats. A bake that left its points unnormalized, or a stray chain off by its constant
+    // term, fails here.
+    let asset = Asset::open(&testdata("Fox.glb")).unwrap();
+    let mut checked = 0;
+    for location in track::channels(&asset).filter(|l| l.path == Prop::Rotation) {
+        let track = track::read(&asset, location).unwrap();
+        if track.interpolation != Interpolation::Linear {
+            continue;
+        }
+        let input = Input::from_track(&track, Ends::Paper);
+        let curve = by_name("source").unwrap().fit(&input).unwrap();
+        for du in [0.25, 0.01] {
+            let samples = sampling::bake(&curve, Rule::Du(du), &track.values);
+            let parameters = sampling::interior_parameters(du);
+            let per_segment = parameters.len() + 1;
+            assert_eq!(samples.len(), 1 + curve.segments() * per_segment, "ΔU {du}");
+            let mut want = [0.0; 4];
+            for seg in 0..curve.segments() {
+                for (j, &u) in parameters.iter().enumerate() {
+                    let got = samples.value(seg * per_segment + 1 + j);
+                    curve.eval_segment(seg, u, &mut want);
+                    let d: f64 = got.iter().zip(&want).map(|(&g, w)| g as f64 * w).sum();
+                    let sign = if d < 0.0 { -1.0 } else { 1.0 };
+                    for c in 0..4 {
+                        let w = sign * want[c];
+                        let half_ulp = 0.5 * ((w as f32).abs().next_up() - (w as f32).abs());
+                        assert!(
+                            (got[c] as f64 - w).abs() <= half_ulp as f64 + 1e-12,
+                            "ΔU {du}, segment {seg}, sample {j}: {got:?} vs {want:?}"
+                        );
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000, "{checked} samples checked");
+}
