@@ -4,6 +4,9 @@
 # both errors of every channel for the summary it prints), the same with `-q` (nothing
 # printed, so nothing measured) and `gltfpack -i IN -o OUT -af 120 -noq` alternately, and
 # prints the median wall time and peak memory of each and their ratios to gltfpack's.
+# Beside them, `floor`: writing the bytes of our output alone, as a run writes them (to a
+# temporary file, fsync, renamed over the previous output: `dd conv=fsync` and `mv`), the
+# least any run that leaves them durably on disk pays, on this machine's disk.
 # Needs gltfpack (Debian: apt-get install gltfpack).
 #
 #   bash bench/compare.sh            # 3000 and 30000 keys a channel, 5 runs each
@@ -29,6 +32,11 @@ median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2
 timed() {
   local out=$1; shift
   local start end
+  # Untimed, every file written before (the last tool's output among them) first reaches
+  # the disk: a run that syncs its own output (ours, the floor) would otherwise also wait
+  # for the data another tool left in the page cache (gltfpack does not sync), and its time
+  # would depend on which tool ran before it.
+  sync
   start=$(date +%s%N)
   /usr/bin/time -f "%M" -o "$tmp/t" "$@"
   end=$(date +%s%N)
@@ -39,15 +47,17 @@ printf '%-8s %-16s %12s %12s\n' keys tool "wall (s)" "peak (MiB)"
 for keys in $sizes; do
   in="$tmp/big$keys.glb"
   python3 tools/make_big_anim.py "$in" --nodes 100 --keys "$keys" --jitter 0.3
-  : > "$tmp/ours" ; : > "$tmp/ours-q" ; : > "$tmp/gltfpack"
+  : > "$tmp/ours" ; : > "$tmp/ours-q" ; : > "$tmp/gltfpack" ; : > "$tmp/floor"
   for _ in $(seq "$runs"); do
     timed "$tmp/ours" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
       --paths all --method source --fps 120 >/dev/null 2>&1
     timed "$tmp/ours-q" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
       --paths all --method source --fps 120 -q
     timed "$tmp/gltfpack" gltfpack -i "$in" -o "$tmp/gltfpack.glb" -af 120 -noq >/dev/null
+    timed "$tmp/floor" bash -c 'dd if="$1" of="$2.tmp" bs=4M conv=fsync status=none && mv -f "$2.tmp" "$2"' \
+      floor "$tmp/ours.glb" "$tmp/floor.glb"
   done
-  for tool in ours ours-q gltfpack; do
+  for tool in ours ours-q gltfpack floor; do
     wall=$(cut -d' ' -f1 "$tmp/$tool" | median)
     mem=$(cut -d' ' -f2 "$tmp/$tool" | median)
     printf '%-8s %-16s %12.3f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
@@ -60,4 +70,8 @@ for keys in $sizes; do
       "$(awk -v a="${!mem_var}" -v b="$gltfpack_mem" 'BEGIN {print a / b}')" \
       "$(($(stat -c %s "$in") / 1000000))"
   done
+  # The floor's memory is dd's buffer: only its time compares.
+  printf '%-8s %-16s %12.2fx %12s   (output %s MB)\n' "$keys" "floor/gltfpack" \
+    "$(awk -v a="$floor_wall" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" "" \
+    "$(($(stat -c %s "$tmp/ours.glb") / 1000000))"
 done
