@@ -4,6 +4,8 @@
 //! `byteStride`, accessors without a buffer view (all zeros) and sparse substitution. Every
 //! byte range is checked against the bytes present before anything is allocated.
 
+use std::borrow::Cow;
+
 use gltf::json::accessor::{ComponentType, Type};
 use gltf::json::validation::Checked;
 use gltf::json::Root;
@@ -13,8 +15,11 @@ use crate::load::Buffers;
 
 #[derive(Debug)]
 /// An accessor's elements, decoded: `count * components` floats, element after element.
-pub struct Decoded {
-    pub values: Vec<f32>,
+/// Borrowed from the buffer where its bytes already are those floats (tightly packed
+/// little-endian f32 at an aligned address, no sparse substitution: nearly all animation
+/// data, in a mapped file), so that reading a big input copies none of it.
+pub struct Decoded<'a> {
+    pub values: Cow<'a, [f32]>,
     pub components: usize,
 }
 
@@ -112,12 +117,24 @@ fn decode_packed_f32(values: &mut Vec<f32>, bytes: &[u8]) {
     unsafe { values.set_len(start + n) };
 }
 
+/// The little-endian f32s of `bytes` as they lie in memory, if the machine is little-endian
+/// and `bytes` start at an address a multiple of 4 and are a multiple of 4 long.
+fn as_f32s(bytes: &[u8]) -> Option<&[f32]> {
+    if cfg!(target_endian = "big") {
+        return None;
+    }
+    // SAFETY: every bit pattern is a valid f32, and `align_to` hands back only the part of
+    // `bytes` that is aligned for it.
+    let (head, floats, tail) = unsafe { bytes.align_to::<f32>() };
+    (head.is_empty() && tail.is_empty()).then_some(floats)
+}
+
 /// Decodes accessor `index` of `root` to floats.
-pub fn read_f32(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
+pub fn read_f32<'a>(root: &Root, buffers: &'a Buffers, index: usize) -> Result<Decoded<'a>> {
     read_inner(root, buffers, index).map_err(|e| e.at(format!("accessor {index}")))
 }
 
-fn read_inner(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
+fn read_inner<'a>(root: &Root, buffers: &'a Buffers, index: usize) -> Result<Decoded<'a>> {
     let acc = &root.accessors[index];
     let (Checked::Valid(ct), Checked::Valid(ty)) = (&acc.component_type, &acc.type_) else {
         return Err(Error::invalid("unknown componentType or type"));
@@ -161,8 +178,17 @@ fn read_inner(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
             };
             let offset = acc.byte_offset.map_or(0, |o| o.0);
             let bytes = view_bytes(root, buffers, view.value(), offset, need)?;
+            let packed_f32 = ct == ComponentType::F32 && stride == elem;
+            if packed_f32 && acc.sparse.is_none() {
+                if let Some(floats) = as_f32s(bytes) {
+                    return Ok(Decoded {
+                        values: Cow::Borrowed(floats),
+                        components,
+                    });
+                }
+            }
             let mut values = Vec::with_capacity(floats as usize);
-            if ct == ComponentType::F32 && stride == elem {
+            if packed_f32 {
                 // Tightly packed floats (nearly all animation data): one pass over the
                 // bytes, with no per-component dispatch.
                 decode_packed_f32(&mut values, bytes);
@@ -229,7 +255,10 @@ fn read_inner(root: &Root, buffers: &Buffers, index: usize) -> Result<Decoded> {
             }
         }
     }
-    Ok(Decoded { values, components })
+    Ok(Decoded {
+        values: Cow::Owned(values),
+        components,
+    })
 }
 
 #[cfg(test)]
@@ -255,7 +284,8 @@ mod tests {
             serde_json::json!([{"buffer": 0, "byteLength": 4}]),
             4,
         );
-        let d = read_f32(&root, &vec![bytes].into(), 0).unwrap();
+        let buffers = vec![bytes].into();
+        let d = read_f32(&root, &buffers, 0).unwrap();
         assert_eq!(d.values, vec![-1.0, 1.0, 0.0, 1.0 / 127.0]);
 
         let bytes = 65535u16.to_le_bytes().to_vec();
@@ -292,8 +322,64 @@ mod tests {
             ]),
             36,
         );
-        let d = read_f32(&root, &vec![bytes].into(), 0).unwrap();
+        let buffers = vec![bytes].into();
+        let d = read_f32(&root, &buffers, 0).unwrap();
         assert_eq!(d.values, vec![1.0, 2.0, 7.0, 8.0]);
+    }
+
+    #[test]
+    fn packed_floats_are_borrowed_from_the_buffer_and_others_decoded() {
+        // Three VEC2 floats packed from byte 4, then the same three from byte 29: an offset
+        // no f32 can be read at in place (the spec requires alignment; a copy decodes it).
+        let floats = [1.5f32, -2.0, 3.25, 1e-3, f32::MAX, -0.0];
+        let mut bytes = vec![0u8; 4];
+        for v in floats {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        bytes.resize(29, 0);
+        for v in floats {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        let buffers: Buffers = vec![bytes].into();
+        let base = buffers[0].as_ptr();
+        assert_eq!(
+            base as usize % 4,
+            0,
+            "the allocator aligns a buffer's start"
+        );
+        let accessor = |view: usize| {
+            root_with(
+                serde_json::json!({"bufferView": view, "componentType": 5126, "count": 3, "type": "VEC2"}),
+                serde_json::json!([
+                    {"buffer": 0, "byteOffset": 4, "byteLength": 24},
+                    {"buffer": 0, "byteOffset": 29, "byteLength": 24}
+                ]),
+                53,
+            )
+        };
+        let aligned = read_f32(&accessor(0), &buffers, 0).unwrap();
+        let Cow::Borrowed(borrowed) = &aligned.values else {
+            panic!("packed floats at an aligned offset are not copied");
+        };
+        assert_eq!(borrowed.as_ptr() as usize, base as usize + 4);
+        assert_eq!(
+            aligned
+                .values
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>(),
+            floats.map(f32::to_bits).to_vec()
+        );
+        let unaligned = read_f32(&accessor(1), &buffers, 0).unwrap();
+        assert!(matches!(unaligned.values, Cow::Owned(_)));
+        assert_eq!(
+            unaligned
+                .values
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>(),
+            floats.map(f32::to_bits).to_vec()
+        );
     }
 
     #[test]

@@ -348,6 +348,7 @@ fn unchanged_parts_of_the_document_are_carried_over() {
         gltf_resample::accessor::read_f32(&asset.root, &asset.buffers, i)
             .unwrap()
             .values
+            .into_owned()
     };
     assert_eq!(pos(&a), pos(&b));
     let image = |asset: &gltf_resample::load::Asset| {
