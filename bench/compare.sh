@@ -4,9 +4,10 @@
 # both errors of every channel for the summary it prints), the same with `-q` (nothing
 # printed, so nothing measured) and `gltfpack -i IN -o OUT -af 120 -noq` alternately, and
 # prints the median wall time and peak memory of each and their ratios to gltfpack's.
-# Beside them, `floor`: writing the bytes of our output alone, as a run writes them (to a
-# temporary file, fsync, renamed over the previous output: `dd conv=fsync` and `mv`), the
-# least any run that leaves them durably on disk pays, on this machine's disk.
+# Beside them, `floor`: writing the bytes of our output alone, with the same writer
+# (examples/write_floor.rs: a temporary file synced in the background as it grows, fsync,
+# renamed over the previous output), the least a run that leaves them durably on disk pays
+# on this machine's disk.
 # Needs gltfpack (Debian: apt-get install gltfpack).
 #
 #   bash bench/compare.sh            # 3000 and 30000 keys a channel, 5 runs each
@@ -20,6 +21,7 @@ if [ "${1:-}" = "--quick" ]; then runs=2; sizes="300"; fi
 command -v gltfpack >/dev/null || { echo "gltfpack not found: apt-get install gltfpack" >&2; exit 2; }
 [ -x /usr/bin/time ] || { echo "GNU time not found at /usr/bin/time: apt-get install time" >&2; exit 2; }
 cargo build --release --quiet
+cargo build --release --quiet --example write_floor
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
@@ -54,8 +56,7 @@ for keys in $sizes; do
     timed "$tmp/ours-q" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
       --paths all --method source --fps 120 -q
     timed "$tmp/gltfpack" gltfpack -i "$in" -o "$tmp/gltfpack.glb" -af 120 -noq >/dev/null
-    timed "$tmp/floor" bash -c 'dd if="$1" of="$2.tmp" bs=4M conv=fsync status=none && mv -f "$2.tmp" "$2"' \
-      floor "$tmp/ours.glb" "$tmp/floor.glb"
+    timed "$tmp/floor" target/release/examples/write_floor "$tmp/ours.glb" "$tmp/floor.glb"
   done
   for tool in ours ours-q gltfpack floor; do
     wall=$(cut -d' ' -f1 "$tmp/$tool" | median)
@@ -70,7 +71,7 @@ for keys in $sizes; do
       "$(awk -v a="${!mem_var}" -v b="$gltfpack_mem" 'BEGIN {print a / b}')" \
       "$(($(stat -c %s "$in") / 1000000))"
   done
-  # The floor's memory is dd's buffer: only its time compares.
+  # The floor's memory is its 4 MiB buffer: only its time compares.
   printf '%-8s %-16s %12.2fx %12s   (output %s MB)\n' "$keys" "floor/gltfpack" \
     "$(awk -v a="$floor_wall" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" "" \
     "$(($(stat -c %s "$tmp/ours.glb") / 1000000))"

@@ -27,24 +27,21 @@ pub struct Staged {
 
 impl Staged {
     /// Starts writing `target`: a buffered writer to its temporary file.
-    pub fn create(&mut self, target: &Path) -> Result<BufWriter<EarlyWriteback>> {
+    pub fn create(&mut self, target: &Path) -> Result<BufWriter<SyncingFile>> {
         let temp = temp_path(target);
         let file = File::create(&temp).map_err(|e| Error::io(target, e))?;
         self.files.push((target.to_path_buf(), temp));
         // Small pieces are gathered; a channel's values (most of the bytes, usually more
         // than this) go straight to the file, not through the buffer.
-        Ok(BufWriter::with_capacity(
-            64 << 10,
-            EarlyWriteback::new(file),
-        ))
+        Ok(BufWriter::with_capacity(64 << 10, SyncingFile::new(file)))
     }
 
     /// Finishes a file started by [`Staged::create`]: everything flushed and on disk.
-    pub fn finish(&self, target: &Path, writer: BufWriter<EarlyWriteback>) -> Result<()> {
-        let early = writer
+    pub fn finish(&self, target: &Path, writer: BufWriter<SyncingFile>) -> Result<()> {
+        let file = writer
             .into_inner()
             .map_err(|e| Error::io(target, e.into_error()))?;
-        early.file.sync_all().map_err(|e| Error::io(target, e))
+        file.finish().map_err(|e| Error::io(target, e))
     }
 
     /// Writes all of `target` at once ([`Staged::create`] and [`Staged::finish`]).
@@ -69,56 +66,97 @@ impl Staged {
     }
 }
 
-/// A file that asks the kernel to start writing its pages to disk every
-/// `EarlyWriteback::EVERY` (4 MiB) bytes, without waiting (Linux's `sync_file_range` with
-/// `SYNC_FILE_RANGE_WRITE`): the disk then writes while the rest is computed, and the
-/// `fsync` that makes the file durable before it is renamed into place waits only for the
-/// last stretch. Elsewhere a plain file.
-pub struct EarlyWriteback {
+/// A file whose data is made durable in the background while it is written: every
+/// [`SyncingFile::EVERY`] (4 MiB) bytes, a thread of its own calls `fdatasync` on it
+/// (one call at a time; a request made while one runs is served by the next, which covers
+/// everything written by then).
+///
+/// Why a thread and not only a hint to start writing (Linux's `sync_file_range`, which this
+/// replaced): what makes an `fsync` of a big file slow is mostly the disk's own flush of
+/// its cache, which only a sync asks for. On a virtual disk that flush took 60–100 ms for
+/// 48 MB however long before the pages had been handed to it; issued as the file grows, it
+/// overlaps the computing of what follows, and the final `fsync` in [`Staged::finish`]
+/// waits only for the last stretch.
+///
+/// An error of a background sync fails the file in [`SyncingFile::finish`]: once reported
+/// it may not be reported again (the kernel may clear the pages' error state), so it is
+/// kept, not dropped.
+pub struct SyncingFile {
     file: File,
     written: u64,
-    /// Where the next range to hand to the kernel starts.
-    started: u64,
+    /// `written` when a sync was last asked for.
+    asked_at: u64,
+    syncer: Option<Syncer>,
 }
 
-impl EarlyWriteback {
+/// The background thread of a [`SyncingFile`], and how to ask it for a sync.
+struct Syncer {
+    ask: std::sync::mpsc::SyncSender<()>,
+    thread: std::thread::JoinHandle<std::io::Result<()>>,
+}
+
+impl SyncingFile {
     const EVERY: u64 = 4 << 20;
 
     fn new(file: File) -> Self {
-        EarlyWriteback {
+        SyncingFile {
             file,
             written: 0,
-            started: 0,
+            asked_at: 0,
+            syncer: None,
         }
     }
 
-    fn start_writeback(&mut self) {
-        #[cfg(target_os = "linux")]
-        {
-            use std::os::fd::AsRawFd;
-            let len = self.written - self.started;
-            // SAFETY: a plain system call on a file descriptor this value owns; it reads no
-            // memory of ours. Its result is only a hint's: the fsync in `finish` is what
-            // makes the file durable, and reports any error.
-            unsafe {
-                libc::sync_file_range(
-                    self.file.as_raw_fd(),
-                    self.started as libc::off64_t,
-                    len as libc::off64_t,
-                    libc::SYNC_FILE_RANGE_WRITE,
-                );
+    /// Asks the background thread (started at the first call, so that small files have
+    /// none) for a sync. If it cannot be started, the final `fsync` does all the work.
+    fn ask_for_sync(&mut self) {
+        self.asked_at = self.written;
+        if self.syncer.is_none() {
+            let Ok(file) = self.file.try_clone() else {
+                return;
+            };
+            // One request waiting besides the one being served: enough, since each sync
+            // covers everything written before it starts.
+            let (ask, asked) = std::sync::mpsc::sync_channel::<()>(1);
+            let thread = std::thread::Builder::new()
+                .name("output-sync".into())
+                .spawn(move || {
+                    for () in asked {
+                        file.sync_data()?;
+                    }
+                    Ok(())
+                });
+            match thread {
+                Ok(thread) => self.syncer = Some(Syncer { ask, thread }),
+                Err(_) => return,
             }
         }
-        self.started = self.written;
+        if let Some(syncer) = &self.syncer {
+            // Full: a sync is already waiting, and will cover these bytes too. Closed: the
+            // thread stopped at an error, which `finish` reports.
+            let _ = syncer.ask.try_send(());
+        }
+    }
+
+    /// Stops the background thread and makes the whole file durable (`fsync`): the first
+    /// error of either.
+    fn finish(mut self) -> std::io::Result<()> {
+        if let Some(Syncer { ask, thread }) = self.syncer.take() {
+            drop(ask);
+            thread.join().unwrap_or_else(|_| {
+                Err(std::io::Error::other("the output's sync thread panicked"))
+            })?;
+        }
+        self.file.sync_all()
     }
 }
 
-impl Write for EarlyWriteback {
+impl Write for SyncingFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         let n = self.file.write(buf)?;
         self.written += n as u64;
-        if self.written - self.started >= Self::EVERY {
-            self.start_writeback();
+        if self.written - self.asked_at >= Self::EVERY {
+            self.ask_for_sync();
         }
         Ok(n)
     }
@@ -208,12 +246,13 @@ mod tests {
     }
 
     #[test]
-    fn early_writeback_leaves_every_byte_in_place() {
-        // Past several writeback ranges, in writes of odd sizes that straddle them.
-        let dir = std::env::temp_dir().join(format!("gltf-resample-early-{}", std::process::id()));
+    fn background_syncs_leave_every_byte_in_place() {
+        // Past several syncs, in writes of odd sizes that straddle them.
+        let dir =
+            std::env::temp_dir().join(format!("gltf-resample-syncing-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let target = dir.join("big.glb");
-        let bytes: Vec<u8> = (0..3 * EarlyWriteback::EVERY as usize + 12_345)
+        let bytes: Vec<u8> = (0..3 * SyncingFile::EVERY as usize + 12_345)
             .map(|i| (i * 7 + i / 251) as u8)
             .collect();
         let mut staged = Staged::default();
@@ -221,6 +260,10 @@ mod tests {
         for piece in bytes.chunks(1_000_003) {
             w.write_all(piece).unwrap();
         }
+        assert!(
+            w.get_ref().syncer.is_some(),
+            "past 4 MiB, the file is synced in the background"
+        );
         staged.finish(&target, w).unwrap();
         staged.commit().unwrap();
         assert!(std::fs::read(&target).unwrap() == bytes);
