@@ -362,24 +362,11 @@ mod tests {
             panic!("packed floats at an aligned offset are not copied");
         };
         assert_eq!(borrowed.as_ptr() as usize, base as usize + 4);
-        assert_eq!(
-            aligned
-                .values
-                .iter()
-                .map(|v| v.to_bits())
-                .collect::<Vec<_>>(),
-            floats.map(f32::to_bits).to_vec()
-        );
+        let bits = |d: &Decoded<'_>| d.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&aligned), floats.map(f32::to_bits).to_vec());
         let unaligned = read_f32(&accessor(1), &buffers, 0).unwrap();
         assert!(matches!(unaligned.values, Cow::Owned(_)));
-        assert_eq!(
-            unaligned
-                .values
-                .iter()
-                .map(|v| v.to_bits())
-                .collect::<Vec<_>>(),
-            floats.map(f32::to_bits).to_vec()
-        );
+        assert_eq!(bits(&unaligned), floats.map(f32::to_bits).to_vec());
     }
 
     #[test]
