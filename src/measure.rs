@@ -861,6 +861,10 @@ fn piecewise_rotation<const D: usize>(
     // Whether the keys of the last segment seen are unit (keys are read once a segment).
     let mut unit_keys = (usize::MAX, false);
     let mut acc = Accumulator::default();
+    // Dense pieces that may hold the maximum, refined once the walk is done (refining every
+    // piece as it came cost five times its measure: one input of 3.9 M samples a channel
+    // from keys that were not unit took minutes).
+    let mut dense = Candidates::default();
     let unit_segment = |seg: usize| is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1));
     let Some(measured) =
         measure_from_exact::<D>(&mut acc, path, keys, samples, exact, unit_segment)
@@ -892,8 +896,14 @@ fn piecewise_rotation<const D: usize>(
                     let t = x.t + s * dt;
                     difference_squared(path, &played_at(playback, t), &curve_at(seg, t))
                 };
-                let (_, j) = acc.add_interval(dt, SUBDIVISIONS, err_sq);
-                acc.refine(j, SUBDIVISIONS, |s| err_sq(s).sqrt());
+                let (best, j) = acc.add_interval(dt, SUBDIVISIONS, err_sq);
+                let piece = DensePiece {
+                    t: x.t,
+                    dt,
+                    seg,
+                    played: (playback.ta, playback.tb, playback.va, playback.vb),
+                };
+                dense.offer(best, piece, j);
                 return;
             }
             // (Ends unit to 1e-6 tilt the sum by under 1e-6 of the piece's angle; `difference`
@@ -905,7 +915,77 @@ fn piecewise_rotation<const D: usize>(
         },
     );
     acc.max_sq = acc.max_sq.max(first);
+    refine_top(&mut acc, SUBDIVISIONS, dense.kept, |i, s| {
+        let DensePiece { t, dt, seg, played } = &dense.pieces[i];
+        let (ta, tb, va, vb) = *played;
+        let playback = Playback {
+            ta,
+            tb,
+            va,
+            vb,
+            arc: std::cell::OnceCell::new(),
+        };
+        let t = t + s * dt;
+        difference_squared(path, &played_at(&playback, t), &curve_at(*seg, t)).sqrt()
+    });
     acc.finish()
+}
+
+/// A piece of the walk measured densely: where it starts, how long it is, its segment, and
+/// its playback (ends' times and values).
+struct DensePiece<const D: usize> {
+    t: f64,
+    dt: f64,
+    seg: usize,
+    played: (f64, f64, [f64; D], [f64; D]),
+}
+
+/// The pieces [`refine_top`] may refine, kept as they come: only those within
+/// [`REFINE_WITHIN`] of the largest coarse maximum so far (the largest only grows, so a
+/// piece below it then is below it at the end), and of those at most twice
+/// [`REFINE_AT_MOST`], the largest (the first among equals, as `refine_top` keeps them).
+struct Candidates<P> {
+    /// (coarse max, index into `pieces`, sample index), as `refine_top` takes them.
+    kept: Vec<(f64, usize, usize)>,
+    pieces: Vec<P>,
+    top: f64,
+}
+
+impl<P> Default for Candidates<P> {
+    fn default() -> Self {
+        Candidates {
+            kept: Vec::new(),
+            pieces: Vec::new(),
+            top: 0.0,
+        }
+    }
+}
+
+impl<P> Candidates<P> {
+    fn offer(&mut self, best: f64, piece: P, j: usize) {
+        if best < REFINE_WITHIN * self.top {
+            return;
+        }
+        self.top = self.top.max(best);
+        self.kept.push((best, self.pieces.len(), j));
+        self.pieces.push(piece);
+        if self.kept.len() > 2 * REFINE_AT_MOST {
+            let top = self.top;
+            self.kept.retain(|c| c.0 >= REFINE_WITHIN * top);
+            self.kept.sort_by(|a, b| b.0.total_cmp(&a.0));
+            self.kept.truncate(REFINE_AT_MOST);
+            // The pieces no candidate names any more go; the rest are renumbered.
+            let mut pieces: Vec<Option<P>> = std::mem::take(&mut self.pieces)
+                .into_iter()
+                .map(Some)
+                .collect();
+            for c in &mut self.kept {
+                let piece = pieces[c.1].take().expect("each piece kept once");
+                c.1 = self.pieces.len();
+                self.pieces.push(piece);
+            }
+        }
+    }
 }
 
 /// How far `curve` strays from `reference` (the source's own curve on the same keys), in
