@@ -506,9 +506,9 @@ fn dense_hermite<const D: usize>(
     let key_times = keys.times;
     let last_seg = key_times.len() - 2;
     let mut acc = Accumulator::default();
-    // Every piece measured, (segment, start, end, sample interval), for the refinement.
-    let mut pieces = Vec::new();
-    let mut candidates = Vec::new();
+    // The pieces that may hold the maximum, (segment, start, end, sample interval), for the
+    // refinement: a few, however many samples.
+    let mut candidates = Candidates::default();
     let piece_of = |&(seg, start, end, k): &(usize, f64, f64, usize)| {
         let (ta, tb) = (samples.times[k] as f64, samples.times[k + 1] as f64);
         let (va, vb) = (sample_at::<D>(&samples, k), sample_at::<D>(&samples, k + 1));
@@ -539,8 +539,7 @@ fn dense_hermite<const D: usize>(
                 let (best, j) = acc.add_interval(end - start, BAKING_SUBDIVISIONS, |s| {
                     piece.err_squared(path, s)
                 });
-                candidates.push((best, pieces.len(), j));
-                pieces.push(place);
+                candidates.offer(best, place, j);
             }
             if end == tb {
                 break;
@@ -549,8 +548,8 @@ fn dense_hermite<const D: usize>(
             key += 1;
         }
     }
-    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates, |i, s| {
-        piece_of(&pieces[i]).err(path, s)
+    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates.kept, |i, s| {
+        piece_of(&candidates.pieces[i]).err(path, s)
     });
     acc.finish()
 }
@@ -559,7 +558,7 @@ fn dense_hermite<const D: usize>(
 fn dense_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
     let mut acc = Accumulator::default();
     let mut probe = BakeProbe::new(curve, samples, path);
-    let mut candidates = Vec::new();
+    let mut candidates = Candidates::default();
     for k in 0..samples.len().saturating_sub(1) {
         let (ta32, tb32) = (samples.times[k], samples.times[k + 1]);
         let dt = tb32 as f64 - ta32 as f64;
@@ -572,10 +571,10 @@ fn dense_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) ->
             continue;
         }
         let (best, j) = acc.add_interval(dt, BAKING_SUBDIVISIONS, |s| probe.err_squared(s));
-        candidates.push((best, k, j));
+        candidates.offer(best, k, j);
     }
-    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates, |k, s| {
-        probe.at(k);
+    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates.kept, |i, s| {
+        probe.at(candidates.pieces[i]);
         probe.err(s)
     });
     acc.finish()
@@ -863,7 +862,7 @@ fn piecewise_rotation<const D: usize>(
     let mut acc = Accumulator::default();
     // Dense pieces that may hold the maximum, refined once the walk is done (refining every
     // piece as it came cost five times its measure: one input of 3.9 M samples a channel
-    // from keys that were not unit took minutes).
+    // from keys that were not unit took minutes), as the dense measures refine theirs.
     let mut dense = Candidates::default();
     let unit_segment = |seg: usize| is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1));
     let Some(measured) =
@@ -940,7 +939,8 @@ struct DensePiece<const D: usize> {
     played: (f64, f64, [f64; D], [f64; D]),
 }
 
-/// The pieces [`refine_top`] may refine, kept as they come: only those within
+/// The pieces [`refine_top`] may refine, kept as they come (so that memory does not grow
+/// with the samples of a channel): only those within
 /// [`REFINE_WITHIN`] of the largest coarse maximum so far (the largest only grows, so a
 /// piece below it then is below it at the end), and of those at most twice
 /// [`REFINE_AT_MOST`], the largest (the first among equals, as `refine_top` keeps them).
