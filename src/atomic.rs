@@ -66,10 +66,9 @@ impl Staged {
     }
 }
 
-/// A file whose data is made durable in the background while it is written: every
-/// [`SyncingFile::EVERY`] (4 MiB) bytes, a thread of its own calls `fdatasync` on it
-/// (one call at a time; a request made while one runs is served by the next, which covers
-/// everything written by then).
+/// A file whose data is made durable in the background while it is written: every 4 MiB,
+/// a thread of its own calls `fdatasync` on it (one call at a time; a request made while
+/// one runs is served by the next, which covers everything written by then).
 ///
 /// Why a thread and not only a hint to start writing (Linux's `sync_file_range`, which this
 /// replaced): what makes an `fsync` of a big file slow is mostly the disk's own flush of
@@ -78,7 +77,7 @@ impl Staged {
 /// overlaps the computing of what follows, and the final `fsync` in [`Staged::finish`]
 /// waits only for the last stretch.
 ///
-/// An error of a background sync fails the file in [`SyncingFile::finish`]: once reported
+/// An error of a background sync fails the file in [`Staged::finish`]: once reported
 /// it may not be reported again (the kernel may clear the pages' error state), so it is
 /// kept, not dropped.
 pub struct SyncingFile {
