@@ -255,23 +255,62 @@ const REFINE_WITHIN: f64 = 0.98;
 /// At most this many intervals are refined (ties beyond it hold the same maximum).
 const REFINE_AT_MOST: usize = 64;
 
-/// Refines the accumulated maximum in the intervals that may hold it: `candidates` are
-/// (coarse max, interval, sample index); `err(interval, s)` evaluates the error again.
-fn refine_top(
+/// The intervals that may hold the maximum, gathered as they are measured for
+/// [`refine_top`]: each as (coarse max, the interval, the index of its largest sample).
+/// Only those within [`REFINE_WITHIN`] of the largest coarse maximum so far are kept (the
+/// largest only grows, so an interval below it then is below it at the end), and of those
+/// at most twice [`REFINE_AT_MOST`]: memory does not grow with a channel's samples.
+struct Candidates<P> {
+    kept: Vec<(f64, P, usize)>,
+    /// The largest coarse maximum offered.
+    top: f64,
+}
+
+impl<P> Default for Candidates<P> {
+    fn default() -> Self {
+        Candidates {
+            kept: Vec::new(),
+            top: 0.0,
+        }
+    }
+}
+
+impl<P> Candidates<P> {
+    fn offer(&mut self, best: f64, interval: P, j: usize) {
+        if best < REFINE_WITHIN * self.top {
+            return;
+        }
+        self.top = self.top.max(best);
+        self.kept.push((best, interval, j));
+        if self.kept.len() > 2 * REFINE_AT_MOST {
+            self.select();
+        }
+    }
+
+    /// Those within [`REFINE_WITHIN`] of the top, largest first, at most
+    /// [`REFINE_AT_MOST`] (the first offered among equals).
+    fn select(&mut self) {
+        let top = self.top;
+        self.kept.retain(|c| c.0 >= REFINE_WITHIN * top);
+        self.kept.sort_by(|a, b| b.0.total_cmp(&a.0));
+        self.kept.truncate(REFINE_AT_MOST);
+    }
+}
+
+/// Refines the accumulated maximum in the intervals that may hold it; `err(interval, s)`
+/// evaluates the error again.
+fn refine_top<P>(
     acc: &mut Accumulator,
     n: usize,
-    mut candidates: Vec<(f64, usize, usize)>,
-    mut err: impl FnMut(usize, f64) -> f64,
+    mut candidates: Candidates<P>,
+    mut err: impl FnMut(&P, f64) -> f64,
 ) {
-    let top = candidates.iter().fold(0.0f64, |m, c| m.max(c.0));
-    if top == 0.0 {
+    if candidates.top == 0.0 {
         return;
     }
-    candidates.retain(|c| c.0 >= REFINE_WITHIN * top);
-    candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-    candidates.truncate(REFINE_AT_MOST);
-    for (_, interval, j) in candidates {
-        acc.refine(j, n, |s| err(interval, s));
+    candidates.select();
+    for (_, interval, j) in &candidates.kept {
+        acc.refine(*j, n, |s| err(interval, s));
     }
 }
 
@@ -548,8 +587,8 @@ fn dense_hermite<const D: usize>(
             key += 1;
         }
     }
-    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates.kept, |i, s| {
-        piece_of(&candidates.pieces[i]).err(path, s)
+    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates, |place, s| {
+        piece_of(place).err(path, s)
     });
     acc.finish()
 }
@@ -573,8 +612,8 @@ fn dense_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) ->
         let (best, j) = acc.add_interval(dt, BAKING_SUBDIVISIONS, |s| probe.err_squared(s));
         candidates.offer(best, k, j);
     }
-    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates.kept, |i, s| {
-        probe.at(candidates.pieces[i]);
+    refine_top(&mut acc, BAKING_SUBDIVISIONS, candidates, |&k, s| {
+        probe.at(k);
         probe.err(s)
     });
     acc.finish()
@@ -617,6 +656,7 @@ fn is_unit(q: &[f64]) -> bool {
 /// The LINEAR playback between two samples, from `va` at `ta` to `vb` at `tb`. Vectors lerp
 /// between the two ([`piecewise_vector`]); [`Playback::at`] slerps, on an arc (an inverse
 /// cosine) computed only if evaluated.
+#[derive(Clone)]
 struct Playback<const D: usize> {
     ta: f64,
     tb: f64,
@@ -900,7 +940,7 @@ fn piecewise_rotation<const D: usize>(
                     t: x.t,
                     dt,
                     seg,
-                    played: (playback.ta, playback.tb, playback.va, playback.vb),
+                    playback: playback.clone(),
                 };
                 dense.offer(best, piece, j);
                 return;
@@ -914,78 +954,25 @@ fn piecewise_rotation<const D: usize>(
         },
     );
     acc.max_sq = acc.max_sq.max(first);
-    refine_top(&mut acc, SUBDIVISIONS, dense.kept, |i, s| {
-        let DensePiece { t, dt, seg, played } = &dense.pieces[i];
-        let (ta, tb, va, vb) = *played;
-        let playback = Playback {
-            ta,
-            tb,
-            va,
-            vb,
-            arc: std::cell::OnceCell::new(),
-        };
-        let t = t + s * dt;
-        difference_squared(path, &played_at(&playback, t), &curve_at(*seg, t)).sqrt()
+    refine_top(&mut acc, SUBDIVISIONS, dense, |piece, s| {
+        let t = piece.t + s * piece.dt;
+        difference_squared(
+            path,
+            &played_at(&piece.playback, t),
+            &curve_at(piece.seg, t),
+        )
+        .sqrt()
     });
     acc.finish()
 }
 
 /// A piece of the walk measured densely: where it starts, how long it is, its segment, and
-/// its playback (ends' times and values).
+/// its playback.
 struct DensePiece<const D: usize> {
     t: f64,
     dt: f64,
     seg: usize,
-    played: (f64, f64, [f64; D], [f64; D]),
-}
-
-/// The pieces [`refine_top`] may refine, kept as they come (so that memory does not grow
-/// with the samples of a channel): only those within
-/// [`REFINE_WITHIN`] of the largest coarse maximum so far (the largest only grows, so a
-/// piece below it then is below it at the end), and of those at most twice
-/// [`REFINE_AT_MOST`], the largest (the first among equals, as `refine_top` keeps them).
-struct Candidates<P> {
-    /// (coarse max, index into `pieces`, sample index), as `refine_top` takes them.
-    kept: Vec<(f64, usize, usize)>,
-    pieces: Vec<P>,
-    top: f64,
-}
-
-impl<P> Default for Candidates<P> {
-    fn default() -> Self {
-        Candidates {
-            kept: Vec::new(),
-            pieces: Vec::new(),
-            top: 0.0,
-        }
-    }
-}
-
-impl<P> Candidates<P> {
-    fn offer(&mut self, best: f64, piece: P, j: usize) {
-        if best < REFINE_WITHIN * self.top {
-            return;
-        }
-        self.top = self.top.max(best);
-        self.kept.push((best, self.pieces.len(), j));
-        self.pieces.push(piece);
-        if self.kept.len() > 2 * REFINE_AT_MOST {
-            let top = self.top;
-            self.kept.retain(|c| c.0 >= REFINE_WITHIN * top);
-            self.kept.sort_by(|a, b| b.0.total_cmp(&a.0));
-            self.kept.truncate(REFINE_AT_MOST);
-            // The pieces no candidate names any more go; the rest are renumbered.
-            let mut pieces: Vec<Option<P>> = std::mem::take(&mut self.pieces)
-                .into_iter()
-                .map(Some)
-                .collect();
-            for c in &mut self.kept {
-                let piece = pieces[c.1].take().expect("each piece kept once");
-                c.1 = self.pieces.len();
-                self.pieces.push(piece);
-            }
-        }
-    }
+    playback: Playback<D>,
 }
 
 /// How far `curve` strays from `reference` (the source's own curve on the same keys), in
@@ -1017,12 +1004,12 @@ fn dense_deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: Path) -> Erro
         reference.eval_segment(seg, u, &mut b);
         difference_squared(path, &a, &b)
     };
-    let mut candidates = Vec::with_capacity(curve.segments());
+    let mut candidates = Candidates::default();
     for seg in 0..curve.segments() {
         let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err_sq(seg, u));
-        candidates.push((best, seg, j));
+        candidates.offer(best, seg, j);
     }
-    refine_top(&mut acc, SUBDIVISIONS, candidates, |seg, u| {
+    refine_top(&mut acc, SUBDIVISIONS, candidates, |&seg, u| {
         err_sq(seg, u).sqrt()
     });
     acc.finish()
@@ -1051,13 +1038,13 @@ fn hermite_deviation<const D: usize>(
         difference_squared(path, &on_curve, &on_reference)
     };
     let mut acc = Accumulator::default();
-    let mut candidates = Vec::with_capacity(curve.segments());
+    let mut candidates = Candidates::default();
     for seg in 0..curve.segments() {
         let piece = piece_of(seg);
         let (best, j) = acc.add_interval(curve.keys.h(seg), SUBDIVISIONS, |u| err_sq(&piece, u));
-        candidates.push((best, seg, j));
+        candidates.offer(best, seg, j);
     }
-    refine_top(&mut acc, SUBDIVISIONS, candidates, |seg, u| {
+    refine_top(&mut acc, SUBDIVISIONS, candidates, |&seg, u| {
         err_sq(&piece_of(seg), u).sqrt()
     });
     acc.finish()
