@@ -1054,6 +1054,39 @@ fn hermite_deviation<const D: usize>(
 mod tests {
     use super::*;
 
+    #[test]
+    fn candidates_pruned_as_they_come_are_those_chosen_from_all() {
+        // Errors rising and falling, with many ties (a rounding to 1/50): what `offer`
+        // keeps, pruning as it goes, then `select`, must be what choosing among all of
+        // them at the end gives (within 2 % of the largest, largest first, the first
+        // offered among equals, at most REFINE_AT_MOST).
+        let mut rng = crate::rng::SplitMix64::new(11);
+        for case in 0..20 {
+            let n = 50 + 400 * case;
+            let all: Vec<(f64, usize, usize)> = (0..n)
+                .map(|i| {
+                    let rise = (i as f64 / n as f64) * if case % 2 == 0 { 1.0 } else { 0.2 };
+                    let best = ((rise + 0.9 * rng.next_f64()) * 50.0).round() / 50.0;
+                    (best, i, i % 8)
+                })
+                .collect();
+            let mut candidates = Candidates::default();
+            for &(best, i, j) in &all {
+                candidates.offer(best, i, j);
+            }
+            candidates.select();
+            let top = all.iter().fold(0.0f64, |m, c| m.max(c.0));
+            let mut chosen: Vec<_> = all
+                .iter()
+                .copied()
+                .filter(|c| c.0 >= REFINE_WITHIN * top)
+                .collect();
+            chosen.sort_by(|a, b| b.0.total_cmp(&a.0));
+            chosen.truncate(REFINE_AT_MOST);
+            assert_eq!(candidates.kept, chosen, "case {case}, {n} offered");
+        }
+    }
+
     /// The baking error by 4000 points an interval between samples (midpoint sums), the
     /// maximum also at the keys inside (where the curve may kink).
     fn brute_baking_error(curve: &Curve<'_>, samples: SampleView<'_>, path: Path) -> ErrorStats {
