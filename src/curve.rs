@@ -280,13 +280,50 @@ pub fn normalize(q: &mut [f64]) {
     }
 }
 
+/// [`normalize`] on each of `L` points, with no branch: each point's scale is chosen by a
+/// select between [`unit_scale`]'s series and its root (the root only computed when some
+/// point strays too far for the series), 1 for a point of zero length, which `normalize`
+/// leaves alone. The same operations on each point as `normalize`, so the same bits.
+#[inline(always)]
+fn normalize_lanes<const D: usize, const L: usize>(points: &mut [[f64; D]; L]) {
+    // (Summed from the first square on, as `normalize`'s `sum` is: adding its -0.0 start
+    // to a square changes no bit.)
+    let (mut len_sq, mut stray, mut scale) = ([0.0; L], [0.0; L], [0.0; L]);
+    let mut near = true;
+    for l in 0..L {
+        for x in &points[l] {
+            len_sq[l] += x * x;
+        }
+        stray[l] = 1.0 - len_sq[l];
+        scale[l] = scale_for_stray(stray[l]);
+        near &= stray[l].abs() < UNIT_STRAY;
+    }
+    if !near {
+        for l in 0..L {
+            let root = 1.0 / len_sq[l].sqrt();
+            if stray[l].abs() >= UNIT_STRAY {
+                scale[l] = root;
+            }
+            scale[l] = if len_sq[l] > 0.0 { scale[l] } else { 1.0 };
+        }
+    }
+    for (point, scale) in points.iter_mut().zip(scale) {
+        for x in point {
+            *x *= scale;
+        }
+    }
+}
+
+/// The stray from unit length, 1 − |q|², below which [`unit_scale`] takes its series.
+const UNIT_STRAY: f64 = 1e-6;
+
 /// 1/√len_sq for a positive squared length, as [`normalize`] scales by it. Slerp between
 /// stored (f32, all but unit) keys lands within 1e-6 of unit length: there
 /// 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64, with no root or division.
 #[inline(always)]
 pub(crate) fn unit_scale(len_sq: f64) -> f64 {
     let stray = 1.0 - len_sq;
-    if stray.abs() < 1e-6 {
+    if stray.abs() < UNIT_STRAY {
         scale_for_stray(stray)
     } else {
         1.0 / len_sq.sqrt()
@@ -454,6 +491,45 @@ impl Arc {
     pub fn eval_fixed<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
         let (w0, w1) = self.weights(u);
         combine_unit(w0, q0, w1, q1)
+    }
+
+    /// [`Arc::eval_fixed`] at `L` parameters at once, by the same operations in the same
+    /// order on each (so the same bits), in lanes the compiler runs as vectors: free of
+    /// branches on arcs up to [`SMALL_ANGLE`] (where every weight's sine, its argument at
+    /// most the arc's angle, takes [`sin_small`]) and on the lerp limit; one by one on
+    /// longer arcs. [`normalize`] picks its series or its root per lane by a select.
+    #[inline(always)]
+    pub fn eval_lanes<const D: usize, const L: usize>(
+        &self,
+        q0: &[f64; D],
+        q1: &[f64; D],
+        us: &[f64; L],
+    ) -> [[f64; D]; L] {
+        // (Loops over arrays rather than `map`, which is not always inlined, and a call
+        // would leave the lanes to the baseline build one at a time.)
+        let (mut w0, mut w1) = ([0.0; L], [0.0; L]);
+        if self.angle == 0.0 {
+            for l in 0..L {
+                (w0[l], w1[l]) = (1.0 - us[l], self.sign * us[l]);
+            }
+        } else if self.angle <= SMALL_ANGLE {
+            for l in 0..L {
+                w0[l] = sin_small((1.0 - us[l]) * self.angle) * self.inv_sin;
+                w1[l] = self.sign * sin_small(us[l] * self.angle) * self.inv_sin;
+            }
+        } else {
+            for l in 0..L {
+                (w0[l], w1[l]) = self.weights(us[l]);
+            }
+        }
+        let mut points = [[0.0; D]; L];
+        for l in 0..L {
+            for c in 0..D {
+                points[l][c] = w0[l] * q0[c] + w1[l] * q1[c];
+            }
+        }
+        normalize_lanes(&mut points);
+        points
     }
 
     /// `w0·q0 + w1·q1` at u, not normalized: the point of the arc's plane that slerp

@@ -21,6 +21,16 @@ use crate::sampling::{du_bases, du_interior, walk_samples, Rule, Visit};
 trait Kernel<const D: usize> {
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D];
 
+    /// Whether a bake by frame rate hands this kernel its samples [`LANES`] at a time
+    /// ([`Kernel::eval_lanes`]): where evaluating them side by side beats one by one.
+    const IN_LANES: bool = false;
+
+    /// [`Kernel::eval`] at the parameters `us` of segment `seg`, the same values.
+    #[inline(always)]
+    fn eval_lanes(&mut self, seg: usize, us: &[f64; LANES]) -> [[f64; D]; LANES] {
+        us.map(|u| self.eval(seg, &Basis::at(u)))
+    }
+
     /// The values at every basis of `bases` on segment `seg`, into the first `bases.len() *
     /// D` floats of `out`: one block of a ΔU bake. Floats after those may be overwritten
     /// (the caller writes them afterwards).
@@ -31,6 +41,10 @@ trait Kernel<const D: usize> {
         }
     }
 }
+
+/// Samples a bake by frame rate evaluates side by side ([`Kernel::eval_lanes`]): four f64
+/// lanes, an AVX2 vector.
+const LANES: usize = 4;
 
 /// The weights of `N` terms at each interior parameter of a ΔU segment, each repeated over
 /// four f32 lanes: a sample of up to four components is then `N` whole-lane multiplies
@@ -198,6 +212,23 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
         let sign = self.signs.of::<D>(seg);
         self.curve.slerp_segment::<D>(seg, b.u).map(|x| x * sign)
+    }
+
+    /// A sample by frame rate is two sines and a normalization, with little else to
+    /// overlap them with: side by side they run as vectors.
+    const IN_LANES: bool = true;
+
+    #[inline(always)]
+    fn eval_lanes(&mut self, seg: usize, us: &[f64; LANES]) -> [[f64; D]; LANES] {
+        let sign = self.signs.of::<D>(seg);
+        let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
+        let mut points = arc.eval_lanes(q0, q1, us);
+        for point in &mut points {
+            for x in point {
+                *x *= sign;
+            }
+        }
+        points
     }
 
     /// Under ΔU: the arc's points at the block's equally spaced parameters by the recurrence
@@ -558,6 +589,33 @@ impl<'a> Target<'a> {
                     out: &'o mut [f32],
                     exact: X,
                     at: usize,
+                    /// For a kernel [`Kernel::IN_LANES`]: the inner samples not yet
+                    /// evaluated, all of one segment, the first of them at `pending.at`.
+                    pending: Pending,
+                }
+                struct Pending {
+                    seg: usize,
+                    us: [f64; LANES],
+                    len: usize,
+                    at: usize,
+                }
+                impl<K: Kernel<D>, X: Exact, const D: usize> Fixed<'_, '_, K, X, D> {
+                    /// Evaluates and writes the pending samples.
+                    #[inline(always)]
+                    fn flush(&mut self) {
+                        let Pending { seg, us, len, at } = self.pending;
+                        if len == 0 {
+                            return;
+                        }
+                        // (Lanes past `len` hold parameters of earlier samples: evaluated
+                        // and not written.)
+                        let values = self.kernel.eval_lanes(seg, &us);
+                        for (l, v) in values.iter().enumerate().take(len) {
+                            put::<D>(self.out, at + l, *v);
+                            self.exact.put(at + l, v);
+                        }
+                        self.pending.len = 0;
+                    }
                 }
                 impl<K: Kernel<D>, X: Exact, const D: usize> Visit for Fixed<'_, '_, K, X, D> {
                     #[inline(always)]
@@ -578,9 +636,21 @@ impl<'a> Target<'a> {
                     }
                     #[inline(always)]
                     fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
-                        let v = self.kernel.eval(seg, b);
-                        put::<D>(self.out, self.at, v);
-                        self.exact.put(self.at, &v);
+                        if K::IN_LANES {
+                            if self.pending.len == LANES || self.pending.seg != seg {
+                                self.flush();
+                            }
+                            let pending = &mut self.pending;
+                            if pending.len == 0 {
+                                (pending.seg, pending.at) = (seg, self.at);
+                            }
+                            pending.us[pending.len] = b.u;
+                            pending.len += 1;
+                        } else {
+                            let v = self.kernel.eval(seg, b);
+                            put::<D>(self.out, self.at, v);
+                            self.exact.put(self.at, &v);
+                        }
                         self.at += 1;
                     }
                 }
@@ -592,8 +662,15 @@ impl<'a> Target<'a> {
                     out,
                     exact,
                     at: 0,
+                    pending: Pending {
+                        seg: 0,
+                        us: [0.0; LANES],
+                        len: 0,
+                        at: 0,
+                    },
                 };
                 walk_samples(key_times, rule, times, &mut fixed);
+                fixed.flush();
                 fixed.at
             }
         }
@@ -631,7 +708,7 @@ impl Visit for DynamicWriter<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::curve::Keys;
+    use crate::curve::{fraction, Keys};
     use crate::sampling::{sample_times, walk};
 
     /// Unit quaternions about varied axes, apart by angles from nothing to past π/2
@@ -788,6 +865,93 @@ mod tests {
                     "{rule:?}, dim {}",
                     curve.dim()
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn frame_rate_slerp_in_lanes_writes_what_one_by_one_writes() {
+        let (times, unit) = rotations();
+        // Keys stored unit to f32 (every lane by the series); 0.1 % long (every lane by the
+        // root); every other key 1.5e-6 long, so that lanes of one batch differ in which
+        // they take. The arcs run from the lerp limit through short to past π/2.
+        let stretches: [&dyn Fn(usize) -> f64; 3] = [&|_| 1.0, &|_| 1.001, &|k| {
+            if k % 8 < 4 {
+                1.0
+            } else {
+                1.0 + 1.5e-6
+            }
+        }];
+        for stretch in stretches {
+            let values: Vec<f64> = unit
+                .iter()
+                .enumerate()
+                .map(|(k, x)| x * stretch(k))
+                .collect();
+            let keys = Keys {
+                times: &times,
+                values: &values,
+                dim: 4,
+                space: Space::Quaternion,
+            };
+            let curve = Curve::new(keys, Shape::Linear);
+            for fps in [1.0, 7.0, 30.0, 119.0] {
+                let rule = Rule::Fps(fps);
+                let times32 = sample_times(&times, rule);
+                let mut out = vec![f32::NAN; times32.len() * 4];
+                let mut exact = vec![f64::NAN; out.len()];
+                assert!(bake_values_exact(
+                    &curve, rule, &values, &times32, &mut out, &mut exact
+                ));
+                // One by one: each inner sample the curve's own slerp at its parameter,
+                // turned to the stored key's hemisphere, as `Kernel::eval` gives it.
+                struct OneByOne<'a> {
+                    curve: &'a Curve<'a>,
+                    stored: &'a [f64],
+                    exact: Vec<f64>,
+                }
+                impl Visit for OneByOne<'_> {
+                    fn key(&mut self, k: usize, t32: f32) {
+                        let times = self.curve.keys.times;
+                        let value = if k > 0 && (t32 as f64) < times[k] {
+                            let u = fraction(t32 as f64, times[k - 1], times[k]);
+                            let sign = stored_sign::<4>(self.curve, self.stored, k - 1);
+                            self.curve.slerp_segment::<4>(k - 1, u).map(|x| x * sign)
+                        } else {
+                            element::<4>(self.curve.keys.values, k)
+                        };
+                        self.exact.extend(value);
+                    }
+                    fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
+                        let sign = stored_sign::<4>(self.curve, self.stored, seg);
+                        let value = self.curve.slerp_segment::<4>(seg, b.u);
+                        self.exact.extend(value.map(|x| x * sign));
+                    }
+                }
+                let mut one_by_one = OneByOne {
+                    curve: &curve,
+                    stored: &values,
+                    exact: Vec::new(),
+                };
+                walk(&times, rule, &mut one_by_one);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&exact), bits(&one_by_one.exact), "{fps} fps");
+                // What is written: the stored keys, and between them the values rounded.
+                let mut written: Vec<f32> = one_by_one.exact.iter().map(|&x| x as f32).collect();
+                let mut k = 0;
+                for (j, &t) in times32.iter().enumerate() {
+                    while k < times.len() && (times[k] as f32) < t {
+                        k += 1;
+                    }
+                    if k < times.len() && t == times[k] as f32 {
+                        for c in 0..4 {
+                            written[4 * j + c] = values[4 * k + c] as f32;
+                        }
+                        k += 1;
+                    }
+                }
+                let bits32 = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits32(&out), bits32(&written), "{fps} fps");
             }
         }
     }
