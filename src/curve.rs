@@ -139,9 +139,7 @@ impl<'a> Curve<'a> {
             debug_assert_eq!(incoming.len(), len);
         }
         let arcs = if keys.space == Space::Quaternion && matches!(shape, Shape::Linear) {
-            (0..keys.len().saturating_sub(1))
-                .map(|i| Arc::between(keys.value(i), keys.value(i + 1)))
-                .collect()
+            Arc::of_segments(&keys)
         } else {
             Vec::new()
         };
@@ -390,9 +388,21 @@ fn sin(x: f64) -> f64 {
 /// cost. Farther apart, the library.
 #[inline]
 fn acos(x: f64) -> f64 {
-    if x < 0.992_187_5 {
+    if x < ACOS_SERIES_FROM {
         return x.acos();
     }
+    acos_series(x)
+}
+
+/// Where [`acos`] takes its series: at and above cos 0.125 rad, rounded to a float.
+const ACOS_SERIES_FROM: f64 = 0.992_187_5;
+
+/// |q0·q1| above which [`Arc::between`] takes slerp's lerp limit.
+const LERP_LIMIT: f64 = 1.0 - 1e-12;
+
+/// [`acos`] by its series, for x >= [`ACOS_SERIES_FROM`] (below, a number of no use).
+#[inline(always)]
+fn acos_series(x: f64) -> f64 {
     let y = (0.5 * (1.0 - x)).sqrt();
     let z = y * y;
     let mut p = 231.0 / 13_312.0;
@@ -440,12 +450,82 @@ pub struct Arc {
     sign: f64,
 }
 
+/// Segments whose arcs [`Arc::of_segments`] computes side by side.
+const ARC_LANES: usize = 4;
+
 impl Arc {
+    /// The arc of every segment of quaternion keys, as [`Arc::between`] gives it: for
+    /// quaternions of four components, [`ARC_LANES`] segments side by side
+    /// ([`Arc::between_lanes`]).
+    fn of_segments(keys: &Keys<'_>) -> Vec<Arc> {
+        let segments = keys.len().saturating_sub(1);
+        let one_by_one = |range: std::ops::Range<usize>| {
+            range.map(|i| Arc::between(keys.value(i), keys.value(i + 1)))
+        };
+        if keys.dim != 4 {
+            return one_by_one(0..segments).collect();
+        }
+        let mut arcs = Vec::with_capacity(segments);
+        crate::lanes::widest(
+            #[inline(always)]
+            || {
+                let whole = segments - segments % ARC_LANES;
+                for first in (0..whole).step_by(ARC_LANES) {
+                    arcs.extend(Arc::between_lanes::<4, ARC_LANES>(keys.values, first));
+                }
+                arcs.extend(one_by_one(whole..segments));
+            },
+        );
+        arcs
+    }
+
+    /// [`Arc::between`] for the `L` segments from `first` of keys `values` (`D` components a
+    /// key), by the same operations in the same order (so the same bits): in lanes the
+    /// compiler runs as vectors for arcs whose inverse cosine and sine both take their
+    /// first series (angles up to [`SMALL_ANGLE`], keys a few degrees apart: nearly every
+    /// arc of a sampled motion), one by one for the others.
+    #[inline(always)]
+    fn between_lanes<const D: usize, const L: usize>(values: &[f64], first: usize) -> [Arc; L] {
+        let keys = &values[first * D..(first + L + 1) * D];
+        let (mut sign, mut cos, mut angle, mut inv_sin) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+        let mut short = [false; L];
+        for l in 0..L {
+            // (From -0.0, as `sum` starts.)
+            let mut d = -0.0;
+            for c in 0..D {
+                d += keys[l * D + c] * keys[(l + 1) * D + c];
+            }
+            sign[l] = if d < 0.0 { -1.0 } else { 1.0 };
+            cos[l] = d.abs().min(1.0);
+            angle[l] = acos_series(cos[l]);
+            inv_sin[l] = 1.0 / sin_small(angle[l]);
+            short[l] = (cos[l] >= ACOS_SERIES_FROM)
+                & (cos[l] <= LERP_LIMIT)
+                & (angle[l].abs() <= SMALL_ANGLE);
+        }
+        std::array::from_fn(|l| {
+            if short[l] {
+                Arc {
+                    angle: angle[l],
+                    inv_sin: inv_sin[l],
+                    cos: cos[l],
+                    sign: sign[l],
+                }
+            } else {
+                let k = first + l;
+                Arc::between(
+                    &values[k * D..(k + 1) * D],
+                    &values[(k + 1) * D..(k + 2) * D],
+                )
+            }
+        })
+    }
+
     pub fn between(q0: &[f64], q1: &[f64]) -> Arc {
         let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
         let sign = if d < 0.0 { -1.0 } else { 1.0 };
         let cos = d.abs().min(1.0);
-        if cos > 1.0 - 1e-12 {
+        if cos > LERP_LIMIT {
             Arc {
                 angle: 0.0,
                 inv_sin: 0.0,
@@ -960,6 +1040,61 @@ mod tests {
             }
         }
         assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
+    }
+
+    #[test]
+    fn arcs_in_lanes_are_the_arcs_one_by_one() {
+        // Turns about random axes by angles from nothing to past π, many about the series'
+        // bounds (arcs of 0.125 rad, half the turn, where sin leaves its first tier, and
+        // 0.12505, where acos's series starts), keys repeated (the lerp limit), turned to
+        // the far hemisphere and not unit: every lane of a batch takes either path in turn.
+        let mut rng = crate::rng::SplitMix64::new(5);
+        let mut values = Vec::new();
+        let mut q = [0.0, 0.0, 0.0, 1.0];
+        for k in 0..4003 {
+            let step = match k % 7 {
+                0 => 0.0,
+                1 => 0.25 * (1.0 + 1e-6 * (rng.next_f64() - 0.5)),
+                2 => 0.2501 * (1.0 + 1e-4 * (rng.next_f64() - 0.5)),
+                3 => 4.0 * rng.next_f64(),
+                _ => 0.2 * rng.next_f64(),
+            };
+            let axis = [
+                rng.next_f64() - 0.5,
+                rng.next_f64() - 0.5,
+                rng.next_f64() - 0.5,
+            ];
+            let len = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let (s, c) = (0.5 * step).sin_cos();
+            let r = [s * axis[0] / len, s * axis[1] / len, s * axis[2] / len, c];
+            q = [
+                r[3] * q[0] + r[0] * q[3] + r[1] * q[2] - r[2] * q[1],
+                r[3] * q[1] - r[0] * q[2] + r[1] * q[3] + r[2] * q[0],
+                r[3] * q[2] + r[0] * q[1] - r[1] * q[0] + r[2] * q[3],
+                r[3] * q[3] - r[0] * q[0] - r[1] * q[1] - r[2] * q[2],
+            ];
+            let sign = if rng.next_f64() < 0.2 { -1.0 } else { 1.0 };
+            let stretch = if k % 5 == 0 { 1.001 } else { 1.0 };
+            values.extend(q.iter().map(|x| (sign * stretch * x) as f32 as f64));
+        }
+        let times: Vec<f64> = (0..values.len() / 4).map(|k| k as f64).collect();
+        let keys = Keys {
+            times: &times,
+            values: &values,
+            dim: 4,
+            space: Space::Quaternion,
+        };
+        let curve = Curve::new(keys, Shape::Linear);
+        let bits = |a: &Arc| [a.angle, a.inv_sin, a.cos, a.sign].map(f64::to_bits);
+        let mut short = 0;
+        for (k, arc) in curve.arcs.iter().enumerate() {
+            let one = Arc::between(keys.value(k), keys.value(k + 1));
+            assert_eq!(bits(arc), bits(&one), "segment {k}");
+            short += usize::from(arc.angle > 0.0 && arc.angle <= SMALL_ANGLE);
+        }
+        assert_eq!(curve.arcs.len(), times.len() - 1);
+        // Both paths were taken.
+        assert!(short > 1000 && short < 3000, "{short}");
     }
 
     #[test]
