@@ -20,8 +20,9 @@ sizes=${SIZES:-"3000 30000"}
 if [ "${1:-}" = "--quick" ]; then runs=2; sizes="300"; fi
 command -v gltfpack >/dev/null || { echo "gltfpack not found: apt-get install gltfpack" >&2; exit 2; }
 [ -x /usr/bin/time ] || { echo "GNU time not found at /usr/bin/time: apt-get install time" >&2; exit 2; }
-cargo build --release --quiet
-cargo build --release --quiet --example write_floor
+# One build for both: an example may use dev-dependencies, whose features differ, so
+# building the binary and the example apart would compile the library twice.
+cargo build --release --quiet --bin gltf-resample --example write_floor
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
