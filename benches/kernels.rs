@@ -26,7 +26,7 @@ use std::time::{Duration, Instant};
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput};
-use gltf_resample::curve::{Keys, Space};
+use gltf_resample::curve::Keys;
 use gltf_resample::kernel::bake_values;
 use gltf_resample::methods::{Ends, Input, Method, SourceTangents, REGISTRY};
 use gltf_resample::rng::SplitMix64;
@@ -107,12 +107,7 @@ fn cases(d: &Data) -> Vec<Case<'_>> {
         .collect();
     // Rotation baked by slerp (LINEAR quaternions, `linear` and `source`).
     let input = Input {
-        keys: Keys {
-            times: &d.times,
-            values: &d.quaternions,
-            dim: 4,
-            space: Space::Quaternion,
-        },
+        keys: Keys::rotations(&d.times, &d.quaternions),
         interpolation: Interpolation::Linear,
         tangents: None,
         ends: Ends::Paper,

@@ -47,6 +47,16 @@ impl<'a> Keys<'a> {
         }
     }
 
+    /// Rotation keys: unit quaternions (x, y, z, w), slerped between.
+    pub fn rotations(times: &'a [f64], values: &'a [f64]) -> Self {
+        Keys {
+            times,
+            values,
+            dim: 4,
+            space: Space::Quaternion,
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.times.len()
     }
@@ -579,7 +589,7 @@ impl Arc {
     /// most the arc's angle, takes [`sin_small`]) and on the lerp limit; one by one on
     /// longer arcs. [`normalize`] picks its series or its root per lane by a select.
     #[inline(always)]
-    pub fn eval_lanes<const D: usize, const L: usize>(
+    pub(crate) fn eval_lanes<const D: usize, const L: usize>(
         &self,
         q0: &[f64; D],
         q1: &[f64; D],
@@ -1078,12 +1088,7 @@ mod tests {
             values.extend(q.iter().map(|x| (sign * stretch * x) as f32 as f64));
         }
         let times: Vec<f64> = (0..values.len() / 4).map(|k| k as f64).collect();
-        let keys = Keys {
-            times: &times,
-            values: &values,
-            dim: 4,
-            space: Space::Quaternion,
-        };
+        let keys = Keys::rotations(&times, &values);
         let curve = Curve::new(keys, Shape::Linear);
         let bits = |a: &Arc| [a.angle, a.inv_sin, a.cos, a.sign].map(f64::to_bits);
         let mut short = 0;
@@ -1141,12 +1146,8 @@ mod tests {
         ];
         let dot: f64 = q.iter().zip(&want).map(|(a, b)| a * b).sum();
         assert!((dot.abs() - 1.0).abs() < 1e-12, "{q:?}");
-        let keys = Keys {
-            times: &[0.0, 1.0],
-            values: &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -h, -h],
-            dim: 4,
-            space: Space::Quaternion,
-        };
+        let values = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -h, -h];
+        let keys = Keys::rotations(&[0.0, 1.0], &values);
         let c = Curve::new(keys, Shape::Linear);
         c.eval_segment(0, 0.5, &mut q);
         let dot: f64 = q.iter().zip(&want).map(|(a, b)| a * b).sum();

@@ -728,32 +728,56 @@ mod tests {
         (times.collect(), values)
     }
 
-    /// Everything the rule samples, by the walk (not the blocks): keys from `stored`,
-    /// interior samples by the curve's own f64 evaluator.
-    fn walked(curve: &Curve<'_>, rule: Rule, stored: &[f64]) -> Vec<f64> {
-        struct Walked<'a> {
-            curve: &'a Curve<'a>,
-            stored: &'a [f64],
+    /// Everything the rule samples over keys at `times`, by the walk (not the blocks):
+    /// `key(k, t)` at each key, `inner(seg, b)` at each inner sample, in order.
+    fn collected(
+        times: &[f64],
+        rule: Rule,
+        key: impl FnMut(usize, f32) -> Vec<f64>,
+        inner: impl FnMut(usize, &Basis) -> Vec<f64>,
+    ) -> Vec<f64> {
+        struct Collect<K, I> {
+            key: K,
+            inner: I,
             out: Vec<f64>,
         }
-        impl Visit for Walked<'_> {
-            fn key(&mut self, k: usize, _: f32) {
-                let d = self.curve.dim();
-                self.out.extend_from_slice(&self.stored[k * d..(k + 1) * d]);
+        impl<K, I> Visit for Collect<K, I>
+        where
+            K: FnMut(usize, f32) -> Vec<f64>,
+            I: FnMut(usize, &Basis) -> Vec<f64>,
+        {
+            fn key(&mut self, k: usize, t: f32) {
+                let v = (self.key)(k, t);
+                self.out.extend(v);
             }
             fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
-                let mut v = vec![0.0; self.curve.dim()];
-                self.curve.eval_basis(seg, b, &mut v);
+                let v = (self.inner)(seg, b);
                 self.out.extend(v);
             }
         }
-        let mut walk_out = Walked {
-            curve,
-            stored,
+        let mut collect = Collect {
+            key,
+            inner,
             out: Vec::new(),
         };
-        walk(curve.keys.times, rule, &mut walk_out);
-        walk_out.out
+        walk(times, rule, &mut collect);
+        collect.out
+    }
+
+    /// Everything the rule samples, by the walk: keys from `stored`, interior samples by
+    /// the curve's own f64 evaluator.
+    fn walked(curve: &Curve<'_>, rule: Rule, stored: &[f64]) -> Vec<f64> {
+        let d = curve.dim();
+        collected(
+            curve.keys.times,
+            rule,
+            |k, _| stored[k * d..(k + 1) * d].to_vec(),
+            |seg, b| {
+                let mut v = vec![0.0; d];
+                curve.eval_basis(seg, b, &mut v);
+                v
+            },
+        )
     }
 
     #[test]
@@ -825,12 +849,7 @@ mod tests {
             .collect();
         let tangents = vec![0.25; (times.len() - 1) * 3];
         let vectors = Keys::new(&times, &values, 3);
-        let rotation_keys = Keys {
-            times: &times,
-            values: &quaternions,
-            dim: 4,
-            space: Space::Quaternion,
-        };
+        let rotation_keys = Keys::rotations(&times, &quaternions);
         let curves = [
             (Curve::new(vectors, Shape::Linear), &values),
             (
@@ -888,12 +907,7 @@ mod tests {
                 .enumerate()
                 .map(|(k, x)| x * stretch(k))
                 .collect();
-            let keys = Keys {
-                times: &times,
-                values: &values,
-                dim: 4,
-                space: Space::Quaternion,
-            };
+            let keys = Keys::rotations(&times, &values);
             let curve = Curve::new(keys, Shape::Linear);
             for fps in [1.0, 7.0, 30.0, 119.0] {
                 let rule = Rule::Fps(fps);
@@ -905,39 +919,26 @@ mod tests {
                 ));
                 // One by one: each inner sample the curve's own slerp at its parameter,
                 // turned to the stored key's hemisphere, as `Kernel::eval` gives it.
-                struct OneByOne<'a> {
-                    curve: &'a Curve<'a>,
-                    stored: &'a [f64],
-                    exact: Vec<f64>,
-                }
-                impl Visit for OneByOne<'_> {
-                    fn key(&mut self, k: usize, t32: f32) {
-                        let times = self.curve.keys.times;
-                        let value = if k > 0 && (t32 as f64) < times[k] {
-                            let u = fraction(t32 as f64, times[k - 1], times[k]);
-                            let sign = stored_sign::<4>(self.curve, self.stored, k - 1);
-                            self.curve.slerp_segment::<4>(k - 1, u).map(|x| x * sign)
-                        } else {
-                            element::<4>(self.curve.keys.values, k)
-                        };
-                        self.exact.extend(value);
-                    }
-                    fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
-                        let sign = stored_sign::<4>(self.curve, self.stored, seg);
-                        let value = self.curve.slerp_segment::<4>(seg, b.u);
-                        self.exact.extend(value.map(|x| x * sign));
-                    }
-                }
-                let mut one_by_one = OneByOne {
-                    curve: &curve,
-                    stored: &values,
-                    exact: Vec::new(),
+                let turned = |seg: usize, u: f64| {
+                    let sign = stored_sign::<4>(&curve, &values, seg);
+                    curve.slerp_segment::<4>(seg, u).map(|x| x * sign).to_vec()
                 };
-                walk(&times, rule, &mut one_by_one);
+                let one_by_one = collected(
+                    &times,
+                    rule,
+                    |k, t32| {
+                        if k > 0 && (t32 as f64) < times[k] {
+                            turned(k - 1, fraction(t32 as f64, times[k - 1], times[k]))
+                        } else {
+                            element::<4>(&values, k).to_vec()
+                        }
+                    },
+                    |seg, b| turned(seg, b.u),
+                );
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&exact), bits(&one_by_one.exact), "{fps} fps");
+                assert_eq!(bits(&exact), bits(&one_by_one), "{fps} fps");
                 // What is written: the stored keys, and between them the values rounded.
-                let mut written: Vec<f32> = one_by_one.exact.iter().map(|&x| x as f32).collect();
+                let mut written: Vec<f32> = one_by_one.iter().map(|&x| x as f32).collect();
                 let mut k = 0;
                 for (j, &t) in times32.iter().enumerate() {
                     while k < times.len() && (times[k] as f32) < t {
@@ -968,12 +969,7 @@ mod tests {
     }
 
     fn slerp_blocks_match(times: &[f64], values: &[f64]) {
-        let keys = Keys {
-            times,
-            values,
-            dim: 4,
-            space: Space::Quaternion,
-        };
+        let keys = Keys::rotations(times, values);
         let curve = Curve::new(keys, Shape::Linear);
         for du in [0.5, 0.1, 0.03, 0.001] {
             let rule = Rule::Du(du);
