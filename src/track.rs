@@ -261,9 +261,9 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
         return Err(Error::invalid(format!(
             "key times must increase: key {} is at {} s, key {} at {} s",
             k,
-            times[k],
+            seconds(times[k]),
             k + 1,
-            times[k + 1]
+            seconds(times[k + 1])
         ))
         .at(format!("accessor {input_index}")));
     }
@@ -333,6 +333,18 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
 /// The position of the first item that fails `ok`, if any. Every item is checked first in
 /// a pass that does not stop early (a loop the compiler vectorizes, where a search stopping
 /// at the first failure is not); only if one fails is it looked for, to be named.
+/// A key time (an f32 of the file) as an error message gives it: the shortest decimal that
+/// reads back as the same f32, in scientific notation when it is tiny or huge (a time of
+/// 2.5783e-43 s would otherwise be 43 zeros long).
+fn seconds(t: f64) -> String {
+    let t = t as f32;
+    if t != 0.0 && !(1e-4..1e9).contains(&t.abs()) {
+        format!("{t:e}")
+    } else {
+        format!("{t}")
+    }
+}
+
 fn first_failing<I: Iterator + Clone>(items: I, ok: impl Fn(I::Item) -> bool) -> Option<usize> {
     if items.clone().fold(true, |all, item| all & ok(item)) {
         None
@@ -361,5 +373,28 @@ fn widen(output: &[f32], dim: usize, per_key: usize) -> (Vec<f64>, Option<Tangen
         )
     } else {
         (wide, None)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_times_read_short_in_messages() {
+        assert_eq!(seconds(0.0), "0");
+        assert_eq!(seconds(0.3f32 as f64), "0.3");
+        assert_eq!(seconds(-1.25), "-1.25");
+        assert_eq!(seconds(1e-3f32 as f64), "0.001");
+        // Tiny, denormal and huge times: scientific, and the same f32 read back.
+        for t in [2.58e-43f32, -2.419_973e-17, 2.401_952e16, f32::MAX, 3e-5] {
+            let text = seconds(t as f64);
+            assert!(text.contains('e') && text.len() <= 14, "{text}");
+            assert_eq!(
+                text.parse::<f32>().unwrap().to_bits(),
+                t.to_bits(),
+                "{text}"
+            );
+        }
     }
 }
