@@ -47,7 +47,7 @@ impl<'a> Keys<'a> {
         }
     }
 
-    /// Rotation keys: unit quaternions (x, y, z, w), slerped between.
+    /// Rotation keys: quaternions (x, y, z, w), four components a key.
     pub fn rotations(times: &'a [f64], values: &'a [f64]) -> Self {
         Keys {
             times,

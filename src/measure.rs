@@ -904,6 +904,16 @@ fn piecewise_rotation<const D: usize>(
     // piece as it came cost five times its measure: one input of 3.9 M samples a channel
     // from keys that were not unit took minutes), as the dense measures refine theirs.
     let mut dense = Candidates::default();
+    // A dense piece's squared error at fraction s: what the walk samples and the
+    // refinement evaluates again.
+    let dense_err_sq = |piece: &DensePiece<D>, s: f64| {
+        let t = piece.t + s * piece.dt;
+        difference_squared(
+            path,
+            &played_at(&piece.playback, t),
+            &curve_at(piece.seg, t),
+        )
+    };
     let unit_segment = |seg: usize| is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1));
     let Some(measured) =
         measure_from_exact::<D>(&mut acc, path, keys, samples, exact, unit_segment)
@@ -921,27 +931,20 @@ fn piecewise_rotation<const D: usize>(
         |x, y, seg, playback| {
             let dt = y.t - x.t;
             if unit_keys.0 != seg {
-                unit_keys = (
-                    seg,
-                    is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1)),
-                );
+                unit_keys = (seg, unit_segment(seg));
             }
             // A slerp between unit quaternions turns at constant speed, so the middles of both
             // arcs are the normalized sums of their ends (no sines). Keys that are not quite
             // unit (0.707 for 1/√2) make slerp uneven: such pieces, few, are measured densely
             // on the arcs' own formulas.
             if !(unit_keys.1 && is_unit(&playback.va) && is_unit(&playback.vb)) {
-                let err_sq = |s: f64| {
-                    let t = x.t + s * dt;
-                    difference_squared(path, &played_at(playback, t), &curve_at(seg, t))
-                };
-                let (best, j) = acc.add_interval(dt, SUBDIVISIONS, err_sq);
                 let piece = DensePiece {
                     t: x.t,
                     dt,
                     seg,
                     playback: playback.clone(),
                 };
+                let (best, j) = acc.add_interval(dt, SUBDIVISIONS, |s| dense_err_sq(&piece, s));
                 dense.offer(best, piece, j);
                 return;
             }
@@ -955,13 +958,7 @@ fn piecewise_rotation<const D: usize>(
     );
     acc.max_sq = acc.max_sq.max(first);
     refine_top(&mut acc, SUBDIVISIONS, dense, |piece, s| {
-        let t = piece.t + s * piece.dt;
-        difference_squared(
-            path,
-            &played_at(&piece.playback, t),
-            &curve_at(piece.seg, t),
-        )
-        .sqrt()
+        dense_err_sq(piece, s).sqrt()
     });
     acc.finish()
 }
