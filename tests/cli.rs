@@ -109,7 +109,18 @@ fn runtime_errors_name_file_and_place_and_leave_no_output() {
     synthetic_gltf(&bad, &[(vec![0.0, 2.0, 1.0], vec![0.0; 9], "LINEAR")]);
     let o = run(&["resample", bad.to_str().unwrap(), "-o", out_s]);
     let err = one_error_line(&o);
-    assert!(err.contains("accessor 0: key times must increase"), "{err}");
+    assert!(
+        err.contains("accessor 0: key times must increase: key 1 is at 2 s, key 2 at 1 s"),
+        "{err}"
+    );
+    // Times too tiny for plain decimals are given in scientific notation.
+    synthetic_gltf(&bad, &[(vec![0.0, 2.5e-40, 1e-41], vec![0.0; 9], "LINEAR")]);
+    let o = run(&["resample", bad.to_str().unwrap(), "-o", out_s]);
+    let err = one_error_line(&o);
+    assert!(
+        err.contains("key 1 is at 2.5e-40 s, key 2 at 1e-41 s"),
+        "{err}"
+    );
 
     // Writing over the input is refused and the input is untouched.
     let copy = dir.join("copy.glb");
