@@ -221,6 +221,15 @@ impl<'a> Curve<'a> {
         (q0, q1, &self.arcs[seg])
     }
 
+    /// The `L + 1` keys of slerp segments `first..first + L`, and their arcs.
+    #[inline(always)]
+    pub fn slerp_lanes<const D: usize, const L: usize>(&self, first: usize) -> (&[f64], &[Arc; L]) {
+        debug_assert!(self.keys.space == Space::Quaternion && matches!(self.shape, Shape::Linear));
+        let keys = &self.keys.values[first * D..(first + L + 1) * D];
+        let arcs = self.arcs[first..first + L].try_into().expect("L arcs");
+        (keys, arcs)
+    }
+
     /// The segment holding time `t` and the local parameter there. Times before the first
     /// key map to u = 0 of segment 0, after the last to u = 1 of the last segment.
     pub fn locate(&self, t: f64) -> (usize, f64) {
@@ -359,8 +368,11 @@ pub(crate) fn slerps_near_unit<const D: usize>(q: &[f64; D]) -> bool {
     for x in q {
         len_sq += x * x;
     }
-    (1.0 - len_sq).abs() < 5e-7
+    (1.0 - len_sq).abs() < UNIT_KEY_STRAY
 }
+
+/// The stray from unit length, 1 − |q|², within which [`slerps_near_unit`] holds.
+pub(crate) const UNIT_KEY_STRAY: f64 = 5e-7;
 
 /// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
 /// through x⁹ below 0.125 rad and through x¹⁵ above, each leaving a remainder below f64's
@@ -756,6 +768,168 @@ impl Arc {
             at = self.combination(q0, q1, (j + 1) as f64 * du);
         }
     }
+
+    /// [`Arc::run`] on `L` arcs side by side, `arcs[l]` from `q0[·][l]` to `q1[·][l]` (the
+    /// keys component by component, each a row of lanes), each at the same `n` steps of
+    /// `du`: the same operations in the same order in every lane, so the same points and
+    /// strays, bit for bit, but in lanes the compiler runs as vectors. One arc's recurrence
+    /// is a chain of steps each waiting on the one before; the chains of four arcs side by
+    /// side fill the vector units one chain leaves idle.
+    ///
+    /// `put(j, points, strays)` takes every lane's point j (at u = (j + 1)·du), component
+    /// by component, with its stray. Returns false, putting nothing, if an arc is on the
+    /// lerp limit (which [`Arc::run`] handles apart).
+    #[inline(always)]
+    pub fn run_lanes<const D: usize, const L: usize>(
+        arcs: &[Arc; L],
+        p0: &[[f64; L]; D],
+        p1: &[[f64; L]; D],
+        du: f64,
+        n: usize,
+        mut put: impl FnMut(usize, &[[f64; L]; D], &[f64; L]),
+    ) -> bool {
+        if arcs.iter().any(|arc| arc.angle == 0.0) {
+            return false;
+        }
+        if n == 0 {
+            return true;
+        }
+        // (Plain loops throughout: `map` on arrays is not inlined, and would keep the lanes
+        // from running as vectors.)
+        let (mut angle, mut inv_sin, mut cos, mut sign) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+        for l in 0..L {
+            (angle[l], inv_sin[l]) = (arcs[l].angle, arcs[l].inv_sin);
+            (cos[l], sign[l]) = (arcs[l].cos, arcs[l].sign);
+        }
+        let (mut half, mut sin_step) = ([0.0; L], [0.0; L]);
+        if angle.iter().all(|&a| du * a <= SMALL_ANGLE) {
+            // `sin` takes its first tier in every lane: the same, free of branches.
+            let (mut half_step, mut step) = ([0.0; L], [0.0; L]);
+            for l in 0..L {
+                half_step[l] = 0.5 * du * angle[l];
+                step[l] = du * angle[l];
+            }
+            (half, sin_step) = (sin_small_lanes(&half_step), sin_small_lanes(&step));
+        } else {
+            for l in 0..L {
+                half[l] = sin(0.5 * du * angle[l]);
+                sin_step[l] = sin(du * angle[l]);
+            }
+        }
+        // As in `run`, lane by lane.
+        let (mut factor, mut cos_step, mut k) = ([0.0; L], [0.0; L], [0.0; L]);
+        let mut r = [[0.0; L]; D];
+        let mut at = [[0.0; L]; D];
+        for l in 0..L {
+            cos_step[l] = 1.0 - 2.0 * half[l] * half[l];
+            factor[l] = 2.0 * cos_step[l];
+            k[l] = sin_step[l] * inv_sin[l];
+            for c in 0..D {
+                let toward = sign[l] * p1[c][l] - cos[l] * p0[c][l];
+                r[c][l] = toward * inv_sin[l];
+                at[c][l] = cos_step[l] * p0[c][l] + k[l] * toward;
+            }
+        }
+        let (q0_sq, r_sq, q0_r) = (dot_lanes(p0, p0), dot_lanes(&r, &r), dot_lanes(p0, &r));
+        let mut h2 = [0.0; L];
+        let (mut odd_stray, mut even_stray) = (([0.0; L], [0.0; L]), ([0.0; L], [0.0; L]));
+        for l in 0..L {
+            let mean = 0.5 * (q0_sq[l] + r_sq[l]);
+            let h = (1.0 - mean) * 4.0 * sin_step[l] * sin_step[l];
+            let (p, q) = (0.5 * (q0_sq[l] - r_sq[l]), q0_r[l]);
+            let (cos2, sin2) = (
+                1.0 - 2.0 * sin_step[l] * sin_step[l],
+                2.0 * sin_step[l] * cos_step[l],
+            );
+            let (cos4, sin4) = (1.0 - 2.0 * sin2 * sin2, 2.0 * sin2 * cos2);
+            let e = |cos_2j: f64, sin_2j: f64| (1.0 - mean) - p * cos_2j - q * sin_2j;
+            (odd_stray.0[l], odd_stray.1[l]) = (e(cos2, -sin2), e(cos2, sin2));
+            (even_stray.0[l], even_stray.1[l]) = (e(1.0, 0.0), e(cos4, sin4));
+            h2[l] = h * 4.0 * cos_step[l] * cos_step[l];
+        }
+        let (mut factor2, mut stray_factor) = ([0.0; L], [0.0; L]);
+        for l in 0..L {
+            factor2[l] = factor[l] * factor[l] - 2.0;
+            stray_factor[l] = factor2[l] * factor2[l] - 2.0;
+        }
+        /// 1 − |p|², every lane.
+        #[inline(always)]
+        fn stray<const D: usize, const L: usize>(p: &[[f64; L]; D]) -> [f64; L] {
+            let mut s = dot_lanes(p, p);
+            for x in &mut s {
+                *x = 1.0 - *x;
+            }
+            s
+        }
+        /// p_{j+1}[c] = f·p_j[c] − p_{j−1}[c], every lane.
+        #[inline(always)]
+        fn step<const D: usize, const L: usize>(
+            f: &[f64; L],
+            p: &[[f64; L]; D],
+            before: &[[f64; L]; D],
+        ) -> [[f64; L]; D] {
+            let mut next = [[0.0; L]; D];
+            for c in 0..D {
+                for l in 0..L {
+                    next[c][l] = f[l] * p[c][l] - before[c][l];
+                }
+            }
+            next
+        }
+        /// The strays' recurrence, e_{j+1} = f·e_j − e_{j−1} + h, every lane.
+        #[inline(always)]
+        fn step_stray<const L: usize>(
+            f: &[f64; L],
+            h: &[f64; L],
+            s: &([f64; L], [f64; L]),
+        ) -> ([f64; L], [f64; L]) {
+            let mut next = [0.0; L];
+            for l in 0..L {
+                next[l] = f[l] * s.1[l] - s.0[l] + h[l];
+            }
+            (s.1, next)
+        }
+        let mut before = *p0;
+        let mut first = true;
+        let mut j = 0;
+        loop {
+            let behind = step(&factor, &before, &at);
+            let ahead = step(&factor, &at, &before);
+            let (mut odd, mut even) = ((behind, at), (before, ahead));
+            if !first {
+                odd_stray = (stray(&behind), stray(&at));
+                even_stray = (stray(&before), stray(&ahead));
+            }
+            first = false;
+            let stop = (j + RESTART).min(n);
+            while j + 2 <= stop {
+                put(j, &odd.1, &odd_stray.1);
+                put(j + 1, &even.1, &even_stray.1);
+                odd = (odd.1, step(&factor2, &odd.1, &odd.0));
+                even = (even.1, step(&factor2, &even.1, &even.0));
+                odd_stray = step_stray(&stray_factor, &h2, &odd_stray);
+                even_stray = step_stray(&stray_factor, &h2, &even_stray);
+                j += 2;
+            }
+            if j < stop {
+                put(j, &odd.1, &odd_stray.1);
+                j += 1;
+            }
+            if j == n {
+                return true;
+            }
+            for l in 0..L {
+                let q0: [f64; D] = std::array::from_fn(|c| p0[c][l]);
+                let q1: [f64; D] = std::array::from_fn(|c| p1[c][l]);
+                let b = arcs[l].combination(&q0, &q1, j as f64 * du);
+                let a = arcs[l].combination(&q0, &q1, (j + 1) as f64 * du);
+                for c in 0..D {
+                    before[c][l] = b[c];
+                    at[c][l] = a[c];
+                }
+            }
+        }
+    }
 }
 
 /// |v|², as [`dot`] sums it.
@@ -776,6 +950,51 @@ fn dot<const D: usize>(v: &[f64; D], w: &[f64; D]) -> f64 {
         odd += v[c] * w[c];
     }
     even + odd
+}
+
+/// [`sin_small`] of every lane, step by step across the lanes (so that they run as
+/// vectors), in its order.
+#[inline(always)]
+fn sin_small_lanes<const L: usize>(x: &[f64; L]) -> [f64; L] {
+    let (mut x2, mut p, mut sum) = ([0.0; L], [0.0; L], [0.0; L]);
+    for l in 0..L {
+        x2[l] = x[l] * x[l];
+    }
+    for l in 0..L {
+        p[l] = -1.0 / 5_040.0 + x2[l] * (1.0 / 362_880.0);
+    }
+    for l in 0..L {
+        p[l] = 1.0 / 120.0 + x2[l] * p[l];
+    }
+    for l in 0..L {
+        p[l] = -1.0 / 6.0 + x2[l] * p[l];
+    }
+    for l in 0..L {
+        sum[l] = x[l] + x[l] * x2[l] * p[l];
+    }
+    sum
+}
+
+/// [`dot`] of every lane of `v` and `w` (component by component, each a row of lanes), in
+/// [`dot`]'s order.
+#[inline(always)]
+fn dot_lanes<const D: usize, const L: usize>(v: &[[f64; L]; D], w: &[[f64; L]; D]) -> [f64; L] {
+    let (mut even, mut odd) = ([0.0; L], [0.0; L]);
+    for c in (0..D).step_by(2) {
+        for l in 0..L {
+            even[l] += v[c][l] * w[c][l];
+        }
+    }
+    for c in (1..D).step_by(2) {
+        for l in 0..L {
+            odd[l] += v[c][l] * w[c][l];
+        }
+    }
+    let mut sum = [0.0; L];
+    for l in 0..L {
+        sum[l] = even[l] + odd[l];
+    }
+    sum
 }
 
 /// Steps of [`Arc::run`]'s recurrence between two points computed directly.
@@ -960,6 +1179,96 @@ mod tests {
         }
         assert!(worst < 1e-6, "{worst}");
         assert!(!slerps_near_unit(&[0.0, 0.0, 0.0, 1.001]));
+    }
+
+    #[test]
+    fn arc_run_lanes_gives_the_bits_of_arc_run_in_every_lane() {
+        // Groups of four arcs, each lane its own: half-turns from 5e-4 rad to 0.75 (with
+        // steps past the sine's first tier), keys unit, 1.5e-6 long and 0.1 % long, q1 on
+        // either hemisphere; steps from one to past two restarts, odd and even counts.
+        let mut rng = crate::rng::SplitMix64::new(3);
+        let mut key = |half: f64, stretch: f64, far: bool| -> ([f64; 4], [f64; 4]) {
+            let axis: [f64; 3] = std::array::from_fn(|_| rng.next_f64() - 0.5);
+            let l = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let (s, c) = f64::sin_cos(rng.next_f64() * 3.0);
+            let q0 = [0.6 * s * stretch, 0.0, 0.8 * s * stretch, c * stretch];
+            // q0 turned by 2·half about the axis: q1 = r·q0, r = (axis·sin half, cos half).
+            let (sh, ch) = f64::sin_cos(half);
+            let r = [axis[0] / l * sh, axis[1] / l * sh, axis[2] / l * sh, ch];
+            let q1 = [
+                r[3] * q0[0] + r[0] * q0[3] + r[1] * q0[2] - r[2] * q0[1],
+                r[3] * q0[1] - r[0] * q0[2] + r[1] * q0[3] + r[2] * q0[0],
+                r[3] * q0[2] + r[0] * q0[1] - r[1] * q0[0] + r[2] * q0[3],
+                r[3] * q0[3] - r[0] * q0[0] - r[1] * q0[1] - r[2] * q0[2],
+            ];
+            let sign = if far { -1.0 } else { 1.0 };
+            (
+                q0.map(|x| x as f32 as f64),
+                q1.map(|x| (sign * x) as f32 as f64),
+            )
+        };
+        // (Keys 0.1 % long only on long arcs: on short ones, |q0·q1| reaches 1, the lerp
+        // limit.)
+        let kinds = [
+            (5e-4, 1.0),
+            (0.004, 1.0),
+            (0.03, 1.0),
+            (0.2, 1.0),
+            (0.75, 1.0),
+            (0.004, 1.0 + 1.5e-6),
+            (0.03, 1.0 + 1.5e-6),
+            (0.2, 1.001),
+            (0.75, 1.001),
+        ];
+        let mut groups = 0;
+        for g in 0..60 {
+            let ends: [([f64; 4], [f64; 4]); 4] = std::array::from_fn(|l| {
+                let i = 4 * g + l;
+                let (half, stretch) = kinds[(i * 5 + g) % kinds.len()];
+                key(half, stretch, i % 7 == 0)
+            });
+            let arcs: [Arc; 4] = std::array::from_fn(|l| Arc::between(&ends[l].0, &ends[l].1));
+            if arcs.iter().any(|a| a.angle == 0.0) {
+                continue;
+            }
+            groups += 1;
+            let q0: [[f64; 4]; 4] = std::array::from_fn(|c| std::array::from_fn(|l| ends[l].0[c]));
+            let q1: [[f64; 4]; 4] = std::array::from_fn(|c| std::array::from_fn(|l| ends[l].1[c]));
+            for (du, n) in [(0.5, 1), (0.25, 3), (0.1, 9), (0.03, 33), (0.007, 142)] {
+                let mut lanes: [Vec<([f64; 4], f64)>; 4] = Default::default();
+                let ran = Arc::run_lanes(&arcs, &q0, &q1, du, n, |j, points, strays| {
+                    for l in 0..4 {
+                        assert_eq!(lanes[l].len(), j);
+                        lanes[l].push((std::array::from_fn(|c| points[c][l]), strays[l]));
+                    }
+                });
+                assert!(ran);
+                for l in 0..4 {
+                    let mut one = Vec::new();
+                    arcs[l].run(&ends[l].0, &ends[l].1, du, n, |p, e| one.push((p, e)));
+                    let bits = |v: &[([f64; 4], f64)]| {
+                        v.iter()
+                            .map(|(p, e)| (p.map(f64::to_bits), e.to_bits()))
+                            .collect::<Vec<_>>()
+                    };
+                    assert_eq!(bits(&lanes[l]), bits(&one), "group {g}, lane {l}, ΔU {du}");
+                }
+            }
+        }
+        assert!(groups > 40, "{groups}");
+        // An arc on the lerp limit: nothing put, and false.
+        let q = [0.0, 0.0, 0.0, 1.0];
+        let mut arcs = [Arc::between(&q, &[0.0, 0.1, 0.0, 0.995]); 4];
+        arcs[2] = Arc::between(&q, &q);
+        let rows = [[0.0; 4]; 4];
+        assert!(!Arc::run_lanes(
+            &arcs,
+            &rows,
+            &rows,
+            0.1,
+            9,
+            |_, _, _| panic!("put")
+        ));
     }
 
     #[test]

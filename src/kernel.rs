@@ -12,7 +12,8 @@
 use glam::Vec4;
 
 use crate::curve::{
-    element, normalize, scale_for_stray, slerps_near_unit, Basis, Curve, Shape, Space,
+    element, normalize, scale_for_stray, slerps_near_unit, Arc, Basis, Curve, Shape, Space,
+    UNIT_KEY_STRAY,
 };
 use crate::lanes::WriteAhead;
 use crate::sampling::{du_bases, du_interior, walk_samples, Rule, Visit};
@@ -40,10 +41,25 @@ trait Kernel<const D: usize> {
             write_f32(slot, self.eval(seg, b));
         }
     }
+
+    /// Whether a ΔU bake hands this kernel [`LANES`] segments at a time
+    /// ([`Kernel::blocks`]): where filling their blocks side by side beats one by one.
+    const BLOCKS_IN_LANES: bool = false;
+
+    /// [`Kernel::block`] of segments `first..first + LANES`, segment `first + i`'s block at
+    /// `out[i * stride..]`, the same values. Floats after each block may be overwritten, up
+    /// to the next.
+    #[inline(always)]
+    fn blocks(&mut self, first: usize, bases: &[Basis], out: &mut [f32], stride: usize) {
+        for i in 0..LANES {
+            self.block(first + i, bases, &mut out[i * stride..]);
+        }
+    }
 }
 
-/// Samples a bake by frame rate evaluates side by side ([`Kernel::eval_lanes`]): four f64
-/// lanes, an AVX2 vector.
+/// Samples a bake by frame rate evaluates side by side ([`Kernel::eval_lanes`]), and
+/// segments a ΔU bake fills side by side ([`Kernel::blocks`]): four f64 lanes, an AVX2
+/// vector. (Eight segments, two vectors, were slower: more than the registers hold.)
 const LANES: usize = 4;
 
 /// The weights of `N` terms at each interior parameter of a ΔU segment, each repeated over
@@ -260,6 +276,79 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
                 normalize(&mut p);
                 put(p);
             });
+        }
+    }
+
+    /// Four segments' recurrences side by side ([`Arc::run_lanes`]), where all four turn
+    /// from unit keys and none is on the lerp limit; the others one by one. The same bits
+    /// either way.
+    const BLOCKS_IN_LANES: bool = true;
+
+    #[inline(always)]
+    fn blocks(&mut self, first: usize, bases: &[Basis], out: &mut [f32], stride: usize) {
+        let (keys, arcs) = self.curve.slerp_lanes::<D, LANES>(first);
+        let stored = &self.signs.stored[first * D..(first + LANES + 1) * D];
+        // Each segment's sign ([`stored_sign`]), whether every key is unit
+        // ([`slerps_near_unit`]), and the keys turned by their segment's sign, component by
+        // component: the same operations as one by one, lane by lane.
+        let mut sign = [0.0; LANES];
+        for l in 0..LANES {
+            let mut d = 0.0;
+            for c in 0..D {
+                d += keys[l * D + c] * stored[l * D + c];
+            }
+            sign[l] = if d < 0.0 { -1.0 } else { 1.0 };
+        }
+        let mut unit = true;
+        for key in keys.chunks_exact(D) {
+            let mut len_sq = 0.0;
+            for x in key {
+                len_sq += x * x;
+            }
+            unit &= (1.0 - len_sq).abs() < UNIT_KEY_STRAY;
+        }
+        let (mut q0, mut q1) = ([[0.0; LANES]; D], [[0.0; LANES]; D]);
+        for c in 0..D {
+            for l in 0..LANES {
+                q0[c][l] = keys[l * D + c] * sign[l];
+                q1[c][l] = keys[(l + 1) * D + c] * sign[l];
+            }
+        }
+        let ran = unit
+            && Arc::run_lanes(
+                arcs,
+                &q0,
+                &q1,
+                self.du,
+                bases.len(),
+                #[inline(always)]
+                |j, points, strays| {
+                    // Scaled and rounded a component (every lane) at a time, as vectors;
+                    // then each lane's point stored whole.
+                    let mut scale = [0.0; LANES];
+                    for l in 0..LANES {
+                        scale[l] = scale_for_stray(strays[l]);
+                    }
+                    let mut rounded = [[0.0f32; LANES]; D];
+                    for c in 0..D {
+                        for l in 0..LANES {
+                            rounded[c][l] = (points[c][l] * scale[l]) as f32;
+                        }
+                    }
+                    for l in 0..LANES {
+                        let mut point = [0.0f32; D];
+                        for (x, row) in point.iter_mut().zip(&rounded) {
+                            *x = row[l];
+                        }
+                        let at = l * stride + j * D;
+                        out[at..at + D].copy_from_slice(&point);
+                    }
+                },
+            );
+        if !ran {
+            for l in 0..LANES {
+                Kernel::<D>::block(self, first + l, bases, &mut out[l * stride..]);
+            }
         }
     }
 }
@@ -489,7 +578,7 @@ impl<'a> Target<'a> {
         match (&curve.shape, curve.keys.space) {
             (Shape::Linear, Space::Vector) => {
                 let weights = BlockWeights::new(bases, |b| [1.0 - b.u, b.u]);
-                self.fill::<D>(&mut LinearVector { values, weights }, out, exact)
+                self.fill::<D, _>(&mut LinearVector { values, weights }, out, exact)
             }
             (Shape::Hermite { outgoing, incoming }, Space::Vector) => {
                 let weights = BlockWeights::new(bases, Basis::weights);
@@ -499,7 +588,7 @@ impl<'a> Target<'a> {
                     incoming,
                     weights,
                 };
-                self.fill::<D>(&mut kernel, out, exact)
+                self.fill::<D, _>(&mut kernel, out, exact)
             }
             (Shape::Linear, Space::Quaternion) => {
                 let mut kernel = Slerp {
@@ -513,20 +602,20 @@ impl<'a> Target<'a> {
                         last: (usize::MAX, false),
                     },
                 };
-                self.fill::<D>(&mut kernel, out, exact)
+                self.fill::<D, _>(&mut kernel, out, exact)
             }
             _ => {
                 let signs = StoredSigns::new(curve, self.stored);
-                self.fill::<D>(&mut ThroughCurve { curve, signs }, out, exact)
+                self.fill::<D, _>(&mut ThroughCurve { curve, signs }, out, exact)
             }
         }
     }
 
     /// Fills `out` by `kernel` (and `exact`, by frame rate); returns the samples written.
     #[inline(always)]
-    fn fill<const D: usize>(
+    fn fill<const D: usize, K: Kernel<D>>(
         &self,
-        kernel: &mut impl Kernel<D>,
+        kernel: &mut K,
         out: &mut [f32],
         exact: impl Exact,
     ) -> usize {
@@ -550,7 +639,21 @@ impl<'a> Target<'a> {
                     // nb + 1): one block and its end key after another, nothing to check.
                     let mut at = 1;
                     let mut ahead = WriteAhead::new();
-                    for seg in 0..segments {
+                    let mut first = 0;
+                    if K::BLOCKS_IN_LANES {
+                        let stride = (nb + 1) * D;
+                        while first + LANES <= segments {
+                            ahead.up_to(out, (at + LANES * (nb + 1)) * D);
+                            kernel.blocks(first, bases, &mut out[at * D..], stride);
+                            for i in 0..LANES {
+                                let key = element::<D>(stored, first + i + 1);
+                                put::<D>(out, at + i * (nb + 1) + nb, key);
+                            }
+                            at += LANES * (nb + 1);
+                            first += LANES;
+                        }
+                    }
+                    for seg in first..segments {
                         ahead.up_to(out, (at + nb + 1) * D);
                         kernel.block(seg, bases, &mut out[at * D..]);
                         at += nb;
@@ -954,6 +1057,67 @@ mod tests {
                 let bits32 = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits32(&out), bits32(&written), "{fps} fps");
             }
+        }
+    }
+
+    #[test]
+    fn du_slerp_in_lanes_writes_what_one_by_one_writes() {
+        // Segments of every kind, at random, so that groups of four mix them: most turn a
+        // few degrees between unit keys (the lanes); the others take the lanes' fallback
+        // for their whole group: a repeated key (the lerp limit), a key 0.1 % long (not
+        // unit to f32), a turn of 1.5 rad (past the sine's first tier, under ΔU 0.1 and
+        // above). Some keys are stored on the far hemisphere (the segment's sign).
+        let mut rng = crate::rng::SplitMix64::new(11);
+        let keys = 4_004;
+        let times: Vec<f64> = (0..keys)
+            .map(|k| k as f64 / 30.0 + 0.01 * rng.next_f64())
+            .collect();
+        let (mut aligned, mut stored) = (Vec::new(), Vec::new());
+        let mut half = 0.0;
+        for k in 0..keys {
+            let kind = rng.next_u64() % 24;
+            half += match kind {
+                0 => 0.0,
+                1 => 0.75,
+                _ => 0.005 + 0.03 * rng.next_f64(),
+            };
+            let stretch = if kind == 2 { 1.001 } else { 1.0 };
+            let axis = [(0.01 * k as f64).sin(), (0.007 * k as f64).cos(), 1.0];
+            let l = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let (s, c) = f64::sin_cos(half);
+            let q = [s * axis[0] / l, s * axis[1] / l, s * axis[2] / l, c];
+            let q = q.map(|x| (x * stretch) as f32 as f64);
+            let far = if kind == 3 { -1.0 } else { 1.0 };
+            aligned.extend(q);
+            stored.extend(q.map(|x| far * x));
+        }
+        for (du, segments) in [(0.5, 4_003), (0.1, 4_003), (0.03, 1_003), (0.001, 43)] {
+            let times = &times[..=segments];
+            let curve = Curve::new(Keys::rotations(times, &aligned), Shape::Linear);
+            let rule = Rule::Du(du);
+            let times32 = sample_times(times, rule);
+            let bases = du_bases(du);
+            let nb = bases.len();
+            assert_eq!(times32.len(), 1 + segments * (nb + 1), "every block whole");
+            let mut in_lanes = vec![f32::NAN; times32.len() * 4];
+            bake_values(&curve, rule, &stored, &times32, &mut in_lanes);
+            let mut kernel = Slerp {
+                curve: &curve,
+                signs: StoredSigns::new(&curve, &stored),
+                du,
+                unit: UnitKeys {
+                    last: (usize::MAX, false),
+                },
+            };
+            let mut one_by_one = vec![f32::NAN; in_lanes.len()];
+            put::<4>(&mut one_by_one, 0, element::<4>(&stored, 0));
+            for seg in 0..segments {
+                let at = 1 + seg * (nb + 1);
+                Kernel::<4>::block(&mut kernel, seg, &bases, &mut one_by_one[at * 4..]);
+                put::<4>(&mut one_by_one, at + nb, element::<4>(&stored, seg + 1));
+            }
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&in_lanes), bits(&one_by_one), "ΔU {du}");
         }
     }
 
