@@ -368,11 +368,8 @@ pub(crate) fn slerps_near_unit<const D: usize>(q: &[f64; D]) -> bool {
     for x in q {
         len_sq += x * x;
     }
-    (1.0 - len_sq).abs() < UNIT_KEY_STRAY
+    (1.0 - len_sq).abs() < 5e-7
 }
-
-/// The stray from unit length, 1 − |q|², within which [`slerps_near_unit`] holds.
-pub(crate) const UNIT_KEY_STRAY: f64 = 5e-7;
 
 /// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
 /// through x⁹ below 0.125 rad and through x¹⁵ above, each leaving a remainder below f64's

@@ -13,7 +13,6 @@ use glam::Vec4;
 
 use crate::curve::{
     element, normalize, scale_for_stray, slerps_near_unit, Arc, Basis, Curve, Shape, Space,
-    UNIT_KEY_STRAY,
 };
 use crate::lanes::WriteAhead;
 use crate::sampling::{du_bases, du_interior, walk_samples, Rule, Visit};
@@ -287,26 +286,13 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
     #[inline(always)]
     fn blocks(&mut self, first: usize, bases: &[Basis], out: &mut [f32], stride: usize) {
         let (keys, arcs) = self.curve.slerp_lanes::<D, LANES>(first);
-        let stored = &self.signs.stored[first * D..(first + LANES + 1) * D];
-        // Each segment's sign ([`stored_sign`]), whether every key is unit
-        // ([`slerps_near_unit`]), and the keys turned by their segment's sign, component by
-        // component: the same operations as one by one, lane by lane.
+        // Each segment's sign, whether every key is unit, and the keys turned by their
+        // segment's sign, component by component.
         let mut sign = [0.0; LANES];
-        for l in 0..LANES {
-            let mut d = 0.0;
-            for c in 0..D {
-                d += keys[l * D + c] * stored[l * D + c];
-            }
-            sign[l] = if d < 0.0 { -1.0 } else { 1.0 };
+        for (l, sign) in sign.iter_mut().enumerate() {
+            *sign = stored_sign::<D>(self.curve, self.signs.stored, first + l);
         }
-        let mut unit = true;
-        for key in keys.chunks_exact(D) {
-            let mut len_sq = 0.0;
-            for x in key {
-                len_sq += x * x;
-            }
-            unit &= (1.0 - len_sq).abs() < UNIT_KEY_STRAY;
-        }
+        let unit = (0..=LANES).all(|k| slerps_near_unit(&element::<D>(keys, k)));
         let (mut q0, mut q1) = ([[0.0; LANES]; D], [[0.0; LANES]; D]);
         for c in 0..D {
             for l in 0..LANES {
