@@ -800,13 +800,14 @@ impl Arc {
         }
         let (mut half, mut sin_step) = ([0.0; L], [0.0; L]);
         if angle.iter().all(|&a| du * a <= SMALL_ANGLE) {
-            // `sin` takes its first tier in every lane: the same, free of branches.
-            let (mut half_step, mut step) = ([0.0; L], [0.0; L]);
+            // `sin` takes its first tier in every lane: the same, free of branches. (One
+            // call a loop, so that each runs as vectors.)
             for l in 0..L {
-                half_step[l] = 0.5 * du * angle[l];
-                step[l] = du * angle[l];
+                half[l] = sin_small(0.5 * du * angle[l]);
             }
-            (half, sin_step) = (sin_small_lanes(&half_step), sin_small_lanes(&step));
+            for l in 0..L {
+                sin_step[l] = sin_small(du * angle[l]);
+            }
         } else {
             for l in 0..L {
                 half[l] = sin(0.5 * du * angle[l]);
@@ -947,29 +948,6 @@ fn dot<const D: usize>(v: &[f64; D], w: &[f64; D]) -> f64 {
         odd += v[c] * w[c];
     }
     even + odd
-}
-
-/// [`sin_small`] of every lane, step by step across the lanes (so that they run as
-/// vectors), in its order.
-#[inline(always)]
-fn sin_small_lanes<const L: usize>(x: &[f64; L]) -> [f64; L] {
-    let (mut x2, mut p, mut sum) = ([0.0; L], [0.0; L], [0.0; L]);
-    for l in 0..L {
-        x2[l] = x[l] * x[l];
-    }
-    for l in 0..L {
-        p[l] = -1.0 / 5_040.0 + x2[l] * (1.0 / 362_880.0);
-    }
-    for l in 0..L {
-        p[l] = 1.0 / 120.0 + x2[l] * p[l];
-    }
-    for l in 0..L {
-        p[l] = -1.0 / 6.0 + x2[l] * p[l];
-    }
-    for l in 0..L {
-        sum[l] = x[l] + x[l] * x2[l] * p[l];
-    }
-    sum
 }
 
 /// [`dot`] of every lane of `v` and `w` (component by component, each a row of lanes), in
