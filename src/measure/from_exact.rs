@@ -84,12 +84,10 @@ fn kinds_of(
         k
     };
     let mut kinds = vec![Interval::Plain; n];
-    let mut keyed: Vec<(usize, usize)> = Vec::new();
-    let mut starts = Vec::with_capacity(key_times.len());
-    for (j, &key_time) in key_times.iter().enumerate() {
+    let mut keyed: Vec<(usize, usize)> = Vec::with_capacity(key_times.len());
+    for (j, &key_time) in key_times.iter().enumerate().skip(1) {
         let k = first_at(key_time);
-        starts.push(k);
-        let inside = j > 0 && k > 0 && k < n && time(k) > key_time;
+        let inside = k > 0 && k < n && time(k) > key_time;
         if inside && kinds[k] == Interval::Plain {
             kinds[k] = Interval::Keyed;
             keyed.push((k, j));
@@ -99,11 +97,15 @@ fn kinds_of(
     for seg in 0..=last_seg {
         if !fits(seg) {
             // Every interval that touches the segment (one more at either end, to be sure).
-            let from = if seg == 0 { 1 } else { starts[seg].max(1) };
+            let from = if seg == 0 {
+                1
+            } else {
+                first_at(key_times[seg]).max(1)
+            };
             let to = if seg == last_seg {
                 n - 1
             } else {
-                starts[seg + 1].min(n - 1)
+                first_at(key_times[seg + 1]).min(n - 1)
             };
             if from <= to {
                 kinds[from..=to].fill(Interval::Walk);
@@ -182,7 +184,7 @@ fn add_chunks<const D: usize, M: Metric<D>>(
         let last = (first + CHUNK - 1).min(n - 1);
         arrays.measure::<M>(samples, exact, first - 1, last);
         let times = &samples.times[first - 1..=last];
-        left |= sums.add::<D, M>(&arrays, times, &mut intervals.kinds[first..=last]);
+        left |= sums.add::<D, M>(&arrays, &mut intervals.kinds[first..=last]);
         let in_chunk = keyed.partition_point(|&(k, _)| k <= last);
         for &(k, key) in &keyed[..in_chunk] {
             let kind = &mut intervals.kinds[k];
@@ -278,6 +280,7 @@ fn add_piece<const D: usize, M: Metric<D>>(acc: &mut Accumulator, x: &End<D>, y:
 struct Arrays<const D: usize> {
     /// How many samples the arrays hold.
     len: usize,
+    time: [f64; SPAN],
     played: [[f64; SPAN]; D],
     curve: [[f64; SPAN]; D],
     /// The squared error at each sample.
@@ -292,6 +295,7 @@ impl<const D: usize> Arrays<D> {
     fn new() -> Self {
         Arrays {
             len: 0,
+            time: [0.0; SPAN],
             played: [[0.0; SPAN]; D],
             curve: [[0.0; SPAN]; D],
             at_sample: [0.0; SPAN],
@@ -311,9 +315,10 @@ impl<const D: usize> Arrays<D> {
     }
 
     /// Takes samples `from..=to` and measures them. Every loop but the two that replace
-    /// stand-ins runs over the whole arrays, a count known when compiled (so that it runs
-    /// without bounds checks, as vectors); what lies past `len` (zeros, or the last chunk's
-    /// samples) is never summed.
+    /// stand-ins (and, in the last chunk, the one that takes the samples) runs over the
+    /// whole arrays, a count known when compiled (so that it runs without bounds checks, as
+    /// vectors); what lies past `len` (zeros, or an earlier chunk's samples) is never
+    /// summed.
     #[inline(always)]
     fn measure<M: Metric<D>>(
         &mut self,
@@ -325,19 +330,34 @@ impl<const D: usize> Arrays<D> {
         self.len = to - from + 1;
         let played = &samples.values[from * D..(to + 1) * D];
         let curve = &exact[from * D..(to + 1) * D];
-        let taken = played
-            .chunks_exact(D)
-            .zip(curve.chunks_exact(D))
-            .zip(0..SPAN);
-        for ((played, curve), j) in taken {
+        let times = &samples.times[from..=to];
+        // Takes sample j and measures it.
+        #[inline(always)]
+        fn take<const D: usize, M: Metric<D>>(
+            arrays: &mut Arrays<D>,
+            (times, played, curve): (&[f32], &[f32], &[f64]),
+            j: usize,
+        ) {
+            let p: [f64; D] = std::array::from_fn(|c| played[j * D + c] as f64);
+            let q: [f64; D] = std::array::from_fn(|c| curve[j * D + c]);
+            arrays.time[j] = times[j] as f64;
             for c in 0..D {
-                self.played[c][j] = played[c] as f64;
-                self.curve[c][j] = curve[c];
+                arrays.played[c][j] = p[c];
+                arrays.curve[c][j] = q[c];
             }
+            arrays.at_sample[j] = M::squared(&p, &q);
+            arrays.measurable[j] = M::measurable(&p);
         }
-        for j in 0..SPAN {
-            self.at_sample[j] = M::squared(&self.played(j), &self.curve(j));
-            self.measurable[j] = M::measurable(&self.played(j));
+        if self.len == SPAN {
+            // A whole chunk (all but the last): a count known when compiled.
+            let taken = (&times[..SPAN], &played[..SPAN * D], &curve[..SPAN * D]);
+            for j in 0..SPAN {
+                take::<D, M>(self, taken, j);
+            }
+        } else {
+            for j in 0..self.len {
+                take::<D, M>(self, (times, played, curve), j);
+            }
         }
         for j in 1..SPAN {
             self.at_middle[j] = M::middle(
@@ -371,9 +391,10 @@ impl<const D: usize> Arrays<D> {
 /// chunk's parts (kept from chunk to chunk, so that they are not zeroed for every one).
 struct Sums {
     lanes: LaneSums,
-    /// Whether each interval of the chunk is summed.
+    /// Whether each interval of the chunk is plain, and whether it is summed.
+    plain: [bool; SPAN],
     take: [bool; SPAN],
-    /// Each interval's duration, then the part of it summed.
+    /// The part of each interval's duration summed.
     dt: [f64; SPAN],
     part_max_sq: [f64; SPAN],
     part_integral_sq: [f64; SPAN],
@@ -383,6 +404,7 @@ impl Default for Sums {
     fn default() -> Self {
         Sums {
             lanes: LaneSums::default(),
+            plain: [false; SPAN],
             take: [false; SPAN],
             dt: [0.0; SPAN],
             part_max_sq: [0.0; SPAN],
@@ -402,43 +424,54 @@ impl Sums {
     fn add<const D: usize, M: Metric<D>>(
         &mut self,
         arrays: &Arrays<D>,
-        times: &[f32],
         kinds: &mut [Interval],
     ) -> bool {
-        debug_assert!(times.len() == arrays.len && kinds.len() == arrays.len - 1);
-        let mut left = false;
+        debug_assert!(kinds.len() == arrays.len - 1);
         // Interval j ends at sample j of the arrays; none past the chunk's end is taken.
-        let (take, dt) = (&mut self.take, &mut self.dt);
-        for ((kind, pair), j) in kinds.iter_mut().zip(times.windows(2)).zip(1..SPAN) {
-            // (`&`, not `&&`: no branch on kinds that follow no pattern.)
-            let measurable = arrays.measurable[j - 1] & arrays.measurable[j];
-            let plain = *kind == Interval::Plain;
-            if plain & !measurable {
-                *kind = Interval::Walk;
-                left = true;
-            }
-            take[j] = plain & measurable;
-            dt[j] = pair[1] as f64 - pair[0] as f64;
+        // Every loop is of a count known when compiled, and free of branches, so that it
+        // runs as vectors; only an interval whose samples cannot be measured (rare: slerp
+        // from samples that are not unit) takes a second look.
+        let plain = &mut self.plain;
+        for (plain, kind) in plain[1..].iter_mut().zip(kinds.iter()) {
+            *plain = *kind == Interval::Plain;
         }
-        take[kinds.len() + 1..].fill(false);
-        // Each interval's part, then the parts summed four lanes at a time: both loops of
-        // a count known when compiled, and free of branches, so they run as vectors.
-        let (max_sq, integral_sq) = (&mut self.part_max_sq, &mut self.part_integral_sq);
+        plain[kinds.len() + 1..].fill(false);
+        let mut unmeasurable = false;
+        let intervals = arrays.measurable.windows(2).zip(&plain[1..]);
+        for ((ends, &plain), take) in intervals.zip(&mut self.take[1..]) {
+            let measurable = ends[0] & ends[1];
+            unmeasurable |= plain & !measurable;
+            *take = plain & measurable;
+        }
+        if unmeasurable {
+            for (kind, j) in kinds.iter_mut().zip(1..) {
+                if !self.take[j] && *kind == Interval::Plain {
+                    *kind = Interval::Walk;
+                }
+            }
+        }
+        // Each interval's part, then the parts summed four lanes at a time.
+        let (max_sq, integral_sq, dt) = (
+            &mut self.part_max_sq,
+            &mut self.part_integral_sq,
+            &mut self.dt,
+        );
         for j in 1..SPAN {
+            let duration = arrays.time[j] - arrays.time[j - 1];
             let (max, integral) = super::three_squared(
-                dt[j],
+                duration,
                 arrays.at_sample[j - 1],
                 arrays.at_middle[j],
                 arrays.at_sample[j],
                 M::MAY_BEND,
             );
-            let weight = if take[j] { 1.0 } else { 0.0 };
+            let weight = if self.take[j] { 1.0 } else { 0.0 };
             max_sq[j] = weight * max;
             integral_sq[j] = weight * integral;
-            dt[j] *= weight;
+            dt[j] = weight * duration;
         }
         self.lanes.add(&max_sq[1..], &integral_sq[1..], &dt[1..]);
-        left
+        unmeasurable
     }
 }
 
