@@ -72,7 +72,7 @@ for keys in $sizes; do
       "$(awk -v a="${!mem_var}" -v b="$gltfpack_mem" 'BEGIN {print a / b}')" \
       "$(($(stat -c %s "$in") / 1000000))"
   done
-  # The floor's memory is its 4 MiB buffer: only its time compares.
+  # The floor's memory is mostly the mapping of its source: only its time compares.
   printf '%-8s %-16s %12.2fx %12s   (output %s MB)\n' "$keys" "floor/gltfpack" \
     "$(awk -v a="$floor_wall" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" "" \
     "$(($(stat -c %s "$tmp/ours.glb") / 1000000))"

@@ -1,13 +1,13 @@
 //! Writes the bytes of SRC to DST as `gltf-resample resample` writes an output, and nothing
 //! else: with the same writer ([`gltf_resample::atomic::Staged`]: a temporary file next to
-//! DST, its data synced in the background as it grows, `fsync`, renamed over DST), from
-//! SRC read 4 MiB at a time. What it takes is the least a run that leaves those bytes
-//! durably on disk pays on this machine (`bench/compare.sh`'s `floor`), plus one copy of
-//! them from the page cache.
+//! DST, its data synced in the background as it grows, `fsync`, renamed over DST), 4 MiB at
+//! a time from SRC mapped, not read, so that the only copy of the bytes is the writer's own,
+//! as in a run (whose bytes are computed in memory). What it takes is the least a run that
+//! leaves those bytes durably on disk pays on this machine (`bench/compare.sh`'s `floor`).
 //!
 //!   cargo run --release --example write_floor -- SRC DST
 
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::Path;
 
 fn main() -> anyhow::Result<()> {
@@ -16,16 +16,14 @@ fn main() -> anyhow::Result<()> {
         anyhow::bail!("usage: write_floor SRC DST");
     };
     let dst = Path::new(dst);
-    let mut input = std::fs::File::open(src)?;
+    let input = std::fs::File::open(src)?;
+    // SAFETY: read-only and private; nothing else writes SRC while this runs (compare.sh
+    // hands it the last run's output).
+    let source = unsafe { memmap2::MmapOptions::new().populate().map(&input)? };
     let mut staged = gltf_resample::atomic::Staged::default();
     let mut output = staged.create(dst)?;
-    let mut piece = vec![0u8; 4 << 20];
-    loop {
-        let n = input.read(&mut piece)?;
-        if n == 0 {
-            break;
-        }
-        output.write_all(&piece[..n])?;
+    for piece in source.chunks(4 << 20) {
+        output.write_all(piece)?;
     }
     staged.finish(dst, output)?;
     staged.commit()?;
