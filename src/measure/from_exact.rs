@@ -280,6 +280,7 @@ fn add_piece<const D: usize, M: Metric<D>>(acc: &mut Accumulator, x: &End<D>, y:
 struct Arrays<const D: usize> {
     /// How many samples the arrays hold.
     len: usize,
+    /// Each sample's time, its played value and the curve's, one array per component.
     time: [f64; SPAN],
     played: [[f64; SPAN]; D],
     curve: [[f64; SPAN]; D],
