@@ -183,7 +183,6 @@ fn add_chunks<const D: usize, M: Metric<D>>(
     while first < n {
         let last = (first + CHUNK - 1).min(n - 1);
         arrays.measure::<M>(samples, exact, first - 1, last);
-        let times = &samples.times[first - 1..=last];
         left |= sums.add::<D, M>(&arrays, &mut intervals.kinds[first..=last]);
         let in_chunk = keyed.partition_point(|&(k, _)| k <= last);
         for &(k, key) in &keyed[..in_chunk] {
@@ -192,19 +191,19 @@ fn add_chunks<const D: usize, M: Metric<D>>(
                 continue;
             }
             let j = k - (first - 1);
-            if lanes.takes(&arrays, times, j, (keys, key)) {
-                lanes.push(&arrays, times, j, (keys, key));
+            if lanes.takes(&arrays, j, (keys, key)) {
+                lanes.push(&arrays, j, (keys, key));
                 if lanes.len == KEYED {
-                    lanes.add::<M>(&mut pieces, &arrays, times, keys);
+                    lanes.add::<M>(&mut pieces, &arrays, keys);
                 }
-            } else if !add_keyed::<D, M>(&mut pieces, &arrays, times, j, (keys, key)) {
+            } else if !add_keyed::<D, M>(&mut pieces, &arrays, j, (keys, key)) {
                 *kind = Interval::Walk;
                 left = true;
             }
         }
         // (Before the arrays take the next chunk: the lanes measure some intervals one by
         // one, from the arrays.)
-        lanes.add::<M>(&mut pieces, &arrays, times, keys);
+        lanes.add::<M>(&mut pieces, &arrays, keys);
         keyed = &keyed[in_chunk..];
         first = last + 1;
     }
@@ -223,14 +222,13 @@ struct End<const D: usize> {
     err: f64,
 }
 
-/// Adds the keyed interval ending at sample `j` of `arrays` (`times` from sample 0), whose
+/// Adds the keyed interval ending at sample `j` of `arrays`, whose
 /// first key inside is `key` of `keys`, as its pieces between samples and keys. Returns
 /// false, adding nothing, if `M` cannot measure its samples.
 #[inline(always)]
 fn add_keyed<const D: usize, M: Metric<D>>(
     acc: &mut Accumulator,
     arrays: &Arrays<D>,
-    times: &[f32],
     j: usize,
     (keys, mut key): (&Keys<'_>, usize),
 ) -> bool {
@@ -238,7 +236,7 @@ fn add_keyed<const D: usize, M: Metric<D>>(
         return false;
     }
     let end_at = |j: usize| End {
-        t: times[j] as f64,
+        t: arrays.time[j],
         played: arrays.played(j),
         curve: arrays.curve(j),
         err: arrays.at_sample[j],
@@ -418,9 +416,8 @@ impl Default for Sums {
 const LANES: usize = 4;
 
 impl Sums {
-    /// Adds the plain intervals ending at samples 1.. of `arrays` (`times` their times,
-    /// from sample 0; `kinds` theirs), and hands to the walk those whose samples are not
-    /// measurable. Returns whether it did.
+    /// Adds the plain intervals ending at samples 1.. of `arrays` (`kinds` their kinds), and
+    /// hands to the walk those whose samples are not measurable. Returns whether it did.
     #[inline(always)]
     fn add<const D: usize, M: Metric<D>>(
         &mut self,
@@ -573,29 +570,17 @@ impl<const D: usize> KeyedLanes<D> {
     /// Whether the lanes take the keyed interval ending at sample `j` of `arrays` (whose
     /// first key inside is `key`): if it holds only that key and its samples are measurable.
     #[inline(always)]
-    fn takes(
-        &self,
-        arrays: &Arrays<D>,
-        times: &[f32],
-        j: usize,
-        (keys, key): (&Keys<'_>, usize),
-    ) -> bool {
+    fn takes(&self, arrays: &Arrays<D>, j: usize, (keys, key): (&Keys<'_>, usize)) -> bool {
         let alone = keys
             .times
             .get(key + 1)
-            .is_none_or(|&next| next >= times[j] as f64);
+            .is_none_or(|&next| next >= arrays.time[j]);
         alone && arrays.measurable[j - 1] && arrays.measurable[j]
     }
 
     /// Takes the keyed interval ending at sample `j` of `arrays` into the next lane.
     #[inline(always)]
-    fn push(
-        &mut self,
-        arrays: &Arrays<D>,
-        times: &[f32],
-        j: usize,
-        (keys, key): (&Keys<'_>, usize),
-    ) {
+    fn push(&mut self, arrays: &Arrays<D>, j: usize, (keys, key): (&Keys<'_>, usize)) {
         let i = self.len;
         let value = element::<D>(keys.values, key);
         for (c, v) in value.into_iter().enumerate() {
@@ -605,7 +590,7 @@ impl<const D: usize> KeyedLanes<D> {
             self.curve1[c][i] = arrays.curve[c][j];
             self.key[c][i] = v;
         }
-        let (t0, t, t1) = (times[j - 1] as f64, keys.times[key], times[j] as f64);
+        let (t0, t, t1) = (arrays.time[j - 1], keys.times[key], arrays.time[j]);
         self.fraction[i] = fraction(t, t0, t1);
         self.before[i] = t - t0;
         self.after[i] = t1 - t;
@@ -619,13 +604,7 @@ impl<const D: usize> KeyedLanes<D> {
     /// cannot measure go to [`add_keyed`], into `pieces`, from `arrays` (still the chunk
     /// they were taken from).
     #[inline(always)]
-    fn add<M: Metric<D>>(
-        &mut self,
-        pieces: &mut Accumulator,
-        arrays: &Arrays<D>,
-        times: &[f32],
-        keys: &Keys<'_>,
-    ) {
+    fn add<M: Metric<D>>(&mut self, pieces: &mut Accumulator, arrays: &Arrays<D>, keys: &Keys<'_>) {
         if self.len == 0 {
             return;
         }
@@ -667,7 +646,7 @@ impl<const D: usize> KeyedLanes<D> {
             .zip(&measured)
             .filter(|(_, &measured)| !measured)
         {
-            let added = add_keyed::<D, M>(pieces, arrays, times, j, (keys, key));
+            let added = add_keyed::<D, M>(pieces, arrays, j, (keys, key));
             debug_assert!(added, "the lanes take measurable samples only");
         }
         self.len = 0;
