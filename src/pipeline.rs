@@ -402,7 +402,7 @@ fn intern(times: &mut Vec<Vec<f32>>, by_hash: &mut HashMap<u64, Vec<usize>>, t: 
 
 /// Values in one batch: channels are baked a batch at a time, in parallel, and the next
 /// batch is baked while this one is written, so memory holds about three batches of f32
-/// values besides the input.
+/// values besides the input (and at most one more in buffers kept for reuse, [`Recycled`]).
 const BATCH_VALUES: usize = 2 << 20;
 
 /// The baked channels in batches of about [`BATCH_VALUES`] values, in order.
@@ -423,6 +423,42 @@ fn batches(plan: &Plan) -> Vec<std::ops::Range<usize>> {
 }
 
 type Baked = Result<Vec<(ChannelReport, Vec<f32>)>>;
+
+/// The value buffers of channels already written, for the next channels' bakes: a buffer
+/// taken again needs no zeroing (the bake overwrites every value), where a new one is
+/// zeroed when allocated, a pass over its memory that the bake then repeats. It holds up to
+/// [`BATCH_VALUES`] values: about the batch being written, which would be freed otherwise.
+#[derive(Default)]
+struct Recycled(std::sync::Mutex<Vec<Vec<f32>>>);
+
+impl Recycled {
+    /// A buffer of `len` values, their contents left from an earlier channel (or zero).
+    fn take(&self, len: usize) -> Vec<f32> {
+        let found = {
+            let mut held = self.0.lock().unwrap_or_else(|e| e.into_inner());
+            let fits = held.iter().position(|v| v.capacity() >= len);
+            fits.map(|i| held.swap_remove(i))
+        };
+        match found {
+            Some(mut v) => {
+                // Shortened, or lengthened within its capacity (the new tail zeroed).
+                v.resize(len, 0.0);
+                v
+            }
+            None => vec![0.0; len],
+        }
+    }
+
+    /// Keeps `v` for a later [`Recycled::take`], if the buffers held stay within
+    /// [`BATCH_VALUES`] values.
+    fn give(&self, v: Vec<f32>) {
+        let mut held = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        let kept: usize = held.iter().map(Vec::capacity).sum();
+        if kept + v.capacity() <= BATCH_VALUES {
+            held.push(v);
+        }
+    }
+}
 
 /// The results of channels worked on in parallel, or the error of the first channel (in
 /// document order) that failed: the same error on every run, whichever thread met its
@@ -447,11 +483,12 @@ fn stream(
         Some(bin) => bin,
         None => main,
     };
+    let recycled = Recycled::default();
     let bake = |range: std::ops::Range<usize>| -> Baked {
         in_order(
             plan.baked[range]
                 .par_iter()
-                .map(|p| bake_channel(asset, p, &plan.times[p.times], options))
+                .map(|p| bake_channel(asset, p, &plan.times[p.times], options, &recycled))
                 .collect(),
         )
     };
@@ -494,7 +531,9 @@ fn stream(
                 }
             }
             let v = pending.pop_front().expect("a batch holds a channel");
-            write::write_f32s(out, &v).map_err(|e| Error::io(&asset.path, e))
+            let written = write::write_f32s(out, &v).map_err(|e| Error::io(&asset.path, e));
+            recycled.give(v);
+            written
         };
         plan.layout
             .write_bin(asset, &plan.times, out, &mut values)?;
@@ -598,14 +637,16 @@ fn invalid_interpolation(asset: &Asset, location: &Location) -> Interpolation {
 }
 
 /// Bakes one planned channel at `times`: reads it again, fits the method, fills its values
-/// and measures both errors. Returns the report's row and the values.
+/// (in a buffer from `recycled`) and measures both errors. Returns the report's row and the
+/// values.
 fn bake_channel(
     asset: &Asset,
     planned: &Planned,
     times: &[f32],
     options: &Options,
+    recycled: &Recycled,
 ) -> Result<(ChannelReport, Vec<f32>)> {
-    let track = track::read(asset, planned.location.clone())?;
+    let track = track::read_checked(asset, planned.location.clone())?;
     debug_assert_eq!((track.len(), track.dim), (planned.keys, planned.dim));
     if track.interpolation == Interpolation::Step {
         // Whatever `--method` says, the curve is the source's own, so the report names
@@ -640,7 +681,7 @@ fn bake_channel(
     };
     let input = Input::from_track(&fitted, ends);
     let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
-    let mut values = vec![0.0; times.len() * track.dim];
+    let mut values = recycled.take(times.len() * track.dim);
     let path = track.location.path;
     let baking_error = if options.measure {
         bake_and_measure(&curve, options.rule, &track, times, &mut values)
