@@ -223,17 +223,31 @@ pub fn channels(asset: &Asset) -> impl Iterator<Item = Location> + '_ {
 /// float key times that are finite and strictly increasing, finite values, and an output
 /// count that matches the input count.
 pub fn read(asset: &Asset, location: Location) -> Result<Track> {
-    read_inner(asset, &location, true).map_err(|e| e.at(&location))
+    read_inner(asset, &location, true, true).map_err(|e| e.at(&location))
+}
+
+/// [`read`] of a channel that [`check`] has passed, in the same asset: the same track, its
+/// key times and values not looked over for a non-finite float or a time out of order a
+/// second time (on a big asset, a pass over every input float).
+pub fn read_checked(asset: &Asset, location: Location) -> Result<Track> {
+    read_inner(asset, &location, true, false).map_err(|e| e.at(&location))
 }
 
 /// [`read`], every check made, but the values kept only for a STEP channel: what planning
 /// a run needs (the times, the counts, and a STEP channel's values, on which its baked
 /// times depend), without widening every value to f64 only to drop it.
 pub fn check(asset: &Asset, location: Location) -> Result<Track> {
-    read_inner(asset, &location, false).map_err(|e| e.at(&location))
+    read_inner(asset, &location, false, true).map_err(|e| e.at(&location))
 }
 
-fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<Track> {
+/// Reads a track, its values widened only if `keep_values` (or STEP), its floats checked
+/// (finite, times increasing) only if `verify`.
+fn read_inner(
+    asset: &Asset,
+    location: &Location,
+    keep_values: bool,
+    verify: bool,
+) -> Result<Track> {
     let sampler = &asset.root.animations[location.animation].samplers[location.sampler];
     let interpolation = match sampler.interpolation {
         Checked::Valid(JsonInterpolation::Linear) => Interpolation::Linear,
@@ -253,11 +267,17 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
     if times.is_empty() {
         return Err(Error::invalid("has no keys").at(format!("accessor {input_index}")));
     }
-    if let Some(k) = first_failing(times.iter(), |t| t.is_finite()) {
+    if let Some(k) = verify
+        .then(|| first_failing(times.iter(), |t| t.is_finite()))
+        .flatten()
+    {
         return Err(Error::invalid(format!("key time {k} is not finite"))
             .at(format!("accessor {input_index}")));
     }
-    if let Some(k) = first_failing(times.windows(2), |w| w[1] > w[0]) {
+    if let Some(k) = verify
+        .then(|| first_failing(times.windows(2), |w| w[1] > w[0]))
+        .flatten()
+    {
         return Err(Error::invalid(format!(
             "key times must increase: key {} is at {} s, key {} at {} s",
             k,
@@ -307,7 +327,10 @@ fn read_inner(asset: &Asset, location: &Location, keep_values: bool) -> Result<T
             floats / (n * per_key)
         }
     };
-    if let Some(k) = first_failing(output.values.iter(), |v| v.is_finite()) {
+    if let Some(k) = verify
+        .then(|| first_failing(output.values.iter(), |v| v.is_finite()))
+        .flatten()
+    {
         return Err(Error::invalid(format!(
             "value {} of key {} is not finite",
             k % dim,
