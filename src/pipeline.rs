@@ -808,4 +808,33 @@ mod tests {
         );
         assert!(container_for(FsPath::new("x.obj")).is_err());
     }
+
+    #[test]
+    fn recycled_buffers_are_reused_within_their_capacity_and_bounded() {
+        let recycled = Recycled::default();
+        let first = recycled.take(1000);
+        assert_eq!(first, vec![0.0; 1000]);
+        let mut given = first;
+        given.fill(7.0);
+        let at = given.as_ptr();
+        recycled.give(given);
+        // Shorter: the same memory, its old values left for the bake to overwrite.
+        let again = recycled.take(600);
+        assert_eq!((again.len(), again.as_ptr()), (600, at));
+        assert!(again.iter().all(|&v| v == 7.0));
+        recycled.give(again);
+        // Longer than any held: a new, zeroed buffer, the held one kept.
+        let big = recycled.take(5000);
+        assert!(big.iter().all(|&v| v == 0.0) && big.as_ptr() != at);
+        // Within the capacity: the tail past the old length zeroed.
+        let grown = recycled.take(900);
+        assert_eq!(grown.as_ptr(), at);
+        assert!(grown[..600].iter().all(|&v| v == 7.0) && grown[600..].iter().all(|&v| v == 0.0));
+        // No more than a batch of values is held.
+        recycled.give(vec![0.0; BATCH_VALUES]);
+        recycled.give(grown);
+        let held: usize = recycled.0.lock().unwrap().iter().map(Vec::capacity).sum();
+        assert!(held <= BATCH_VALUES, "{held}");
+        drop(big);
+    }
 }
