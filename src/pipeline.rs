@@ -184,19 +184,18 @@ fn outputs_for(output: &FsPath) -> Result<(Container, Option<PathBuf>)> {
 
 /// Resamples an asset already loaded, in memory, for an output at `output` (which names the
 /// files and picks the container): the report and the files' bytes, nothing written. The
-/// entry point for callers that hold the bytes themselves (the fuzz target, a server).
+/// entry point for callers that hold the bytes themselves (a server). The output is held
+/// whole: [`run_asset_into`] streams it instead.
 pub fn run_asset(
     asset: &Asset,
     output: &FsPath,
     options: &Options,
 ) -> Result<(Report, Vec<OutputFile>)> {
-    let (container, bin_path) = outputs_for(output)?;
-    let plan = Plan::new(asset, &container, options)?;
+    let (_, bin_path) = outputs_for(output)?;
     let mut main = Vec::new();
     let mut bin = bin_path.as_ref().map(|_| Vec::new());
     let bin_out = bin.as_mut().map(|b| b as &mut dyn Write);
-    let rows = stream(asset, &plan, options, &mut main, bin_out)?;
-    let report = plan.report(asset, output, options, rows);
+    let report = run_asset_into(asset, output, options, &mut main, bin_out)?;
     let mut files = vec![OutputFile {
         path: output.to_path_buf(),
         bytes: main,
@@ -205,6 +204,29 @@ pub fn run_asset(
         files.push(OutputFile { path, bytes });
     }
     Ok((report, files))
+}
+
+/// [`run_asset`], the output's bytes streamed into `main` (the `.glb`, or the `.gltf`'s
+/// JSON) and `bin` (the `.gltf`'s buffer, which it needs: `None` for a `.glb`) as they are
+/// baked, so that memory holds a few batches of values whatever the output's size. Returns
+/// the report. On an error, what was written is incomplete.
+pub fn run_asset_into(
+    asset: &Asset,
+    output: &FsPath,
+    options: &Options,
+    main: &mut dyn Write,
+    bin: Option<&mut dyn Write>,
+) -> Result<Report> {
+    let (container, bin_path) = outputs_for(output)?;
+    if bin_path.is_some() != bin.is_some() {
+        return Err(Error::request(format!(
+            "{}: a .gltf output needs a writer for its .bin, a .glb none",
+            output.display()
+        )));
+    }
+    let plan = Plan::new(asset, &container, options)?;
+    let rows = stream(asset, &plan, options, main, bin)?;
+    Ok(plan.report(asset, output, options, rows))
 }
 
 /// A channel to bake, read and checked.
@@ -836,5 +858,48 @@ mod tests {
         let held: usize = recycled.0.lock().unwrap().iter().map(Vec::capacity).sum();
         assert!(held <= BATCH_VALUES, "{held}");
         drop(big);
+    }
+
+    #[test]
+    fn run_asset_into_streams_what_run_asset_holds() {
+        let path = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("testdata/BoxAnimated.gltf");
+        let asset = Asset::open(&path).unwrap();
+        let options = Options {
+            method: crate::methods::by_name("cm").unwrap(),
+            rule: Rule::Fps(60.0),
+            paths: Path::ALL.to_vec(),
+            ends: Ends::Auto,
+            steps: Steps::Bake,
+            skip_invalid: false,
+            measure: true,
+        };
+        for out in ["out.glb", "out.gltf"] {
+            let (report, files) = run_asset(&asset, FsPath::new(out), &options).unwrap();
+            let (mut main, mut bin) = (Vec::new(), Vec::new());
+            let bin_out = out.ends_with(".gltf").then_some(&mut bin as &mut dyn Write);
+            let streamed =
+                run_asset_into(&asset, FsPath::new(out), &options, &mut main, bin_out).unwrap();
+            assert_eq!(files[0].bytes, main, "{out}");
+            if out.ends_with(".gltf") {
+                assert_eq!(files[1].bytes, bin);
+            }
+            assert_eq!(
+                serde_json::to_string(&report).unwrap(),
+                serde_json::to_string(&streamed).unwrap()
+            );
+        }
+        // A .gltf needs somewhere for its .bin; a .glb has none.
+        let mut main = Vec::new();
+        let gltf = run_asset_into(&asset, FsPath::new("o.gltf"), &options, &mut main, None);
+        assert!(gltf.is_err());
+        let mut bin = Vec::new();
+        let glb = run_asset_into(
+            &asset,
+            FsPath::new("o.glb"),
+            &options,
+            &mut main,
+            Some(&mut bin),
+        );
+        assert!(glb.is_err());
     }
 }

@@ -4,7 +4,7 @@
 
 use gltf_resample::load::Asset;
 use gltf_resample::methods::{by_name, Ends};
-use gltf_resample::pipeline::{run_asset, Options, Steps};
+use gltf_resample::pipeline::{run_asset_into, Options, Steps};
 use gltf_resample::sampling::Rule;
 use gltf_resample::track::Path;
 use libfuzzer_sys::fuzz_target;
@@ -26,6 +26,13 @@ fuzz_target!(|data: &[u8]| {
         skip_invalid: selector & 32 != 0,
         measure: selector & 64 == 0,
     };
-    let out = if selector & 16 == 0 { "out.glb" } else { "out.gltf" };
-    let _ = run_asset(&asset, FsPath::new(out), &options);
+    // Streamed into sinks, not held: an input may ask for an output of gigabytes within
+    // the tool's bounds on samples, which the CLI streams to disk in a few batches.
+    let (mut main, mut bin) = (std::io::sink(), std::io::sink());
+    let (out, bin) = if selector & 16 == 0 {
+        ("out.glb", None)
+    } else {
+        ("out.gltf", Some(&mut bin as &mut dyn std::io::Write))
+    };
+    let _ = run_asset_into(&asset, FsPath::new(out), &options, &mut main, bin);
 });
