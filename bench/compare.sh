@@ -8,6 +8,9 @@
 # (examples/write_floor.rs: a temporary file synced in the background as it grows, fsync,
 # renamed over the previous output), the least a run that leaves them durably on disk pays
 # on this machine's disk.
+# gltfpack does less than it is asked here: it clamps -af to 100 Hz and writes rotations as
+# 16-bit integers even with -noq (bench/RESULTS.md, the tenth session); the ratios compare
+# the commands as issue 5 sets them.
 # Needs gltfpack (Debian: apt-get install gltfpack).
 #
 #   bash bench/compare.sh            # 3000 and 30000 keys a channel, 5 runs each
