@@ -23,7 +23,7 @@ use crate::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
 use crate::sampling::{self, Rule, SampleView};
-use crate::track::{self, Interpolation, Location, Path, Track};
+use crate::track::{self, CheckedChannel, Interpolation, Location, Path, Track};
 use crate::write::{self, BakedChannel, Container, Layout};
 
 /// What to do with STEP channels.
@@ -275,13 +275,11 @@ impl Plan {
         // frame rate, those spanning the same first and last key; by ΔU, those reading the
         // same key-time accessor. (STEP's baked times depend on its values: its own.)
         let key_of = |i: usize, p: &Outcome| match p {
-            Outcome::Ready(t) if t.interpolation == Interpolation::Step => TimesKey::Own(i),
-            Outcome::Ready(t) => match options.rule {
-                Rule::Fps(_) => {
-                    TimesKey::Span(t.times[0].to_bits(), t.times[t.len() - 1].to_bits())
-                }
+            Outcome::Ready(c) if c.interpolation == Interpolation::Step => TimesKey::Own(i),
+            Outcome::Ready(c) => match options.rule {
+                Rule::Fps(_) => TimesKey::Span(c.first.to_bits(), c.last.to_bits()),
                 Rule::Du(_) => {
-                    let l = &t.location;
+                    let l = &c.location;
                     TimesKey::Input(
                         asset.root.animations[l.animation].samplers[l.sampler]
                             .input
@@ -310,7 +308,7 @@ impl Plan {
             match outcome {
                 Outcome::Untouched => untouched += 1,
                 Outcome::Skipped(skip) => skipped.push(skip),
-                Outcome::Ready(track) => {
+                Outcome::Ready(channel) => {
                     let index = match (t, series_of[source_of[i]]) {
                         (Some(t), _) => intern(&mut times, &mut by_hash, t),
                         (None, Some(index)) => index,
@@ -318,9 +316,9 @@ impl Plan {
                     };
                     series_of[i] = Some(index);
                     baked.push(Planned {
-                        keys: track.len(),
-                        dim: track.dim,
-                        location: track.location,
+                        keys: channel.keys,
+                        dim: channel.dim,
+                        location: channel.location,
                         times: index,
                     });
                 }
@@ -568,40 +566,47 @@ enum Outcome {
     /// Outside `--paths`.
     Untouched,
     Skipped(SkippedChannel),
-    /// Read and checked, to be baked. (Only a STEP track keeps its values here: its baked
-    /// times depend on them. The others are read again when baked, so that the values of
-    /// all channels are never in memory at once.)
-    Ready(Box<Track>),
+    /// Read and checked, to be baked. (Only a STEP track keeps its values here, its baked
+    /// times depend on them, and only under ΔU do the others keep their key times. They are
+    /// read again when baked, so that the keys of all channels are never in memory at once.)
+    Ready(Box<CheckedChannel>),
 }
 
 impl Outcome {
     /// How many samples baking this channel will write, at most.
     fn planned_samples(&self, rule: Rule) -> u64 {
         match self {
-            Outcome::Ready(track) => planned_samples(track, rule),
+            Outcome::Ready(channel) => planned_samples(channel, rule),
             _ => 0,
         }
     }
 
     /// The times baking this channel will write.
     fn sample_times(&self, rule: Rule) -> Vec<f32> {
-        match self {
-            Outcome::Ready(track) if track.interpolation == Interpolation::Step => {
+        let Outcome::Ready(channel) = self else {
+            return Vec::new();
+        };
+        match (&channel.track, rule) {
+            (Some(track), _) if track.interpolation == Interpolation::Step => {
                 sampling::bake_step(&Input::from_track(track, Ends::Paper).keys).times
             }
-            Outcome::Ready(track) => sampling::sample_times(&track.times, rule),
-            _ => Vec::new(),
+            (_, Rule::Fps(fps)) => sampling::frame_times(channel.first, channel.last, fps),
+            (track, Rule::Du(_)) => {
+                let track = track
+                    .as_ref()
+                    .expect("planning keeps the key times under ΔU");
+                sampling::sample_times(&track.times, rule)
+            }
         }
     }
 }
 
-/// How many samples baking `track` by `rule` will write, at most.
-fn planned_samples(track: &Track, rule: Rule) -> u64 {
-    if track.interpolation == Interpolation::Step {
-        return 2 * track.len() as u64;
+/// How many samples baking `channel` by `rule` will write, at most.
+fn planned_samples(channel: &CheckedChannel, rule: Rule) -> u64 {
+    if channel.interpolation == Interpolation::Step {
+        return 2 * channel.keys as u64;
     }
-    let (first, last) = (track.times[0], track.times[track.len() - 1]);
-    sampling::planned_samples(rule, track.len(), first, last)
+    sampling::planned_samples(rule, channel.keys, channel.first, channel.last)
 }
 
 /// Reads one channel and decides what to do with it.
@@ -609,8 +614,9 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
     if !options.paths.contains(&location.path) {
         return Ok(Outcome::Untouched);
     }
-    let track = match track::check(asset, location.clone()) {
-        Ok(track) => track,
+    let keep_times = matches!(options.rule, Rule::Du(_));
+    let channel = match track::check(asset, location.clone(), keep_times) {
+        Ok(channel) => channel,
         Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {
             return Ok(Outcome::Skipped(SkippedChannel {
                 id: ChannelId::new(&location, invalid_interpolation(asset, &location)),
@@ -620,31 +626,31 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
         }
         Err(e) => return Err(e),
     };
-    let stepped = track.interpolation == Interpolation::Step;
-    if (stepped && options.steps == Steps::Keep) || track.len() == 1 {
-        let reason = if track.len() == 1 {
+    let stepped = channel.interpolation == Interpolation::Step;
+    if (stepped && options.steps == Steps::Keep) || channel.keys == 1 {
+        let reason = if channel.keys == 1 {
             SINGLE_KEY_REASON
         } else {
             STEP_REASON
         };
         return Ok(Outcome::Skipped(SkippedChannel {
-            id: ChannelId::new(&track.location, track.interpolation),
-            keys: track.len(),
+            id: ChannelId::new(&channel.location, channel.interpolation),
+            keys: channel.keys,
             reason: reason.to_string(),
         }));
     }
     if !stepped {
-        let planned = planned_samples(&track, options.rule);
+        let planned = planned_samples(&channel, options.rule);
         if planned > sampling::MAX_SAMPLES {
             return Err(Error::request(format!(
                 "{planned} samples over {} s exceed the limit of {} per channel; use a larger --du or a lower --fps",
-                track.duration(),
+                channel.duration(),
                 sampling::MAX_SAMPLES
             ))
-            .at(&track.location));
+            .at(&channel.location));
         }
     }
-    Ok(Outcome::Ready(Box::new(track)))
+    Ok(Outcome::Ready(Box::new(channel)))
 }
 
 /// The interpolation a channel's sampler names, for reporting a channel that could not be read.
@@ -858,6 +864,70 @@ mod tests {
         let held: usize = recycled.0.lock().unwrap().iter().map(Vec::capacity).sum();
         assert!(held <= BATCH_VALUES, "{held}");
         drop(big);
+    }
+
+    #[test]
+    fn planning_keeps_key_times_only_where_the_samples_need_them() {
+        // By frame rate a channel's samples depend on its first and last key times alone:
+        // planning keeps none of its keys, STEP's aside (its baked times depend on its
+        // values). Under ΔU it keeps the times. Either way the samples are those of the
+        // whole track, read again.
+        let dir = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("testdata");
+        let mut seen = [0; 3];
+        for (file, rule) in [
+            ("step.glb", Rule::Fps(30.0)),
+            ("BoxAnimated.gltf", Rule::Fps(24.0)),
+            ("BoxAnimated.gltf", Rule::Du(0.1)),
+            ("Fox.glb", Rule::Fps(120.0)),
+        ] {
+            let asset = Asset::open(&dir.join(file)).unwrap();
+            let options = Options {
+                method: crate::methods::by_name("source").unwrap(),
+                rule,
+                paths: Path::ALL.to_vec(),
+                ends: Ends::Auto,
+                steps: Steps::Bake,
+                skip_invalid: false,
+                measure: true,
+            };
+            for location in track::channels(&asset) {
+                let outcome = prepare(&asset, location.clone(), &options).unwrap();
+                let Outcome::Ready(channel) = &outcome else {
+                    continue;
+                };
+                let whole = track::read(&asset, location).unwrap();
+                let step = whole.interpolation == Interpolation::Step;
+                let kept = channel.track.as_ref();
+                assert_eq!(
+                    kept.is_some(),
+                    step || matches!(rule, Rule::Du(_)),
+                    "{file}"
+                );
+                if let Some(kept) = kept {
+                    assert_eq!(kept.times, whole.times, "{file}");
+                    assert_eq!(kept.values.is_empty(), !step, "{file}");
+                }
+                assert_eq!(channel.keys, whole.len());
+                assert_eq!(
+                    (channel.first, channel.last),
+                    (whole.times[0], whole.times[whole.len() - 1])
+                );
+                let expected = if step {
+                    sampling::bake_step(&Input::from_track(&whole, Ends::Paper).keys).times
+                } else {
+                    sampling::sample_times(&whole.times, rule)
+                };
+                assert_eq!(outcome.sample_times(rule), expected, "{file}");
+                seen[if step {
+                    0
+                } else if kept.is_some() {
+                    1
+                } else {
+                    2
+                }] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 0), "{seen:?}");
     }
 
     #[test]

@@ -166,7 +166,7 @@ pub fn sample_times_into(key_times: &[f64], rule: Rule, out: &mut Vec<f32>) {
     out.clear();
     let du = match rule {
         Rule::Du(du) => du,
-        Rule::Fps(fps) => return fps_times(key_times, fps, out),
+        Rule::Fps(fps) => return fps_times(key_times[0], key_times[key_times.len() - 1], fps, out),
     };
     let bases = du_bases(du);
     crate::lanes::widest(
@@ -293,7 +293,7 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
         }
         Rule::Fps(fps) => {
             let mut place = FramePlace::new(times);
-            frame_grid(times, fps, |t32| place.visit(t32, visit));
+            frame_grid(times[0], times[n - 1], fps, |t32| place.visit(t32, visit));
             visit.key(n - 1, times[n - 1] as f32);
         }
     }
@@ -303,8 +303,7 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
 /// f32, each strictly after the one before and before the last key's f32 time, handed to
 /// `keep` in order. (The last key itself always follows.)
 #[inline(always)]
-fn frame_grid(times: &[f64], fps: f64, mut keep: impl FnMut(f32)) {
-    let (first, end) = (times[0], times[times.len() - 1]);
+fn frame_grid(first: f64, end: f64, fps: f64, mut keep: impl FnMut(f32)) {
     let end32 = end as f32;
     let mut last = f32::NEG_INFINITY;
     for k in 0.. {
@@ -325,12 +324,21 @@ fn frame_grid(times: &[f64], fps: f64, mut keep: impl FnMut(f32)) {
 /// [`sample_times_into`] by frame rate: [`frame_grid`] and the last key, with nothing else
 /// to work out a sample (a walk would also find each sample's segment, which the times do
 /// not need). The room for them is reserved first, up to the bound a bake is refused above.
-fn fps_times(key_times: &[f64], fps: f64, out: &mut Vec<f32>) {
-    let end = key_times[key_times.len() - 1];
-    let planned = planned_samples(Rule::Fps(fps), key_times.len(), key_times[0], end);
+fn fps_times(first: f64, end: f64, fps: f64, out: &mut Vec<f32>) {
+    // (By frame rate the count does not depend on the keys between the first and last.)
+    let planned = planned_samples(Rule::Fps(fps), 2, first, end);
     out.reserve(planned.min(MAX_SAMPLES) as usize);
-    frame_grid(key_times, fps, |t| out.push(t));
+    frame_grid(first, end, fps, |t| out.push(t));
     out.push(end as f32);
+}
+
+/// [`sample_times`] by frame rate `fps` over keys from `first` to `last` (seconds): the
+/// frame grid depends on those two times alone, so planning a run need not hold every key
+/// time of a channel to know its samples.
+pub fn frame_times(first: f64, last: f64, fps: f64) -> Vec<f32> {
+    let mut times = Vec::new();
+    fps_times(first, last, fps, &mut times);
+    times
 }
 
 /// [`walk`] over sample times already taken by the same rule over the same keys
@@ -566,6 +574,14 @@ mod tests {
             let mut on_samples = Visits::default();
             walk_samples(&times, rule, &sample_times(&times, rule), &mut on_samples);
             assert_eq!(on_grid, on_samples, "{fps} fps");
+            // The times the walk visits are the frame grid of the first and last key alone.
+            let visited: Vec<f32> = (on_grid.0.iter())
+                .map(|seen| match seen {
+                    Seen::Key(_, t) | Seen::Inner(_, _, t) => *t,
+                })
+                .collect();
+            let ends = (times[0], times[times.len() - 1]);
+            assert_eq!(frame_times(ends.0, ends.1, fps), visited, "{fps} fps");
             // Keys inside the span that fall on a sample are visited as keys.
             let inner_keys = on_grid
                 .0

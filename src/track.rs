@@ -5,6 +5,7 @@
 //! [`crate::methods`]. Values are widened to `f64` once, here, so that every method computes
 //! in double precision; they come back to `f32` only when written.
 
+use std::borrow::Cow;
 use std::fmt;
 
 use gltf::json::animation::{Interpolation as JsonInterpolation, Property};
@@ -123,8 +124,8 @@ pub struct Track {
     pub interpolation: Interpolation,
     /// Key times in seconds, strictly increasing.
     pub times: Vec<f64>,
-    /// Key values, `times.len() * dim`, key after key (none in a track from [`check`]
-    /// that is not STEP).
+    /// Key values, `times.len() * dim`, key after key (none in the track a
+    /// [`check`] keeps, unless STEP).
     pub values: Vec<f64>,
     /// Components per key.
     pub dim: usize,
@@ -233,11 +234,49 @@ pub fn read_checked(asset: &Asset, location: Location) -> Result<Track> {
     read_inner(asset, &location, true, false).map_err(|e| e.at(&location))
 }
 
-/// [`read`], every check made, but the values kept only for a STEP channel: what planning
-/// a run needs (the times, the counts, and a STEP channel's values, on which its baked
-/// times depend), without widening every value to f64 only to drop it.
-pub fn check(asset: &Asset, location: Location) -> Result<Track> {
-    read_inner(asset, &location, false, true).map_err(|e| e.at(&location))
+/// A channel as planning a run sees it ([`check`]): every check [`read`] makes, made, and
+/// its floats widened to f64 only where planning needs them.
+pub struct CheckedChannel {
+    pub location: Location,
+    pub interpolation: Interpolation,
+    /// Components per key, and keys.
+    pub dim: usize,
+    pub keys: usize,
+    /// The first and last key times, in seconds.
+    pub first: f64,
+    pub last: f64,
+    /// The track, where planning needs more of it than the above: its key times if
+    /// [`check`] was asked to keep them, and a STEP channel's times and values (its baked
+    /// times depend on both).
+    pub track: Option<Track>,
+}
+
+impl CheckedChannel {
+    pub fn duration(&self) -> f64 {
+        self.last - self.first
+    }
+}
+
+/// [`read`]'s checks, for planning: the times and values looked over where the file holds
+/// them (as f32, which widen to f64 exactly and in order, so the checks are the same), and
+/// widened only for a STEP channel, or the times if `keep_times` (the ΔU rule, whose samples
+/// depend on every key time; by frame rate only the first and last matter). A big asset's
+/// key times would otherwise all be in memory at once while the run is planned.
+pub fn check(asset: &Asset, location: Location, keep_times: bool) -> Result<CheckedChannel> {
+    let raw = read_raw(asset, &location, true).map_err(|e| e.at(&location))?;
+    let (interpolation, dim, keys) = (raw.interpolation, raw.dim, raw.times.len());
+    let (first, last) = (raw.times[0] as f64, raw.times[keys - 1] as f64);
+    let keep = keep_times || interpolation == Interpolation::Step;
+    let track = keep.then(|| raw.into_track(&location, false));
+    Ok(CheckedChannel {
+        location,
+        interpolation,
+        dim,
+        keys,
+        first,
+        last,
+        track,
+    })
 }
 
 /// Reads a track, its values widened only if `keep_values` (or STEP), its floats checked
@@ -248,6 +287,44 @@ fn read_inner(
     keep_values: bool,
     verify: bool,
 ) -> Result<Track> {
+    Ok(read_raw(asset, location, verify)?.into_track(location, keep_values))
+}
+
+/// A channel's key times and values as the file stores them (borrowed from its buffer where
+/// they are plain f32), their counts checked.
+struct Raw<'a> {
+    interpolation: Interpolation,
+    /// At least one.
+    times: Cow<'a, [f32]>,
+    output: Cow<'a, [f32]>,
+    dim: usize,
+    /// Output elements per key: 3 for CUBICSPLINE (in-tangent, value, out-tangent), else 1.
+    per_key: usize,
+}
+
+impl Raw<'_> {
+    /// The track, its times widened to f64, and its values if `keep_values` (or STEP).
+    fn into_track(self, location: &Location, keep_values: bool) -> Track {
+        let times = self.times.iter().map(|&t| t as f64).collect();
+        let (values, tangents) = if keep_values || self.interpolation == Interpolation::Step {
+            widen(&self.output, self.dim, self.per_key)
+        } else {
+            (Vec::new(), None)
+        };
+        Track {
+            location: location.clone(),
+            interpolation: self.interpolation,
+            times,
+            values,
+            dim: self.dim,
+            tangents,
+        }
+    }
+}
+
+/// Decodes a channel's accessors and checks their counts, and if `verify` their floats
+/// (finite, times increasing).
+fn read_raw<'a>(asset: &'a Asset, location: &Location, verify: bool) -> Result<Raw<'a>> {
     let sampler = &asset.root.animations[location.animation].samplers[location.sampler];
     let interpolation = match sampler.interpolation {
         Checked::Valid(JsonInterpolation::Linear) => Interpolation::Linear,
@@ -263,7 +340,7 @@ fn read_inner(
         return Err(Error::invalid("key times must be a SCALAR accessor")
             .at(format!("accessor {input_index}")));
     }
-    let times: Vec<f64> = input.values.iter().map(|&t| t as f64).collect();
+    let times = input.values;
     if times.is_empty() {
         return Err(Error::invalid("has no keys").at(format!("accessor {input_index}")));
     }
@@ -338,18 +415,12 @@ fn read_inner(
         ))
         .at(out_place));
     }
-    let (values, tangents) = if keep_values || interpolation == Interpolation::Step {
-        widen(&output.values, dim, per_key)
-    } else {
-        (Vec::new(), None)
-    };
-    Ok(Track {
-        location: location.clone(),
+    Ok(Raw {
         interpolation,
         times,
-        values,
+        output: output.values,
         dim,
-        tangents,
+        per_key,
     })
 }
 
@@ -359,8 +430,7 @@ fn read_inner(
 /// A key time (an f32 of the file) as an error message gives it: the shortest decimal that
 /// reads back as the same f32, in scientific notation when it is tiny or huge (a time of
 /// 2.5783e-43 s would otherwise be 43 zeros long).
-fn seconds(t: f64) -> String {
-    let t = t as f32;
+fn seconds(t: f32) -> String {
     if t != 0.0 && !(1e-4..1e9).contains(&t.abs()) {
         format!("{t:e}")
     } else {
@@ -406,12 +476,12 @@ mod tests {
     #[test]
     fn key_times_read_short_in_messages() {
         assert_eq!(seconds(0.0), "0");
-        assert_eq!(seconds(0.3f32 as f64), "0.3");
+        assert_eq!(seconds(0.3), "0.3");
         assert_eq!(seconds(-1.25), "-1.25");
-        assert_eq!(seconds(1e-3f32 as f64), "0.001");
+        assert_eq!(seconds(1e-3), "0.001");
         // Tiny, denormal and huge times: scientific, and the same f32 read back.
         for t in [2.58e-43f32, -2.419_973e-17, 2.401_952e16, f32::MAX, 3e-5] {
-            let text = seconds(t as f64);
+            let text = seconds(t);
             assert!(text.contains('e') && text.len() <= 14, "{text}");
             assert_eq!(
                 text.parse::<f32>().unwrap().to_bits(),
