@@ -914,7 +914,9 @@ fn piecewise_rotation<const D: usize>(
             &curve_at(piece.seg, t),
         )
     };
-    let unit_segment = |seg: usize| is_unit(keys.value(seg)) && is_unit(keys.value(seg + 1));
+    // Whether each key is unit, found once a key (each ends two segments).
+    let unit: Vec<bool> = keys.values.chunks_exact(D).map(is_unit).collect();
+    let unit_segment = |seg: usize| unit[seg] & unit[seg + 1];
     let Some(measured) =
         measure_from_exact::<D>(&mut acc, path, keys, samples, exact, unit_segment)
     else {
