@@ -28,12 +28,37 @@ pub struct Staged {
 impl Staged {
     /// Starts writing `target`: a buffered writer to its temporary file.
     pub fn create(&mut self, target: &Path) -> Result<BufWriter<SyncingFile>> {
+        let file = self.open(target)?;
+        Ok(Self::buffered(file))
+    }
+
+    /// [`Staged::create`] for a file that will hold `len` bytes, whose room is reserved on
+    /// the disk first (Linux's `fallocate`): a disk too full for the output then fails the
+    /// run before anything is computed, not at its end, and the file system allocates the
+    /// file's blocks at once rather than a page at a time as the pages are written.
+    pub fn create_sized(&mut self, target: &Path, len: u64) -> Result<BufWriter<SyncingFile>> {
+        let file = self.open(target)?;
+        reserve(&file, len).map_err(|e| {
+            let e = std::io::Error::new(e.kind(), format!("reserving {len} bytes for it: {e}"));
+            Error::io(target, e)
+        })?;
+        let mut writer = Self::buffered(file);
+        writer.get_mut().reserved = len;
+        Ok(writer)
+    }
+
+    /// Creates `target`'s temporary file, to be removed unless committed.
+    fn open(&mut self, target: &Path) -> Result<File> {
         let temp = temp_path(target);
         let file = File::create(&temp).map_err(|e| Error::io(target, e))?;
         self.files.push((target.to_path_buf(), temp));
+        Ok(file)
+    }
+
+    fn buffered(file: File) -> BufWriter<SyncingFile> {
         // Small pieces are gathered; a channel's values (most of the bytes, usually more
         // than this) go straight to the file, not through the buffer.
-        Ok(BufWriter::with_capacity(64 << 10, SyncingFile::new(file)))
+        BufWriter::with_capacity(64 << 10, SyncingFile::new(file))
     }
 
     /// Finishes a file started by [`Staged::create`]: everything flushed and on disk.
@@ -66,6 +91,37 @@ impl Staged {
     }
 }
 
+/// Reserves `len` bytes of disk for `file` without changing its length
+/// (`FALLOC_FL_KEEP_SIZE`: the length grows as the file is written, so a file that ends up
+/// shorter than reserved does not end in zeros). Fails only where writing would fail too
+/// (no space, over a quota, over the largest file); where the file system cannot reserve
+/// (some cannot), writing goes on without it.
+#[cfg(target_os = "linux")]
+fn reserve(file: &File, len: u64) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    let Ok(len) = libc::off_t::try_from(len) else {
+        return Ok(());
+    };
+    if len == 0 {
+        return Ok(());
+    }
+    // SAFETY: a system call on the descriptor `file` owns, which outlives the call.
+    let done = unsafe { libc::fallocate(file.as_raw_fd(), libc::FALLOC_FL_KEEP_SIZE, 0, len) };
+    if done == 0 {
+        return Ok(());
+    }
+    let e = std::io::Error::last_os_error();
+    match e.raw_os_error() {
+        Some(libc::ENOSPC | libc::EDQUOT | libc::EFBIG) => Err(e),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn reserve(_: &File, _: u64) -> std::io::Result<()> {
+    Ok(())
+}
+
 /// A file whose data is made durable in the background while it is written: every 4 MiB,
 /// a thread of its own calls `fdatasync` on it (one call at a time; a request made while
 /// one runs is served by the next, which covers everything written by then).
@@ -85,6 +141,9 @@ pub struct SyncingFile {
     written: u64,
     /// `written` when a sync was last asked for.
     asked_at: u64,
+    /// The length reserved for the file ([`Staged::create_sized`]; 0 if none), which it
+    /// is written to exactly.
+    reserved: u64,
     syncer: Option<Syncer>,
 }
 
@@ -102,6 +161,7 @@ impl SyncingFile {
             file,
             written: 0,
             asked_at: 0,
+            reserved: 0,
             syncer: None,
         }
     }
@@ -140,6 +200,12 @@ impl SyncingFile {
     /// Stops the background thread and makes the whole file durable (`fsync`): the first
     /// error of either.
     fn finish(mut self) -> std::io::Result<()> {
+        debug_assert!(
+            self.reserved == 0 || self.written == self.reserved,
+            "{} bytes written where {} were laid out",
+            self.written,
+            self.reserved
+        );
         if let Some(Syncer { ask, thread }) = self.syncer.take() {
             drop(ask);
             thread.join().unwrap_or_else(|_| {
@@ -241,6 +307,48 @@ mod tests {
         staged.commit().unwrap();
         assert_eq!(listing(), vec!["a.bin".to_string(), "a.gltf".to_string()]);
         assert_eq!(std::fs::read_to_string(&b).unwrap(), "bin");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn reserved_files_end_where_their_bytes_do_and_impossible_ones_fail_first() {
+        let dir =
+            std::env::temp_dir().join(format!("gltf-resample-reserved-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("sized.glb");
+        let bytes = vec![7u8; 100_000];
+        let mut staged = Staged::default();
+        let mut w = staged.create_sized(&target, bytes.len() as u64).unwrap();
+        w.write_all(&bytes).unwrap();
+        staged.finish(&target, w).unwrap();
+        staged.commit().unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), bytes);
+        // Room reserved and not yet written does not count in the length.
+        let probe = File::create(dir.join("probe")).unwrap();
+        reserve(&probe, 1 << 20).unwrap();
+        assert_eq!(probe.metadata().unwrap().len(), 0);
+        // More than any file may hold fails at once, naming the file, and leaves nothing,
+        // where the file system reserves room at all (Linux's ext4, xfs, tmpfs, ...).
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::fd::AsRawFd;
+            // SAFETY: a system call on the descriptor `probe` owns.
+            let reserves =
+                unsafe { libc::fallocate(probe.as_raw_fd(), libc::FALLOC_FL_KEEP_SIZE, 0, 4096) }
+                    == 0;
+            if reserves {
+                let huge = dir.join("huge.glb");
+                let mut staged = Staged::default();
+                let err = staged
+                    .create_sized(&huge, i64::MAX as u64)
+                    .err()
+                    .expect("refused");
+                assert!(err.to_string().contains("huge.glb"), "{err}");
+                drop(staged);
+                let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+                assert_eq!(left.len(), 2, "{left:?}");
+            }
+        }
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -89,11 +89,21 @@ impl Resampled {
     /// if given), all atomically: on any error nothing is left behind.
     pub fn commit(self, report_path: Option<&FsPath>) -> Result<Report> {
         let mut staged = crate::atomic::Staged::default();
-        let mut main = staged.create(&self.output)?;
+        // Every byte's place is laid out already: the files' lengths are known.
+        let (prefix, bin_len) = (
+            self.plan.prefix.len() as u64,
+            self.plan.layout.bin_len as u64,
+        );
+        let main_len = if self.bin_path.is_some() {
+            prefix
+        } else {
+            prefix + bin_len
+        };
+        let mut main = staged.create_sized(&self.output, main_len)?;
         let mut bin = self
             .bin_path
             .as_deref()
-            .map(|p| staged.create(p))
+            .map(|p| staged.create_sized(p, bin_len))
             .transpose()?;
         let bin_out = bin.as_mut().map(|w| w as &mut dyn Write);
         let rows = stream(&self.asset, &self.plan, &self.options, &mut main, bin_out)
