@@ -276,10 +276,17 @@ pub fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
 mod tests {
     use super::*;
 
+    /// An empty folder of this test run's own, named `name`.
+    fn scratch_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("gltf-resample-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     #[test]
     fn staged_files_appear_together_or_not_at_all() {
-        let dir = std::env::temp_dir().join(format!("gltf-resample-staged-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch_dir("staged");
         let (a, b) = (dir.join("a.gltf"), dir.join("a.bin"));
         let listing = || {
             let mut names: Vec<String> = std::fs::read_dir(&dir)
@@ -312,9 +319,7 @@ mod tests {
 
     #[test]
     fn reserved_files_end_where_their_bytes_do_and_impossible_ones_fail_first() {
-        let dir =
-            std::env::temp_dir().join(format!("gltf-resample-reserved-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch_dir("reserved");
         let target = dir.join("sized.glb");
         let bytes = vec![7u8; 100_000];
         let mut staged = Staged::default();
@@ -355,9 +360,7 @@ mod tests {
     #[test]
     fn background_syncs_leave_every_byte_in_place() {
         // Past several syncs, in writes of odd sizes that straddle them.
-        let dir =
-            std::env::temp_dir().join(format!("gltf-resample-syncing-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch_dir("syncing");
         let target = dir.join("big.glb");
         let bytes: Vec<u8> = (0..3 * SyncingFile::EVERY as usize + 12_345)
             .map(|i| (i * 7 + i / 251) as u8)
