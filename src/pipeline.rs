@@ -89,15 +89,13 @@ impl Resampled {
     /// if given), all atomically: on any error nothing is left behind.
     pub fn commit(self, report_path: Option<&FsPath>) -> Result<Report> {
         let mut staged = crate::atomic::Staged::default();
-        // Every byte's place is laid out already: the files' lengths are known.
-        let (prefix, bin_len) = (
-            self.plan.prefix.len() as u64,
-            self.plan.layout.bin_len as u64,
-        );
+        // Every byte's place is laid out already: the files' lengths are known. A `.gltf`'s
+        // buffer goes to its own file, a `.glb`'s follows the prefix.
+        let bin_len = self.plan.layout.bin_len as u64;
         let main_len = if self.bin_path.is_some() {
-            prefix
+            self.plan.prefix.len() as u64
         } else {
-            prefix + bin_len
+            self.plan.output_bytes()
         };
         let mut main = staged.create_sized(&self.output, main_len)?;
         let mut bin = self

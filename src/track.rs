@@ -224,14 +224,14 @@ pub fn channels(asset: &Asset) -> impl Iterator<Item = Location> + '_ {
 /// float key times that are finite and strictly increasing, finite values, and an output
 /// count that matches the input count.
 pub fn read(asset: &Asset, location: Location) -> Result<Track> {
-    read_inner(asset, &location, true, true).map_err(|e| e.at(&location))
+    read_whole(asset, &location, true).map_err(|e| e.at(&location))
 }
 
 /// [`read`] of a channel that [`check`] has passed, in the same asset: the same track, its
 /// key times and values not looked over for a non-finite float or a time out of order a
 /// second time (on a big asset, a pass over every input float).
 pub fn read_checked(asset: &Asset, location: Location) -> Result<Track> {
-    read_inner(asset, &location, true, false).map_err(|e| e.at(&location))
+    read_whole(asset, &location, false).map_err(|e| e.at(&location))
 }
 
 /// A channel as planning a run sees it ([`check`]): every check [`read`] makes, made, and
@@ -279,15 +279,9 @@ pub fn check(asset: &Asset, location: Location, keep_times: bool) -> Result<Chec
     })
 }
 
-/// Reads a track, its values widened only if `keep_values` (or STEP), its floats checked
-/// (finite, times increasing) only if `verify`.
-fn read_inner(
-    asset: &Asset,
-    location: &Location,
-    keep_values: bool,
-    verify: bool,
-) -> Result<Track> {
-    Ok(read_raw(asset, location, verify)?.into_track(location, keep_values))
+/// Reads a whole track, its floats checked (finite, times increasing) only if `verify`.
+fn read_whole(asset: &Asset, location: &Location, verify: bool) -> Result<Track> {
+    Ok(read_raw(asset, location, verify)?.into_track(location, true))
 }
 
 /// A channel's key times and values as the file stores them (borrowed from its buffer where
