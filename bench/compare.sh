@@ -11,7 +11,8 @@
 # gltfpack does less than it is asked here: it clamps -af to 100 Hz and writes rotations as
 # 16-bit integers even with -noq (bench/RESULTS.md, the tenth session); the ratios compare
 # the commands as issue 5 sets them, and `ours-100` runs the issue's command at 100 fps,
-# the rate gltfpack really writes.
+# the rate gltfpack really writes. `ours-nosync` runs it with `--no-sync`: leaving the
+# output to the operating system to write back, as gltfpack leaves its own.
 # Needs gltfpack (Debian: apt-get install gltfpack).
 #
 #   bash bench/compare.sh            # 3000 and 30000 keys a channel, 5 runs each
@@ -50,11 +51,11 @@ timed() {
   echo "$(awk -v ns=$((end - start)) 'BEGIN {printf "%.4f", ns / 1e9}') $(cat "$tmp/t")" >> "$out"
 }
 
-printf '%-8s %-18s %12s %12s\n' keys tool "wall (s)" "peak (MiB)"
+printf '%-8s %-21s %12s %12s\n' keys tool "wall (s)" "peak (MiB)"
 for keys in $sizes; do
   in="$tmp/big$keys.glb"
   python3 tools/make_big_anim.py "$in" --nodes 100 --keys "$keys" --jitter 0.3
-  : > "$tmp/ours" ; : > "$tmp/ours-q" ; : > "$tmp/ours-100" ; : > "$tmp/gltfpack" ; : > "$tmp/floor"
+  for tool in ours ours-q ours-100 ours-nosync gltfpack floor; do : > "$tmp/$tool"; done
   for _ in $(seq "$runs"); do
     timed "$tmp/ours" target/release/gltf-resample resample "$in" -o "$tmp/ours.glb" \
       --paths all --method source --fps 120 >/dev/null 2>&1
@@ -62,24 +63,26 @@ for keys in $sizes; do
       --paths all --method source --fps 120 -q
     timed "$tmp/ours-100" target/release/gltf-resample resample "$in" -o "$tmp/ours-100.glb" \
       --paths all --method source --fps 100 >/dev/null 2>&1
+    timed "$tmp/ours-nosync" target/release/gltf-resample resample "$in" -o "$tmp/ours-nosync.glb" \
+      --paths all --method source --fps 120 --no-sync >/dev/null 2>&1
     timed "$tmp/gltfpack" gltfpack -i "$in" -o "$tmp/gltfpack.glb" -af 120 -noq >/dev/null
     timed "$tmp/floor" target/release/examples/write_floor "$tmp/ours.glb" "$tmp/floor.glb"
   done
-  for tool in ours ours-q ours-100 gltfpack floor; do
+  for tool in ours ours-q ours-100 ours-nosync gltfpack floor; do
     wall=$(cut -d' ' -f1 "$tmp/$tool" | median)
     mem=$(cut -d' ' -f2 "$tmp/$tool" | median)
-    printf '%-8s %-18s %12.3f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
+    printf '%-8s %-21s %12.3f %12.1f\n' "$keys" "$tool" "$wall" "$(awk -v m="$mem" 'BEGIN {print m / 1024}')"
     eval "${tool//-/_}_wall=$wall ${tool//-/_}_mem=$mem"
   done
-  for tool in ours ours_q ours_100; do
+  for tool in ours ours_q ours_100 ours_nosync; do
     wall_var="${tool}_wall" mem_var="${tool}_mem"
-    printf '%-8s %-18s %12.2fx %11.2fx   (input %s MB)\n' "$keys" "${tool//_/-}/gltfpack" \
+    printf '%-8s %-21s %12.2fx %11.2fx   (input %s MB)\n' "$keys" "${tool//_/-}/gltfpack" \
       "$(awk -v a="${!wall_var}" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" \
       "$(awk -v a="${!mem_var}" -v b="$gltfpack_mem" 'BEGIN {print a / b}')" \
       "$(($(stat -c %s "$in") / 1000000))"
   done
   # The floor's memory is mostly the mapping of its source: only its time compares.
-  printf '%-8s %-18s %12.2fx %12s   (output %s MB)\n' "$keys" "floor/gltfpack" \
+  printf '%-8s %-21s %12.2fx %12s   (output %s MB)\n' "$keys" "floor/gltfpack" \
     "$(awk -v a="$floor_wall" -v b="$gltfpack_wall" 'BEGIN {print a / b}')" "" \
     "$(($(stat -c %s "$tmp/ours.glb") / 1000000))"
 done

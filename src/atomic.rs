@@ -1,6 +1,7 @@
 //! Writing output files so that a failed or interrupted run leaves nothing half-written:
 //! each file goes to a temporary file in its target folder and is renamed into place only
-//! when all of them have been written.
+//! when all of them have been written (and, unless told otherwise, [`Durability`], made
+//! durable first).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -17,19 +18,49 @@ fn temp_path(target: &Path) -> PathBuf {
     target.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
+/// Whether files are made durable before they are renamed into place.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Durability {
+    /// Synced as they are written and `fsync`ed before the rename, and their folders
+    /// synced after it, so that a run that has finished leaves them on the disk: a crash or
+    /// power loss after it loses nothing.
+    #[default]
+    Synced,
+    /// [`Durability::Synced`] but for the folders, which the caller syncs with
+    /// [`sync_folders`] once it has renamed many files into them (batch mode): one sync a
+    /// folder instead of one a file. Until then a crash may bring back a previous file,
+    /// never a partial one.
+    FilesSynced,
+    /// Left for the operating system to write back when it will (`--no-sync`), as most
+    /// tools leave their outputs. Still atomic for every reader while the system runs, but
+    /// a crash or power loss in the next half minute or so may leave a file empty or cut
+    /// short, or the previous one in its place. The disk's flushes are skipped, which is
+    /// most of what writing many small files costs.
+    Unsynced,
+}
+
 /// Files being written next to their targets, renamed into place together by
 /// [`Staged::commit`]; dropped uncommitted, they are removed.
 #[derive(Default)]
 pub struct Staged {
     /// (target, temporary file)
     files: Vec<(PathBuf, PathBuf)>,
+    durability: Durability,
 }
 
 impl Staged {
+    /// Files to be written with `durability` ([`Staged::default`]: synced).
+    pub fn new(durability: Durability) -> Self {
+        Staged {
+            files: Vec::new(),
+            durability,
+        }
+    }
+
     /// Starts writing `target`: a buffered writer to its temporary file.
     pub fn create(&mut self, target: &Path) -> Result<BufWriter<SyncingFile>> {
         let file = self.open(target)?;
-        Ok(Self::buffered(file))
+        Ok(self.buffered(file))
     }
 
     /// [`Staged::create`] for a file that will hold `len` bytes, whose room is reserved on
@@ -42,7 +73,7 @@ impl Staged {
             let e = std::io::Error::new(e.kind(), format!("reserving {len} bytes for it: {e}"));
             Error::io(target, e)
         })?;
-        let mut writer = Self::buffered(file);
+        let mut writer = self.buffered(file);
         writer.get_mut().reserved = len;
         Ok(writer)
     }
@@ -55,13 +86,14 @@ impl Staged {
         Ok(file)
     }
 
-    fn buffered(file: File) -> BufWriter<SyncingFile> {
+    fn buffered(&self, file: File) -> BufWriter<SyncingFile> {
         // Small pieces are gathered; a channel's values (most of the bytes, usually more
         // than this) go straight to the file, not through the buffer.
-        BufWriter::with_capacity(64 << 10, SyncingFile::new(file))
+        BufWriter::with_capacity(64 << 10, SyncingFile::new(file, self.durability))
     }
 
-    /// Finishes a file started by [`Staged::create`]: everything flushed and on disk.
+    /// Finishes a file started by [`Staged::create`]: everything flushed, and on disk
+    /// unless [`Durability::Unsynced`].
     pub fn finish(&self, target: &Path, writer: BufWriter<SyncingFile>) -> Result<()> {
         let file = writer
             .into_inner()
@@ -76,7 +108,10 @@ impl Staged {
         self.finish(target, writer)
     }
 
-    /// Renames every file into place.
+    /// Renames every file into place; synced ([`Durability::Synced`]), then syncs the
+    /// folders they are in, since a rename is a change to the folder, not to the file:
+    /// without it, a crash could bring back the previous file after a run that had
+    /// finished.
     pub fn commit(mut self) -> Result<()> {
         let files = std::mem::take(&mut self.files);
         for (i, (target, temp)) in files.iter().enumerate() {
@@ -87,8 +122,56 @@ impl Staged {
                 return Err(Error::io(target, e));
             }
         }
-        Ok(())
+        match self.durability {
+            Durability::Synced => sync_folders(files.iter().map(|(target, _)| target.as_path())),
+            Durability::FilesSynced | Durability::Unsynced => Ok(()),
+        }
     }
+}
+
+/// Syncs the folder of each of `targets`, once a folder: what makes the renames of files
+/// into them durable. On an error, it names the first of the targets in that folder.
+pub fn sync_folders<'a>(targets: impl IntoIterator<Item = &'a Path>) -> Result<()> {
+    let mut folders: Vec<(&Path, &Path)> = targets
+        .into_iter()
+        .map(|target| (folder_of(target), target))
+        .collect();
+    // Sorted by folder, each folder's targets in their given order: the first one stays.
+    folders.sort_by_key(|&(folder, _)| folder);
+    folders.dedup_by_key(|&mut (folder, _)| folder);
+    for (folder, target) in folders {
+        sync_folder(folder).map_err(|e| folder_sync_error(target, &e))?;
+    }
+    Ok(())
+}
+
+/// The error of syncing the folder of `target`, which names it.
+pub fn folder_sync_error(target: &Path, e: &std::io::Error) -> Error {
+    let e = std::io::Error::new(e.kind(), format!("syncing its folder: {e}"));
+    Error::io(target, e)
+}
+
+/// The folder `target` is in (`.` for a bare file name).
+pub fn folder_of(target: &Path) -> &Path {
+    match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// `fsync` on a folder, which makes the renames into it durable. Where the file system
+/// cannot sync a folder (it refuses with EINVAL, as some do), there is nothing to wait for.
+#[cfg(unix)]
+pub fn sync_folder(folder: &Path) -> std::io::Result<()> {
+    match File::open(folder)?.sync_all() {
+        Err(e) if e.raw_os_error() == Some(libc::EINVAL) => Ok(()),
+        done => done,
+    }
+}
+
+#[cfg(not(unix))]
+pub fn sync_folder(_: &Path) -> std::io::Result<()> {
+    Ok(())
 }
 
 /// Reserves `len` bytes of disk for `file` without changing its length
@@ -136,8 +219,11 @@ fn reserve(_: &File, _: u64) -> std::io::Result<()> {
 /// An error of a background sync fails the file in [`Staged::finish`]: once reported
 /// it may not be reported again (the kernel may clear the pages' error state), so it is
 /// kept, not dropped.
+///
+/// [`Durability::Unsynced`]: no sync at all, only the writes.
 pub struct SyncingFile {
     file: File,
+    durability: Durability,
     written: u64,
     /// `written` when a sync was last asked for.
     asked_at: u64,
@@ -156,9 +242,10 @@ struct Syncer {
 impl SyncingFile {
     const EVERY: u64 = 4 << 20;
 
-    fn new(file: File) -> Self {
+    fn new(file: File, durability: Durability) -> Self {
         SyncingFile {
             file,
+            durability,
             written: 0,
             asked_at: 0,
             reserved: 0,
@@ -197,8 +284,8 @@ impl SyncingFile {
         }
     }
 
-    /// Stops the background thread and makes the whole file durable (`fsync`): the first
-    /// error of either.
+    /// Stops the background thread and makes the whole file durable (`fsync`, unless
+    /// [`Durability::Unsynced`]): the first error of either.
     fn finish(mut self) -> std::io::Result<()> {
         debug_assert!(
             self.reserved == 0 || self.written == self.reserved,
@@ -212,7 +299,10 @@ impl SyncingFile {
                 Err(std::io::Error::other("the output's sync thread panicked"))
             })?;
         }
-        self.file.sync_all()
+        match self.durability {
+            Durability::Synced | Durability::FilesSynced => self.file.sync_all(),
+            Durability::Unsynced => Ok(()),
+        }
     }
 }
 
@@ -220,7 +310,7 @@ impl Write for SyncingFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         let n = self.file.write(buf)?;
         self.written += n as u64;
-        if self.written - self.asked_at >= Self::EVERY {
+        if self.written - self.asked_at >= Self::EVERY && self.durability != Durability::Unsynced {
             self.ask_for_sync();
         }
         Ok(n)
@@ -318,6 +408,24 @@ mod tests {
     }
 
     #[test]
+    fn folders_are_synced_once_each_and_a_failure_names_a_file_in_it() {
+        assert_eq!(folder_of(Path::new("a.glb")), Path::new("."));
+        assert_eq!(folder_of(Path::new("out/a.glb")), Path::new("out"));
+        let dir = scratch_dir("folders");
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        let (a, b, c) = (dir.join("a.glb"), dir.join("sub/b.glb"), dir.join("c.json"));
+        sync_folders([a.as_path(), b.as_path(), c.as_path()]).unwrap();
+        let gone = dir.join("gone/d.glb");
+        let err = sync_folders([a.as_path(), gone.as_path()]).unwrap_err();
+        let text = err.to_string();
+        assert!(
+            text.contains("gone/d.glb") && text.contains("syncing its folder"),
+            "{text}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn reserved_files_end_where_their_bytes_do_and_impossible_ones_fail_first() {
         let dir = scratch_dir("reserved");
         let target = dir.join("sized.glb");
@@ -358,7 +466,7 @@ mod tests {
     }
 
     #[test]
-    fn background_syncs_leave_every_byte_in_place() {
+    fn background_syncs_leave_every_byte_in_place_and_unsynced_files_have_none() {
         // Past several syncs, in writes of odd sizes that straddle them.
         let dir = scratch_dir("syncing");
         let target = dir.join("big.glb");
@@ -377,6 +485,17 @@ mod tests {
         staged.finish(&target, w).unwrap();
         staged.commit().unwrap();
         assert!(std::fs::read(&target).unwrap() == bytes);
+        // Unsynced: the same bytes, and no sync along the way.
+        let unsynced = dir.join("unsynced.glb");
+        let mut staged = Staged::new(Durability::Unsynced);
+        let mut w = staged.create(&unsynced).unwrap();
+        for piece in bytes.chunks(1_000_003) {
+            w.write_all(piece).unwrap();
+        }
+        assert!(w.get_ref().syncer.is_none(), "no background sync");
+        staged.finish(&unsynced, w).unwrap();
+        staged.commit().unwrap();
+        assert!(std::fs::read(&unsynced).unwrap() == bytes);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

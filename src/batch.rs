@@ -7,8 +7,11 @@
 
 use std::path::{Path, PathBuf};
 
+use std::collections::HashMap;
+
 use rayon::prelude::*;
 
+use crate::atomic::{self, Durability};
 use crate::error::{Error, Result};
 use crate::pipeline;
 use crate::report::Report;
@@ -97,18 +100,48 @@ pub fn run_job(job: &Job, options: &pipeline::Options) -> Result<Report> {
 }
 
 /// Runs every job in parallel; `done` is called once per finished job (from any thread).
+///
+/// Synced ([`Durability::Synced`]), each file is synced before it is renamed into place as
+/// in a single run, but the folders the files were renamed into are synced at the end, once
+/// each, rather than once a file (most jobs share their folders); a job whose folder fails
+/// to sync fails.
 pub fn run_all(
     jobs: &[Job],
     options: &pipeline::Options,
     done: &(dyn Fn(&Job, &Result<Report>) + Sync),
 ) -> Vec<Result<Report>> {
-    jobs.par_iter()
+    let folders_at_end = options.durability == Durability::Synced;
+    let mut job_options = options.clone();
+    if folders_at_end {
+        job_options.durability = Durability::FilesSynced;
+    }
+    let mut results: Vec<Result<Report>> = jobs
+        .par_iter()
         .map(|job| {
-            let result = run_job(job, options);
+            let result = run_job(job, &job_options);
             done(job, &result);
             result
         })
-        .collect()
+        .collect();
+    if folders_at_end {
+        let mut synced: HashMap<&Path, std::io::Result<()>> = HashMap::new();
+        for (job, result) in jobs.iter().zip(&mut results) {
+            if result.is_err() {
+                continue;
+            }
+            for target in std::iter::once(job.output.as_path()).chain(job.report.as_deref()) {
+                let folder = atomic::folder_of(target);
+                let outcome = synced
+                    .entry(folder)
+                    .or_insert_with(|| atomic::sync_folder(folder));
+                if let Err(e) = outcome {
+                    *result = Err(atomic::folder_sync_error(target, e));
+                    break;
+                }
+            }
+        }
+    }
+    results
 }
 
 #[cfg(test)]

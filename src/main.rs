@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
+use gltf_resample::atomic::Durability;
 use gltf_resample::methods::{self, Ends, Method};
 use gltf_resample::pipeline::{self, OutputFile, Steps};
 use gltf_resample::sampling::Rule;
@@ -106,6 +107,11 @@ struct ResampleArgs {
     /// Print nothing on success.
     #[arg(long, short)]
     quiet: bool,
+    /// Do not wait for the outputs to reach the disk (no fsync), as most tools do not:
+    /// faster, most of all for many small files, and still atomic for any reader, but a
+    /// crash or power loss soon after the run may leave an output empty or cut short.
+    #[arg(long)]
+    no_sync: bool,
 }
 
 #[derive(Args)]
@@ -312,6 +318,11 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         // The errors are only measured to be seen: in the table (not with --quiet, and
         // batch mode shows totals only) or in the report.
         measure: args.report.is_some() || !(args.quiet || batch),
+        durability: if args.no_sync {
+            Durability::Unsynced
+        } else {
+            Durability::Synced
+        },
     };
     if batch {
         return resample_batch(

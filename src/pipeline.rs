@@ -13,6 +13,7 @@ use std::path::{Path as FsPath, PathBuf};
 
 use rayon::prelude::*;
 
+use crate::atomic::Durability;
 use crate::curve::{Curve, Shape};
 use crate::error::{Error, ErrorKind, Result};
 use crate::load::Asset;
@@ -55,6 +56,9 @@ pub struct Options {
     /// mode with no `--report`), where measuring would be most of the work. The output
     /// file is the same either way.
     pub measure: bool,
+    /// Whether the outputs are on the disk before the run returns (`--no-sync`: left to
+    /// the operating system).
+    pub durability: Durability,
 }
 
 /// A file to write.
@@ -88,7 +92,7 @@ impl Resampled {
     /// Bakes every channel into the output files (and writes the report to `report_path`,
     /// if given), all atomically: on any error nothing is left behind.
     pub fn commit(self, report_path: Option<&FsPath>) -> Result<Report> {
-        let mut staged = crate::atomic::Staged::default();
+        let mut staged = crate::atomic::Staged::new(self.options.durability);
         // Every byte's place is laid out already: the files' lengths are known. A `.gltf`'s
         // buffer goes to its own file, a `.glb`'s follows the prefix.
         let bin_len = self.plan.layout.bin_len as u64;
@@ -897,6 +901,7 @@ mod tests {
                 steps: Steps::Bake,
                 skip_invalid: false,
                 measure: true,
+                durability: Durability::Synced,
             };
             for location in track::channels(&asset) {
                 let outcome = prepare(&asset, location.clone(), &options).unwrap();
@@ -950,6 +955,7 @@ mod tests {
             steps: Steps::Bake,
             skip_invalid: false,
             measure: true,
+            durability: Durability::Synced,
         };
         for out in ["out.glb", "out.gltf"] {
             let (report, files) = run_asset(&asset, FsPath::new(out), &options).unwrap();

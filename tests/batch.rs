@@ -117,4 +117,32 @@ fn a_folder_is_resampled_in_parallel_and_bad_files_are_reported_at_the_end() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.join("two/Fox.glb").exists() && dir.join("two/BoxAnimated.gltf").exists());
+
+    // --no-sync writes the same files (only not waiting for the disk), and nothing else.
+    let o = run(&[
+        "resample",
+        testdata("Fox.glb").to_str().unwrap(),
+        testdata("BoxAnimated.gltf").to_str().unwrap(),
+        "-o",
+        dir.join("two-unsynced").to_str().unwrap(),
+        "-q",
+        "--no-sync",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let listing = |d: &str| {
+        let mut names: Vec<_> = std::fs::read_dir(dir.join(d))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(listing("two-unsynced"), listing("two"));
+    for name in listing("two") {
+        assert!(
+            std::fs::read(dir.join("two").join(&name)).unwrap()
+                == std::fs::read(dir.join("two-unsynced").join(&name)).unwrap(),
+            "{name:?}"
+        );
+    }
 }

@@ -2,6 +2,7 @@
 //! abort, unbounded memory or a hang.
 #![no_main]
 
+use gltf_resample::atomic::Durability;
 use gltf_resample::load::Asset;
 use gltf_resample::methods::{by_name, Ends};
 use gltf_resample::pipeline::{run_asset_into, Options, Steps};
@@ -25,6 +26,7 @@ fuzz_target!(|data: &[u8]| {
         steps: if selector & 8 == 0 { Steps::Keep } else { Steps::Bake },
         skip_invalid: selector & 32 != 0,
         measure: selector & 64 == 0,
+        durability: Durability::Synced,
     };
     // Streamed into sinks, not held: an input may ask for an output of gigabytes within
     // the tool's bounds on samples, which the CLI streams to disk in a few batches.
