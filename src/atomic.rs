@@ -39,12 +39,15 @@ pub enum Durability {
     Unsynced,
 }
 
-/// Files being written next to their targets, renamed into place together by
+/// Files being written next to their targets, synced and renamed into place together by
 /// [`Staged::commit`]; dropped uncommitted, they are removed.
 #[derive(Default)]
 pub struct Staged {
     /// (target, temporary file)
     files: Vec<(PathBuf, PathBuf)>,
+    /// Files written whole ([`Staged::finish`]), each with its target, to be synced by
+    /// [`Staged::commit`].
+    finished: Vec<(PathBuf, SyncingFile)>,
     durability: Durability,
 }
 
@@ -53,6 +56,7 @@ impl Staged {
     pub fn new(durability: Durability) -> Self {
         Staged {
             files: Vec::new(),
+            finished: Vec::new(),
             durability,
         }
     }
@@ -92,13 +96,15 @@ impl Staged {
         BufWriter::with_capacity(64 << 10, SyncingFile::new(file, self.durability))
     }
 
-    /// Finishes a file started by [`Staged::create`]: everything flushed, and on disk
-    /// unless [`Durability::Unsynced`].
-    pub fn finish(&self, target: &Path, writer: BufWriter<SyncingFile>) -> Result<()> {
+    /// Finishes writing a file started by [`Staged::create`]: everything flushed, to be
+    /// synced (unless [`Durability::Unsynced`]) by [`Staged::commit`], which a caller may
+    /// then leave to another thread (batch mode does), since that is mostly waiting.
+    pub fn finish(&mut self, target: &Path, writer: BufWriter<SyncingFile>) -> Result<()> {
         let file = writer
             .into_inner()
             .map_err(|e| Error::io(target, e.into_error()))?;
-        file.finish().map_err(|e| Error::io(target, e))
+        self.finished.push((target.to_path_buf(), file));
+        Ok(())
     }
 
     /// Writes all of `target` at once ([`Staged::create`] and [`Staged::finish`]).
@@ -108,11 +114,14 @@ impl Staged {
         self.finish(target, writer)
     }
 
-    /// Renames every file into place; synced ([`Durability::Synced`]), then syncs the
-    /// folders they are in, since a rename is a change to the folder, not to the file:
-    /// without it, a crash could bring back the previous file after a run that had
-    /// finished.
+    /// Syncs every finished file (unless [`Durability::Unsynced`]), renames every file into
+    /// place and, synced ([`Durability::Synced`]), then syncs the folders they are in,
+    /// since a rename is a change to the folder, not to the file: without it, a crash could
+    /// bring back the previous file after a run that had finished.
     pub fn commit(mut self) -> Result<()> {
+        for (target, file) in std::mem::take(&mut self.finished) {
+            file.finish().map_err(|e| Error::io(&target, e))?;
+        }
         let files = std::mem::take(&mut self.files);
         for (i, (target, temp)) in files.iter().enumerate() {
             if let Err(e) = std::fs::rename(temp, target) {

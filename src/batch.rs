@@ -8,10 +8,11 @@
 use std::path::{Path, PathBuf};
 
 use std::collections::HashMap;
+use std::sync::Mutex;
 
 use rayon::prelude::*;
 
-use crate::atomic::{self, Durability};
+use crate::atomic::{self, Durability, Staged};
 use crate::error::{Error, Result};
 use crate::pipeline;
 use crate::report::Report;
@@ -87,8 +88,9 @@ pub fn plan(inputs: &[PathBuf], out_dir: &Path, report_dir: Option<&Path>) -> Re
     Ok(jobs)
 }
 
-/// Runs one job: resample, then write the output (and report) atomically.
-pub fn run_job(job: &Job, options: &pipeline::Options) -> Result<Report> {
+/// Runs one job up to its syncs and renames: resampled, every byte written to temporary
+/// files ([`pipeline::Resampled::stage`]), to be committed.
+pub fn stage_job(job: &Job, options: &pipeline::Options) -> Result<(Staged, Report)> {
     if let Some(parent) = job.output.parent() {
         std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
     }
@@ -96,15 +98,24 @@ pub fn run_job(job: &Job, options: &pipeline::Options) -> Result<Report> {
     if let Some(parent) = job.report.as_deref().and_then(std::path::Path::parent) {
         std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
     }
-    resampled.commit(job.report.as_deref())
+    resampled.stage(job.report.as_deref())
 }
+
+/// Threads that commit staged jobs ([`Staged::commit`]: the files' syncs and renames),
+/// while the pool's threads resample the next ones: a sync is mostly waiting for the disk,
+/// and several at once share the disk's flushes.
+const COMMITTERS: usize = 8;
+
+/// Staged jobs waiting for a committer, at most: each holds its files open.
+const WAITING: usize = 8;
 
 /// Runs every job in parallel; `done` is called once per finished job (from any thread).
 ///
-/// Synced ([`Durability::Synced`]), each file is synced before it is renamed into place as
-/// in a single run, but the folders the files were renamed into are synced at the end, once
-/// each, rather than once a file (most jobs share their folders); a job whose folder fails
-/// to sync fails.
+/// The jobs are resampled on rayon's pool and committed by [`COMMITTERS`] threads of their
+/// own (unsynced, where they were resampled). Synced ([`Durability::Synced`]), each file is synced before it is renamed into
+/// place as in a single run, but the folders the files were renamed into are synced at the
+/// end, once each, rather than once a file (most jobs share their folders); a job whose
+/// folder fails to sync fails.
 pub fn run_all(
     jobs: &[Job],
     options: &pipeline::Options,
@@ -115,12 +126,47 @@ pub fn run_all(
     if folders_at_end {
         job_options.durability = Durability::FilesSynced;
     }
-    let mut results: Vec<Result<Report>> = jobs
-        .par_iter()
-        .map(|job| {
-            let result = run_job(job, &job_options);
-            done(job, &result);
-            result
+    let slots: Vec<Mutex<Option<Result<Report>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+    let finish = |i: usize, result: Result<Report>| {
+        done(&jobs[i], &result);
+        *slots[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(result);
+    };
+    std::thread::scope(|scope| {
+        let (to_commit, staged) = std::sync::mpsc::sync_channel::<(usize, Staged, Report)>(WAITING);
+        // Shared by the committers, and gone with the last of them (only if they all
+        // panicked): then handing a job over fails rather than waits for ever.
+        let staged = std::sync::Arc::new(Mutex::new(staged));
+        // Unsynced, a commit is only renames, quicker done where the job was staged than
+        // handed over.
+        let hand_over = options.durability != Durability::Unsynced;
+        for _ in 0..if hand_over { COMMITTERS } else { 0 } {
+            let staged = staged.clone();
+            let finish = &finish;
+            scope.spawn(move || loop {
+                let next = staged.lock().unwrap_or_else(|e| e.into_inner()).recv();
+                // Closed: every job has been staged or has failed.
+                let Ok((i, files, report)) = next else { break };
+                finish(i, files.commit().map(|()| report));
+            });
+        }
+        drop(staged);
+        jobs.par_iter().enumerate().for_each_with(
+            to_commit,
+            |to_commit, (i, job)| match stage_job(job, &job_options) {
+                Ok((files, report)) if hand_over => to_commit
+                    .send((i, files, report))
+                    .expect("the committers run until every job is handed over"),
+                Ok((files, report)) => finish(i, files.commit().map(|()| report)),
+                Err(e) => finish(i, Err(e)),
+            },
+        );
+    });
+    let mut results: Vec<Result<Report>> = slots
+        .into_iter()
+        .map(|slot| {
+            slot.into_inner()
+                .unwrap_or_else(|e| e.into_inner())
+                .expect("every job finished")
         })
         .collect();
     if folders_at_end {

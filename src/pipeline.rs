@@ -13,7 +13,7 @@ use std::path::{Path as FsPath, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::atomic::Durability;
+use crate::atomic::{Durability, Staged};
 use crate::curve::{Curve, Shape};
 use crate::error::{Error, ErrorKind, Result};
 use crate::load::Asset;
@@ -92,7 +92,15 @@ impl Resampled {
     /// Bakes every channel into the output files (and writes the report to `report_path`,
     /// if given), all atomically: on any error nothing is left behind.
     pub fn commit(self, report_path: Option<&FsPath>) -> Result<Report> {
-        let mut staged = crate::atomic::Staged::new(self.options.durability);
+        let (staged, report) = self.stage(report_path)?;
+        staged.commit()?;
+        Ok(report)
+    }
+
+    /// [`Resampled::commit`] up to the files' syncs and renames, which [`Staged::commit`]
+    /// then does: every byte written to the temporary files.
+    pub fn stage(self, report_path: Option<&FsPath>) -> Result<(Staged, Report)> {
+        let mut staged = Staged::new(self.options.durability);
         // Every byte's place is laid out already: the files' lengths are known. A `.gltf`'s
         // buffer goes to its own file, a `.glb`'s follows the prefix.
         let bin_len = self.plan.layout.bin_len as u64;
@@ -120,8 +128,7 @@ impl Resampled {
         if let Some(path) = report_path {
             staged.write(path, &OutputFile::json(path, &report).bytes)?;
         }
-        staged.commit()?;
-        Ok(report)
+        Ok((staged, report))
     }
 }
 

@@ -54,12 +54,9 @@ fn a_folder_is_resampled_in_parallel_and_bad_files_are_reported_at_the_end() {
     assert!(err.contains("2 failed"));
     let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error: ")).collect();
     assert_eq!(errors.len(), 2, "{err}");
-    assert!(errors
-        .iter()
-        .any(|l| l.contains("truncated.glb: GLB header")));
-    assert!(errors
-        .iter()
-        .any(|l| l.contains("not-json.gltf: not glTF JSON")));
+    // In the inputs' order (the folder's, sorted), whichever finished first.
+    assert!(errors[0].contains("not-json.gltf: not glTF JSON"), "{err}");
+    assert!(errors[1].contains("truncated.glb: GLB header"), "{err}");
     assert!(!err.contains('\r'), "no progress bar on a pipe");
 
     let written = [
