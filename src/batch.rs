@@ -111,7 +111,7 @@ const WAITING: usize = 8;
 
 /// Runs every job in parallel; `done` is called once per finished job (from any thread).
 ///
-/// The jobs are resampled on rayon's pool and committed by [`COMMITTERS`] threads of their
+/// The jobs are resampled on rayon's pool and committed by `COMMITTERS` threads of their
 /// own (unsynced, where they were resampled). Synced ([`Durability::Synced`]), each file is synced before it is renamed into
 /// place as in a single run, but the folders the files were renamed into are synced at the
 /// end, once each, rather than once a file (most jobs share their folders); a job whose
