@@ -225,7 +225,7 @@ fn reserve(_: &File, _: u64) -> std::io::Result<()> {
 /// overlaps the computing of what follows, and the final `fsync` in [`Staged::finish`]
 /// waits only for the last stretch.
 ///
-/// An error of a background sync fails the file in [`Staged::finish`]: once reported
+/// An error of a background sync fails the file in [`Staged::commit`]: once reported
 /// it may not be reported again (the kernel may clear the pages' error state), so it is
 /// kept, not dropped.
 ///

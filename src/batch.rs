@@ -5,10 +5,9 @@
 //! (`.gltf` + `.bin` stays `.gltf` + `.bin`). A bad file does not stop the others: every
 //! result is returned, in input order.
 
-use std::path::{Path, PathBuf};
-
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 
@@ -112,10 +111,10 @@ const WAITING: usize = 8;
 /// Runs every job in parallel; `done` is called once per finished job (from any thread).
 ///
 /// The jobs are resampled on rayon's pool and committed by `COMMITTERS` threads of their
-/// own (unsynced, where they were resampled). Synced ([`Durability::Synced`]), each file is synced before it is renamed into
-/// place as in a single run, but the folders the files were renamed into are synced at the
-/// end, once each, rather than once a file (most jobs share their folders); a job whose
-/// folder fails to sync fails.
+/// own (unsynced, where they were resampled). Synced ([`Durability::Synced`]), each file is
+/// synced before it is renamed into place as in a single run, but the folders the files
+/// were renamed into are synced at the end, once each, rather than once a file (most jobs
+/// share their folders), and a job whose folder fails to sync fails.
 pub fn run_all(
     jobs: &[Job],
     options: &pipeline::Options,
@@ -135,7 +134,7 @@ pub fn run_all(
         let (to_commit, staged) = std::sync::mpsc::sync_channel::<(usize, Staged, Report)>(WAITING);
         // Shared by the committers, and gone with the last of them (only if they all
         // panicked): then handing a job over fails rather than waits for ever.
-        let staged = std::sync::Arc::new(Mutex::new(staged));
+        let staged = Arc::new(Mutex::new(staged));
         // Unsynced, a commit is only renames, quicker done where the job was staged than
         // handed over.
         let hand_over = options.durability != Durability::Unsynced;
@@ -170,24 +169,30 @@ pub fn run_all(
         })
         .collect();
     if folders_at_end {
-        let mut synced: HashMap<&Path, std::io::Result<()>> = HashMap::new();
-        for (job, result) in jobs.iter().zip(&mut results) {
-            if result.is_err() {
-                continue;
-            }
-            for target in std::iter::once(job.output.as_path()).chain(job.report.as_deref()) {
-                let folder = atomic::folder_of(target);
-                let outcome = synced
-                    .entry(folder)
-                    .or_insert_with(|| atomic::sync_folder(folder));
-                if let Err(e) = outcome {
-                    *result = Err(atomic::folder_sync_error(target, e));
-                    break;
-                }
+        sync_folders_of(jobs, &mut results);
+    }
+    results
+}
+
+/// Syncs the folders that the jobs which succeeded wrote into, once each; a job whose
+/// output's or report's folder fails to sync fails, naming that file.
+fn sync_folders_of(jobs: &[Job], results: &mut [Result<Report>]) {
+    let mut synced: HashMap<&Path, std::io::Result<()>> = HashMap::new();
+    for (job, result) in jobs.iter().zip(results) {
+        if result.is_err() {
+            continue;
+        }
+        for target in std::iter::once(job.output.as_path()).chain(job.report.as_deref()) {
+            let folder = atomic::folder_of(target);
+            let outcome = synced
+                .entry(folder)
+                .or_insert_with(|| atomic::sync_folder(folder));
+            if let Err(e) = outcome {
+                *result = Err(atomic::folder_sync_error(target, e));
+                break;
             }
         }
     }
-    results
 }
 
 #[cfg(test)]
