@@ -103,29 +103,21 @@ fn a_folder_is_resampled_in_parallel_and_bad_files_are_reported_at_the_end() {
         stderr(&o)
     );
 
-    // Several files named on the command line, all good: exit 0.
-    let o = run(&[
-        "resample",
-        testdata("Fox.glb").to_str().unwrap(),
-        testdata("BoxAnimated.gltf").to_str().unwrap(),
-        "-o",
-        dir.join("two").to_str().unwrap(),
-        "-q",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    // Several files named on the command line, all good: exit 0; and with --no-sync, the
+    // same files (only not waiting for the disk), and nothing else.
+    let good = [testdata("Fox.glb"), testdata("BoxAnimated.gltf")];
+    let two = |folder: &str, extra: &[&str]| {
+        let out = dir.join(folder);
+        let mut args: Vec<&str> = vec!["resample"];
+        args.extend(good.iter().map(|p| p.to_str().unwrap()));
+        args.extend(["-o", out.to_str().unwrap(), "-q"]);
+        args.extend(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    two("two", &[]);
     assert!(dir.join("two/Fox.glb").exists() && dir.join("two/BoxAnimated.gltf").exists());
-
-    // --no-sync writes the same files (only not waiting for the disk), and nothing else.
-    let o = run(&[
-        "resample",
-        testdata("Fox.glb").to_str().unwrap(),
-        testdata("BoxAnimated.gltf").to_str().unwrap(),
-        "-o",
-        dir.join("two-unsynced").to_str().unwrap(),
-        "-q",
-        "--no-sync",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    two("two-unsynced", &["--no-sync"]);
     let listing = |d: &str| {
         let mut names: Vec<_> = std::fs::read_dir(dir.join(d))
             .unwrap()
