@@ -90,12 +90,13 @@ pub fn plan(inputs: &[PathBuf], out_dir: &Path, report_dir: Option<&Path>) -> Re
 /// Runs one job up to its syncs and renames: resampled, every byte written to temporary
 /// files ([`pipeline::Resampled::stage`]), to be committed.
 pub fn stage_job(job: &Job, options: &pipeline::Options) -> Result<(Staged, Report)> {
-    if let Some(parent) = job.output.parent() {
-        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-    }
+    // Read, checked and laid out first, so that a bad file leaves no folder behind. (An
+    // output whose folder does not exist yet cannot be the input, which `run` refuses.)
     let resampled = pipeline::run(&job.input, &job.output, options)?;
-    if let Some(parent) = job.report.as_deref().and_then(std::path::Path::parent) {
-        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+    for target in std::iter::once(&job.output).chain(&job.report) {
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+        }
     }
     resampled.stage(job.report.as_deref())
 }
@@ -174,22 +175,30 @@ pub fn run_all(
     results
 }
 
-/// Syncs the folders that the jobs which succeeded wrote into, once each; a job whose
-/// output's or report's folder fails to sync fails, naming that file.
+/// Syncs the folders that the jobs which succeeded wrote into, once each, and the folders
+/// above them (a job may have created its folder, which is then an entry in the one above);
+/// a job whose output's or report's folders fail to sync fails, naming that file.
 fn sync_folders_of(jobs: &[Job], results: &mut [Result<Report>]) {
     let mut synced: HashMap<&Path, std::io::Result<()>> = HashMap::new();
     for (job, result) in jobs.iter().zip(results) {
         if result.is_err() {
             continue;
         }
-        for target in std::iter::once(job.output.as_path()).chain(job.report.as_deref()) {
-            let folder = atomic::folder_of(target);
-            let outcome = synced
-                .entry(folder)
-                .or_insert_with(|| atomic::sync_folder(folder));
-            if let Err(e) = outcome {
-                *result = Err(atomic::folder_sync_error(target, e));
-                break;
+        let targets = std::iter::once(job.output.as_path()).chain(job.report.as_deref());
+        'job: for target in targets {
+            for folder in atomic::folder_of(target).ancestors() {
+                let folder = if folder.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    folder
+                };
+                let outcome = synced
+                    .entry(folder)
+                    .or_insert_with(|| atomic::sync_folder(folder));
+                if let Err(e) = outcome {
+                    *result = Err(atomic::folder_sync_error(target, e));
+                    break 'job;
+                }
             }
         }
     }

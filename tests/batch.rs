@@ -25,6 +25,8 @@ fn a_folder_is_resampled_in_parallel_and_bad_files_are_reported_at_the_end() {
     )
     .unwrap();
     std::fs::write(input.join("characters/not-json.gltf"), b"<html>").unwrap();
+    std::fs::create_dir_all(input.join("broken")).unwrap();
+    std::fs::write(input.join("broken/empty.glb"), b"").unwrap();
     std::fs::write(input.join("readme.txt"), b"not an asset").unwrap();
 
     let out = dir.join("baked");
@@ -50,13 +52,16 @@ fn a_folder_is_resampled_in_parallel_and_bad_files_are_reported_at_the_end() {
     );
     let err = stderr(&o);
     // On a pipe: no progress bar, just the summary and one line per failure.
-    assert!(err.contains("7 files: 5 resampled"), "{err}");
-    assert!(err.contains("2 failed"));
+    assert!(err.contains("8 files: 5 resampled"), "{err}");
+    assert!(err.contains("3 failed"));
     let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error: ")).collect();
-    assert_eq!(errors.len(), 2, "{err}");
+    assert_eq!(errors.len(), 3, "{err}");
     // In the inputs' order (the folder's, sorted), whichever finished first.
-    assert!(errors[0].contains("not-json.gltf: not glTF JSON"), "{err}");
-    assert!(errors[1].contains("truncated.glb: GLB header"), "{err}");
+    assert!(errors[0].contains("broken/empty.glb: "), "{err}");
+    assert!(errors[1].contains("not-json.gltf: not glTF JSON"), "{err}");
+    assert!(errors[2].contains("truncated.glb: GLB header"), "{err}");
+    // A folder of bad files only leaves no folder behind, of outputs or of reports.
+    assert!(!out.join("broken").exists() && !reports.join("broken").exists());
     assert!(!err.contains('\r'), "no progress bar on a pipe");
 
     let written = [
