@@ -3,6 +3,7 @@
 //! when all of them have been written (and, unless told otherwise, [`Durability`], made
 //! durable first).
 
+use std::collections::HashMap;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -27,7 +28,7 @@ pub enum Durability {
     #[default]
     Synced,
     /// [`Durability::Synced`] but for the folders, which the caller syncs with
-    /// [`sync_folders`] once it has renamed many files into them (batch mode): one sync a
+    /// [`FolderSyncs`] once it has renamed many files into them (batch mode): one sync a
     /// folder instead of one a file. Until then a crash may bring back a previous file,
     /// never a partial one.
     FilesSynced,
@@ -37,6 +38,13 @@ pub enum Durability {
     /// short, or the previous one in its place. The disk's flushes are skipped, which is
     /// most of what writing many small files costs.
     Unsynced,
+}
+
+impl Durability {
+    /// Whether each file's data is synced before it is renamed into place.
+    pub fn syncs_files(self) -> bool {
+        self != Durability::Unsynced
+    }
 }
 
 /// Files being written next to their targets, synced and renamed into place together by
@@ -131,37 +139,51 @@ impl Staged {
                 return Err(Error::io(target, e));
             }
         }
-        match self.durability {
-            Durability::Synced => sync_folders(files.iter().map(|(target, _)| target.as_path())),
-            Durability::FilesSynced | Durability::Unsynced => Ok(()),
+        if self.durability == Durability::Synced {
+            let mut syncs = FolderSyncs::default();
+            for (target, _) in &files {
+                syncs.sync(target, false)?;
+            }
         }
+        Ok(())
     }
 }
 
-/// Syncs the folder of each of `targets`, once a folder: what makes the renames of files
-/// into them durable. On an error, it names the first of the targets in that folder.
-pub fn sync_folders<'a>(targets: impl IntoIterator<Item = &'a Path>) -> Result<()> {
-    let mut folders: Vec<(&Path, &Path)> = targets
-        .into_iter()
-        .map(|target| (folder_of(target), target))
-        .collect();
-    // Sorted by folder, each folder's targets in their given order: the first one stays.
-    folders.sort_by_key(|&(folder, _)| folder);
-    folders.dedup_by_key(|&mut (folder, _)| folder);
-    for (folder, target) in folders {
-        sync_folder(folder).map_err(|e| folder_sync_error(target, &e))?;
-    }
-    Ok(())
+/// Folders synced so far, each with how its sync went: what makes the renames of files into
+/// them durable, each folder synced once however many files went into it.
+#[derive(Default)]
+pub struct FolderSyncs<'a> {
+    done: HashMap<&'a Path, std::io::Result<()>>,
 }
 
-/// The error of syncing the folder of `target`, which names it.
-pub fn folder_sync_error(target: &Path, e: &std::io::Error) -> Error {
-    let e = std::io::Error::new(e.kind(), format!("syncing its folder: {e}"));
-    Error::io(target, e)
+impl<'a> FolderSyncs<'a> {
+    /// Syncs the folder of `target` and, if `and_above`, every folder above it (a run that
+    /// created a folder made it an entry in the one above), each folder once; an error
+    /// names `target`.
+    pub fn sync(&mut self, target: &'a Path, and_above: bool) -> Result<()> {
+        let folders = folder_of(target).ancestors();
+        for folder in folders.take(if and_above { usize::MAX } else { 1 }) {
+            // (Above a relative path's first folder: the current one.)
+            let folder = if folder.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                folder
+            };
+            let outcome = self
+                .done
+                .entry(folder)
+                .or_insert_with(|| sync_folder(folder));
+            if let Err(e) = outcome {
+                let e = std::io::Error::new(e.kind(), format!("syncing its folder: {e}"));
+                return Err(Error::io(target, e));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The folder `target` is in (`.` for a bare file name).
-pub fn folder_of(target: &Path) -> &Path {
+fn folder_of(target: &Path) -> &Path {
     match target.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -171,7 +193,7 @@ pub fn folder_of(target: &Path) -> &Path {
 /// `fsync` on a folder, which makes the renames into it durable. Where the file system
 /// cannot sync a folder (it refuses with EINVAL, as some do), there is nothing to wait for.
 #[cfg(unix)]
-pub fn sync_folder(folder: &Path) -> std::io::Result<()> {
+fn sync_folder(folder: &Path) -> std::io::Result<()> {
     match File::open(folder)?.sync_all() {
         Err(e) if e.raw_os_error() == Some(libc::EINVAL) => Ok(()),
         done => done,
@@ -179,7 +201,7 @@ pub fn sync_folder(folder: &Path) -> std::io::Result<()> {
 }
 
 #[cfg(not(unix))]
-pub fn sync_folder(_: &Path) -> std::io::Result<()> {
+fn sync_folder(_: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
@@ -308,9 +330,10 @@ impl SyncingFile {
                 Err(std::io::Error::other("the output's sync thread panicked"))
             })?;
         }
-        match self.durability {
-            Durability::Synced | Durability::FilesSynced => self.file.sync_all(),
-            Durability::Unsynced => Ok(()),
+        if self.durability.syncs_files() {
+            self.file.sync_all()
+        } else {
+            Ok(())
         }
     }
 }
@@ -319,7 +342,7 @@ impl Write for SyncingFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         let n = self.file.write(buf)?;
         self.written += n as u64;
-        if self.written - self.asked_at >= Self::EVERY && self.durability != Durability::Unsynced {
+        if self.written - self.asked_at >= Self::EVERY && self.durability.syncs_files() {
             self.ask_for_sync();
         }
         Ok(n)
@@ -423,9 +446,18 @@ mod tests {
         let dir = scratch_dir("folders");
         std::fs::create_dir_all(dir.join("sub")).unwrap();
         let (a, b, c) = (dir.join("a.glb"), dir.join("sub/b.glb"), dir.join("c.json"));
-        sync_folders([a.as_path(), b.as_path(), c.as_path()]).unwrap();
+        let mut syncs = FolderSyncs::default();
+        for target in [&a, &b, &c] {
+            syncs.sync(target, false).unwrap();
+        }
+        assert_eq!(syncs.done.len(), 2, "one sync a folder");
+        syncs.sync(&b, true).unwrap();
+        assert!(
+            syncs.done.contains_key(Path::new("/")),
+            "and the folders above"
+        );
         let gone = dir.join("gone/d.glb");
-        let err = sync_folders([a.as_path(), gone.as_path()]).unwrap_err();
+        let err = syncs.sync(&gone, false).unwrap_err();
         let text = err.to_string();
         assert!(
             text.contains("gone/d.glb") && text.contains("syncing its folder"),

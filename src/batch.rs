@@ -5,13 +5,12 @@
 //! (`.gltf` + `.bin` stays `.gltf` + `.bin`). A bad file does not stop the others: every
 //! result is returned, in input order.
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 
-use crate::atomic::{self, Durability, Staged};
+use crate::atomic::{Durability, FolderSyncs, Staged};
 use crate::error::{Error, Result};
 use crate::pipeline;
 use crate::report::Report;
@@ -138,7 +137,7 @@ pub fn run_all(
         let staged = Arc::new(Mutex::new(staged));
         // Unsynced, a commit is only renames, quicker done where the job was staged than
         // handed over.
-        let hand_over = options.durability != Durability::Unsynced;
+        let hand_over = options.durability.syncs_files();
         for _ in 0..if hand_over { COMMITTERS } else { 0 } {
             let staged = staged.clone();
             let finish = &finish;
@@ -179,26 +178,15 @@ pub fn run_all(
 /// above them (a job may have created its folder, which is then an entry in the one above);
 /// a job whose output's or report's folders fail to sync fails, naming that file.
 fn sync_folders_of(jobs: &[Job], results: &mut [Result<Report>]) {
-    let mut synced: HashMap<&Path, std::io::Result<()>> = HashMap::new();
+    let mut syncs = FolderSyncs::default();
     for (job, result) in jobs.iter().zip(results) {
         if result.is_err() {
             continue;
         }
-        let targets = std::iter::once(job.output.as_path()).chain(job.report.as_deref());
-        'job: for target in targets {
-            for folder in atomic::folder_of(target).ancestors() {
-                let folder = if folder.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    folder
-                };
-                let outcome = synced
-                    .entry(folder)
-                    .or_insert_with(|| atomic::sync_folder(folder));
-                if let Err(e) = outcome {
-                    *result = Err(atomic::folder_sync_error(target, e));
-                    break 'job;
-                }
+        for target in std::iter::once(job.output.as_path()).chain(job.report.as_deref()) {
+            if let Err(e) = syncs.sync(target, true) {
+                *result = Err(e);
+                break;
             }
         }
     }

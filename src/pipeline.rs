@@ -885,6 +885,20 @@ mod tests {
         drop(big);
     }
 
+    /// Options to resample every path by `method` and `rule`, STEP baked, measured.
+    fn every_path(method: &str, rule: Rule) -> Options {
+        Options {
+            method: crate::methods::by_name(method).unwrap(),
+            rule,
+            paths: Path::ALL.to_vec(),
+            ends: Ends::Auto,
+            steps: Steps::Bake,
+            skip_invalid: false,
+            measure: true,
+            durability: Durability::Synced,
+        }
+    }
+
     #[test]
     fn planning_keeps_key_times_only_where_the_samples_need_them() {
         // By frame rate a channel's samples depend on its first and last key times alone:
@@ -900,16 +914,7 @@ mod tests {
             ("Fox.glb", Rule::Fps(120.0)),
         ] {
             let asset = Asset::open(&dir.join(file)).unwrap();
-            let options = Options {
-                method: crate::methods::by_name("source").unwrap(),
-                rule,
-                paths: Path::ALL.to_vec(),
-                ends: Ends::Auto,
-                steps: Steps::Bake,
-                skip_invalid: false,
-                measure: true,
-                durability: Durability::Synced,
-            };
+            let options = every_path("source", rule);
             for location in track::channels(&asset) {
                 let outcome = prepare(&asset, location.clone(), &options).unwrap();
                 let Outcome::Ready(channel) = &outcome else {
@@ -954,16 +959,7 @@ mod tests {
     fn run_asset_into_streams_what_run_asset_holds() {
         let path = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("testdata/BoxAnimated.gltf");
         let asset = Asset::open(&path).unwrap();
-        let options = Options {
-            method: crate::methods::by_name("cm").unwrap(),
-            rule: Rule::Fps(60.0),
-            paths: Path::ALL.to_vec(),
-            ends: Ends::Auto,
-            steps: Steps::Bake,
-            skip_invalid: false,
-            measure: true,
-            durability: Durability::Synced,
-        };
+        let options = every_path("cm", Rule::Fps(60.0));
         for out in ["out.glb", "out.gltf"] {
             let (report, files) = run_asset(&asset, FsPath::new(out), &options).unwrap();
             let (mut main, mut bin) = (Vec::new(), Vec::new());
