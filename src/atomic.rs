@@ -81,10 +81,8 @@ impl Staged {
     /// file's blocks at once rather than a page at a time as the pages are written.
     pub fn create_sized(&mut self, target: &Path, len: u64) -> Result<BufWriter<SyncingFile>> {
         let file = self.open(target)?;
-        reserve(&file, len).map_err(|e| {
-            let e = std::io::Error::new(e.kind(), format!("reserving {len} bytes for it: {e}"));
-            Error::io(target, e)
-        })?;
+        reserve(&file, len)
+            .map_err(|e| io_error_while(target, &format!("reserving {len} bytes for it"), &e))?;
         let mut writer = self.buffered(file);
         writer.get_mut().reserved = len;
         Ok(writer)
@@ -174,12 +172,19 @@ impl<'a> FolderSyncs<'a> {
                 .entry(folder)
                 .or_insert_with(|| sync_folder(folder));
             if let Err(e) = outcome {
-                let e = std::io::Error::new(e.kind(), format!("syncing its folder: {e}"));
-                return Err(Error::io(target, e));
+                return Err(io_error_while(target, "syncing its folder", e));
             }
         }
         Ok(())
     }
+}
+
+/// `e`, met on `target` while doing `what`: `error: TARGET: WHAT: E`.
+fn io_error_while(target: &Path, what: &str, e: &std::io::Error) -> Error {
+    Error::io(
+        target,
+        std::io::Error::new(e.kind(), format!("{what}: {e}")),
+    )
 }
 
 /// The folder `target` is in (`.` for a bare file name).
