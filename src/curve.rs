@@ -347,15 +347,14 @@ pub(crate) fn unit_scale(len_sq: f64) -> f64 {
     }
 }
 
-/// 1/√(1 − r) for a stray `r` = 1 − |q|² within 1e-6 of 0: [`unit_scale`]'s series, also
-/// for a stray known without the length (`Arc::run` carries it by a recurrence).
+/// 1/√(1 − r) for a stray `r` = 1 − |q|² within 1e-6 of 0: [`unit_scale`]'s series.
 #[inline(always)]
-pub(crate) fn scale_for_stray(r: f64) -> f64 {
+fn scale_for_stray(r: f64) -> f64 {
     1.0 + r * (0.5 + 0.375 * r)
 }
 
 /// Whether slerp between this key and another such key lands within 1e-6 of unit length at
-/// every parameter, so that [`normalize`] takes its series there: with the arc's angle a =
+/// every parameter, so that its points need no normalizing ([`Arc::normalizes`]): with the arc's angle a =
 /// acos(|q0·q1|), the weights w0, w1 (in [0, 1] on arcs up to π/2) satisfy w0² + w1² +
 /// 2·w0·w1·cos a = 1, so |w0·q0 + w1·q1|² = 1 + w0²·(|q0|² - 1) + w1²·(|q1|² - 1) strays
 /// from 1 by at most the larger of the keys' own strays, here under 5e-7 (stored f32 unit
@@ -363,7 +362,7 @@ pub(crate) fn scale_for_stray(r: f64) -> f64 {
 /// (q0·q1 within 1e-12 of 1, or above it for keys a little long) add at most half of
 /// |q0·q1 - 1| to that: still under 1e-6.
 #[inline(always)]
-pub(crate) fn slerps_near_unit<const D: usize>(q: &[f64; D]) -> bool {
+pub(crate) fn slerps_near_unit(q: &[f64]) -> bool {
     let mut len_sq = 0.0;
     for x in q {
         len_sq += x * x;
@@ -451,7 +450,8 @@ fn sin_small(x: f64) -> f64 {
 
 /// Spherical linear interpolation along the shorter arc, as glTF 2.0 Appendix C defines it:
 /// with a = acos(|q0·q1|) and s = sign(q0·q1),
-/// `slerp = sin(a(1-u))/sin(a)·q0 + s·sin(a·u)/sin(a)·q1`; the result is normalized.
+/// `slerp = sin(a(1-u))/sin(a)·q0 + s·sin(a·u)/sin(a)·q1`, normalized unless both ends are
+/// unit to f32 ([`Arc::normalizes`]).
 pub fn slerp(q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
     Arc::between(q0, q1).eval(q0, q1, u, out);
 }
@@ -467,6 +467,15 @@ pub struct Arc {
     cos: f64,
     /// sign(q0·q1): -1 takes q1's antipode, the shorter way.
     sign: f64,
+    /// Whether the arc's points are normalized: unless both ends are unit to f32
+    /// ([`slerps_near_unit`]). Between such ends the formula's points are unit to within
+    /// the ends' own stray (under 5e-7), as the stored keys themselves are: normalizing
+    /// them would move each by at most that, a few f32 ulps, and cost each point a sum of
+    /// squares and a scale. So there slerp is the formula as it stands, which is also what
+    /// players compute (three.js normalizes only its lerp fallback), and it passes through
+    /// the stored keys; from keys further off unit length (an asset stored carelessly) its
+    /// points are normalized, so that what is written is unit all the same.
+    normalizes: bool,
 }
 
 /// Segments whose arcs [`Arc::of_segments`] computes side by side.
@@ -522,6 +531,11 @@ impl Arc {
                 & (cos[l] <= LERP_LIMIT)
                 & (angle[l].abs() <= SMALL_ANGLE);
         }
+        let mut unit = [false; L];
+        for (l, unit) in unit.iter_mut().enumerate() {
+            *unit = slerps_near_unit(&keys[l * D..(l + 1) * D])
+                & slerps_near_unit(&keys[(l + 1) * D..(l + 2) * D]);
+        }
         std::array::from_fn(|l| {
             if short[l] {
                 Arc {
@@ -529,6 +543,7 @@ impl Arc {
                     inv_sin: inv_sin[l],
                     cos: cos[l],
                     sign: sign[l],
+                    normalizes: !unit[l],
                 }
             } else {
                 let k = first + l;
@@ -544,12 +559,14 @@ impl Arc {
         let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
         let sign = if d < 0.0 { -1.0 } else { 1.0 };
         let cos = d.abs().min(1.0);
+        let normalizes = !(slerps_near_unit(q0) && slerps_near_unit(q1));
         if cos > LERP_LIMIT {
             Arc {
                 angle: 0.0,
                 inv_sin: 0.0,
                 cos,
                 sign,
+                normalizes,
             }
         } else {
             let angle = acos(cos);
@@ -558,6 +575,7 @@ impl Arc {
                 inv_sin: 1.0 / sin(angle),
                 cos,
                 sign,
+                normalizes,
             }
         }
     }
@@ -575,28 +593,41 @@ impl Arc {
         }
     }
 
-    /// slerp(q0, q1, u), normalized.
+    /// slerp(q0, q1, u) ([`Arc::normalizes`] says whether normalized).
     #[inline]
     pub fn eval(&self, q0: &[f64], q1: &[f64], u: f64, out: &mut [f64]) {
         let (w0, w1) = self.weights(u);
         for c in 0..q0.len() {
             out[c] = w0 * q0[c] + w1 * q1[c];
         }
-        normalize(out);
+        if self.normalizes {
+            normalize(out);
+        }
+    }
+
+    /// Whether the arc's points are normalized ([`Arc`]'s field says when).
+    #[inline(always)]
+    pub fn normalizes(&self) -> bool {
+        self.normalizes
     }
 
     /// [`Arc::eval`] on quaternions of a size known at compile time (the hot loops').
     #[inline(always)]
     pub fn eval_fixed<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
         let (w0, w1) = self.weights(u);
-        combine_unit(w0, q0, w1, q1)
+        let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
+        if self.normalizes {
+            normalize(&mut out);
+        }
+        out
     }
 
     /// [`Arc::eval_fixed`] at `L` parameters at once, by the same operations in the same
     /// order on each (so the same bits), in lanes the compiler runs as vectors: free of
     /// branches on arcs up to [`SMALL_ANGLE`] (where every weight's sine, its argument at
     /// most the arc's angle, takes [`sin_small`]) and on the lerp limit; one by one on
-    /// longer arcs. [`normalize`] picks its series or its root per lane by a select.
+    /// longer arcs. Where the arc normalizes ([`Arc::normalizes`]), [`normalize`] picks its
+    /// series or its root per lane by a select.
     #[inline(always)]
     pub(crate) fn eval_lanes<const D: usize, const L: usize>(
         &self,
@@ -627,12 +658,14 @@ impl Arc {
                 points[l][c] = w0[l] * q0[c] + w1[l] * q1[c];
             }
         }
-        normalize_lanes(&mut points);
+        if self.normalizes {
+            normalize_lanes(&mut points);
+        }
         points
     }
 
-    /// `w0·q0 + w1·q1` at u, not normalized: the point of the arc's plane that slerp
-    /// normalizes.
+    /// `w0·q0 + w1·q1` at u, never normalized: slerp's point where the arc does not
+    /// normalize ([`Arc::normalizes`]).
     #[inline(always)]
     pub fn combination<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
         let (w0, w1) = self.weights(u);
@@ -640,28 +673,16 @@ impl Arc {
     }
 
     /// Calls `put` with [`Arc::combination`] at u = du, 2·du, …, n·du in turn, by the
-    /// recurrence of sines rather than two sines a point, and with its stray from unit
-    /// length, `1 − |p|²`, by a recurrence of its own rather than a sum across components.
+    /// recurrence of sines rather than two sines a point.
     ///
     /// Written as a turn in the arc's plane, w0(u)·q0 + w1(u)·q1 = cos(u·a)·q0 + sin(u·a)·r
     /// with r = (±q1 − cos a·q0)/sin a (sin((1-u)a) = sin a·cos(ua) − cos a·sin(ua)), so
     /// each component is A·sin(u·a) + B·cos(u·a) and at equal steps
     /// p_{j+1} = 2cos(du·a)·p_j − p_{j−1}: one multiply and one subtraction a component.
-    /// It starts from p_0 = q0 and p_1 = cos(du·a)·q0 + sin(du·a)·r, and its rounding,
-    /// growing as j², is cut off by restarting from points computed directly every
-    /// [`RESTART`] steps: under 10⁻¹² of the result, far below the f32 it is written in.
-    ///
-    /// The stray: with p_j = q0·cos(jφ) + r·sin(jφ) (φ = du·a),
-    /// |p_j|² = M + P·cos(2jφ) + Q·sin(2jφ), M = (|q0|² + |r|²)/2, so the stray
-    /// e_j = 1 − |p_j|² less its mean 1 − M turns at twice the rate:
-    /// e_{j+1} = 2cos(2φ)·e_j − e_{j−1} + h with h = (1 − M)·(2 − 2cos(2φ)). (On the lerp
-    /// limit, p_j = q0 + j·d, it is a parabola in j: the same with 2cos(2φ) = 2 and
-    /// h = −2|d|².) The first start takes its strays from M, P = (|q0|² − |r|²)/2 and
-    /// Q = q0·r, with no sum across a point's components; restarts (on the lerp limit, every
-    /// start) take them from their points. The steps after a start add no more than their
-    /// rounding, which is relative to the stray itself (about 1e-7 on keys stored unit to
-    /// f32), while the error of h, however close the keys, is scaled by
-    /// 2 − 2cos(2φ) = 4sin²φ: the strays stay within 1e-13 of the exact points' (tested).
+    /// (On the lerp limit, p_j = q0 + j·d, the same with 2cos(du·a) = 2.) It starts from
+    /// p_0 = q0 and p_1 = cos(du·a)·q0 + sin(du·a)·r, and its rounding, growing as j², is
+    /// cut off by restarting from points computed directly every [`RESTART`] steps: under
+    /// 10⁻¹² of the result, far below the f32 it is written in.
     #[inline(always)]
     pub fn run<const D: usize>(
         &self,
@@ -669,7 +690,7 @@ impl Arc {
         q1: &[f64; D],
         du: f64,
         n: usize,
-        mut put: impl FnMut([f64; D], f64),
+        mut put: impl FnMut([f64; D]),
     ) {
         if n == 0 {
             return;
@@ -679,64 +700,31 @@ impl Arc {
         let cos_step = 1.0 - 2.0 * half * half;
         let factor = 2.0 * cos_step;
         let mut before = *q0;
-        // The first point after q0; the strays' constant term over two steps (the chains
-        // below step two at a time), h·(2 + 2cos(2φ)); and, off the lerp limit, the strays
-        // the two chains start from.
-        let (mut at, h2, mut first_strays) = if self.angle == 0.0 {
+        // The first point after q0.
+        let mut at = if self.angle == 0.0 {
             // (nearly) equal ends: weights linear in u
-            let d: [f64; D] = std::array::from_fn(|c| du * (self.sign * q1[c] - q0[c]));
-            let at = self.combination(q0, q1, du);
-            (at, -8.0 * length_squared(&d), None)
+            self.combination(q0, q1, du)
         } else {
-            let sin_step = sin(du * self.angle);
-            let k = sin_step * self.inv_sin;
-            let r: [f64; D] =
-                std::array::from_fn(|c| (self.sign * q1[c] - self.cos * q0[c]) * self.inv_sin);
-            let (q0_sq, r_sq) = (length_squared(q0), length_squared(&r));
-            let mean = 0.5 * (q0_sq + r_sq);
-            // 2 − 2cos(2φ) = 4sin²φ, and over two steps h·(2 + 2cos 2φ) = h·4cos²φ.
-            let h = (1.0 - mean) * 4.0 * sin_step * sin_step;
-            // e_j = (1 − M) − P·cos(2jφ) − Q·sin(2jφ) at j = −1, 1 (the odd chain's start)
-            // and 0, 2 (the even chain's).
-            let (p, q) = (0.5 * (q0_sq - r_sq), dot(q0, &r));
-            let (cos2, sin2) = (1.0 - 2.0 * sin_step * sin_step, 2.0 * sin_step * cos_step);
-            let (cos4, sin4) = (1.0 - 2.0 * sin2 * sin2, 2.0 * sin2 * cos2);
-            let e = |cos_2j: f64, sin_2j: f64| (1.0 - mean) - p * cos_2j - q * sin_2j;
-            let strays = (
-                (e(cos2, -sin2), e(cos2, sin2)),
-                (e(1.0, 0.0), e(cos4, sin4)),
-            );
+            let k = sin(du * self.angle) * self.inv_sin;
             // cos(du·a)·q0 + sin(du·a)·r.
-            let at = std::array::from_fn(|c| {
-                cos_step * q0[c] + k * (self.sign * q1[c] - self.cos * q0[c])
-            });
-            (at, h * 4.0 * cos_step * cos_step, Some(strays))
+            std::array::from_fn(|c| cos_step * q0[c] + k * (self.sign * q1[c] - self.cos * q0[c]))
         };
         // Two chains, odd and even steps, each by the recurrence at twice the step
         // (2cos(2·du·a) = factor² − 2): independent, so a core runs them side by side
-        // instead of waiting on one multiply and subtraction after another. The strays
-        // turn at twice the points' rate: 2cos(4·du·a) = factor2² − 2.
+        // instead of waiting on one multiply and subtraction after another.
         let factor2 = factor * factor - 2.0;
-        let stray_factor = factor2 * factor2 - 2.0;
-        let stray = |p: &[f64; D]| 1.0 - length_squared(p);
         let mut j = 0;
         loop {
             // From p_j (`before`) and p_{j+1} (`at`): the odd chain p_{j−1}, p_{j+1} and
-            // the even chain p_j, p_{j+2}, each point with its stray.
+            // the even chain p_j, p_{j+2}.
             let behind: [f64; D] = std::array::from_fn(|c| factor * before[c] - at[c]);
             let ahead: [f64; D] = std::array::from_fn(|c| factor * at[c] - before[c]);
             let mut odd = (behind, at);
             let mut even = (before, ahead);
-            let (mut odd_stray, mut even_stray) = first_strays.take().unwrap_or_else(|| {
-                (
-                    (stray(&behind), stray(&at)),
-                    (stray(&before), stray(&ahead)),
-                )
-            });
             let stop = (j + RESTART).min(n);
             while j + 2 <= stop {
-                put(odd.1, odd_stray.1);
-                put(even.1, even_stray.1);
+                put(odd.1);
+                put(even.1);
                 odd = (
                     odd.1,
                     std::array::from_fn(|c| factor2 * odd.1[c] - odd.0[c]),
@@ -745,16 +733,11 @@ impl Arc {
                     even.1,
                     std::array::from_fn(|c| factor2 * even.1[c] - even.0[c]),
                 );
-                odd_stray = (odd_stray.1, stray_factor * odd_stray.1 - odd_stray.0 + h2);
-                even_stray = (
-                    even_stray.1,
-                    stray_factor * even_stray.1 - even_stray.0 + h2,
-                );
                 j += 2;
             }
             if j < stop {
                 // The last of an odd count (a restart follows only after an even one).
-                put(odd.1, odd_stray.1);
+                put(odd.1);
                 j += 1;
             }
             if j == n {
@@ -768,14 +751,14 @@ impl Arc {
 
     /// [`Arc::run`] on `L` arcs side by side, `arcs[l]` from `q0[·][l]` to `q1[·][l]` (the
     /// keys component by component, each a row of lanes), each at the same `n` steps of
-    /// `du`: the same operations in the same order in every lane, so the same points and
-    /// strays, bit for bit, but in lanes the compiler runs as vectors. One arc's recurrence
-    /// is a chain of steps each waiting on the one before; the chains of four arcs side by
-    /// side fill the vector units one chain leaves idle.
+    /// `du`: the same operations in the same order in every lane, so the same points, bit
+    /// for bit, but in lanes the compiler runs as vectors. One arc's recurrence is a chain
+    /// of steps each waiting on the one before; the chains of four arcs side by side fill
+    /// the vector units one chain leaves idle.
     ///
-    /// `put(j, points, strays)` takes every lane's point j (at u = (j + 1)·du), component
-    /// by component, with its stray. Returns false, putting nothing, if an arc is on the
-    /// lerp limit (which [`Arc::run`] handles apart).
+    /// `put(j, points)` takes every lane's point j (at u = (j + 1)·du), component by
+    /// component. Returns false, putting nothing, if an arc is on the lerp limit (which
+    /// [`Arc::run`] handles apart).
     #[inline(always)]
     pub fn run_lanes<const D: usize, const L: usize>(
         arcs: &[Arc; L],
@@ -783,7 +766,7 @@ impl Arc {
         p1: &[[f64; L]; D],
         du: f64,
         n: usize,
-        mut put: impl FnMut(usize, &[[f64; L]; D], &[f64; L]),
+        mut put: impl FnMut(usize, &[[f64; L]; D]),
     ) -> bool {
         if arcs.iter().any(|arc| arc.angle == 0.0) {
             return false;
@@ -815,49 +798,17 @@ impl Arc {
             }
         }
         // As in `run`, lane by lane.
-        let (mut factor, mut cos_step, mut k) = ([0.0; L], [0.0; L], [0.0; L]);
-        let mut r = [[0.0; L]; D];
+        let (mut factor, mut factor2) = ([0.0; L], [0.0; L]);
         let mut at = [[0.0; L]; D];
         for l in 0..L {
-            cos_step[l] = 1.0 - 2.0 * half[l] * half[l];
-            factor[l] = 2.0 * cos_step[l];
-            k[l] = sin_step[l] * inv_sin[l];
+            let cos_step = 1.0 - 2.0 * half[l] * half[l];
+            factor[l] = 2.0 * cos_step;
+            factor2[l] = factor[l] * factor[l] - 2.0;
+            let k = sin_step[l] * inv_sin[l];
             for c in 0..D {
                 let toward = sign[l] * p1[c][l] - cos[l] * p0[c][l];
-                r[c][l] = toward * inv_sin[l];
-                at[c][l] = cos_step[l] * p0[c][l] + k[l] * toward;
+                at[c][l] = cos_step * p0[c][l] + k * toward;
             }
-        }
-        let (q0_sq, r_sq, q0_r) = (dot_lanes(p0, p0), dot_lanes(&r, &r), dot_lanes(p0, &r));
-        let mut h2 = [0.0; L];
-        let (mut odd_stray, mut even_stray) = (([0.0; L], [0.0; L]), ([0.0; L], [0.0; L]));
-        for l in 0..L {
-            let mean = 0.5 * (q0_sq[l] + r_sq[l]);
-            let h = (1.0 - mean) * 4.0 * sin_step[l] * sin_step[l];
-            let (p, q) = (0.5 * (q0_sq[l] - r_sq[l]), q0_r[l]);
-            let (cos2, sin2) = (
-                1.0 - 2.0 * sin_step[l] * sin_step[l],
-                2.0 * sin_step[l] * cos_step[l],
-            );
-            let (cos4, sin4) = (1.0 - 2.0 * sin2 * sin2, 2.0 * sin2 * cos2);
-            let e = |cos_2j: f64, sin_2j: f64| (1.0 - mean) - p * cos_2j - q * sin_2j;
-            (odd_stray.0[l], odd_stray.1[l]) = (e(cos2, -sin2), e(cos2, sin2));
-            (even_stray.0[l], even_stray.1[l]) = (e(1.0, 0.0), e(cos4, sin4));
-            h2[l] = h * 4.0 * cos_step[l] * cos_step[l];
-        }
-        let (mut factor2, mut stray_factor) = ([0.0; L], [0.0; L]);
-        for l in 0..L {
-            factor2[l] = factor[l] * factor[l] - 2.0;
-            stray_factor[l] = factor2[l] * factor2[l] - 2.0;
-        }
-        /// 1 − |p|², every lane.
-        #[inline(always)]
-        fn stray<const D: usize, const L: usize>(p: &[[f64; L]; D]) -> [f64; L] {
-            let mut s = dot_lanes(p, p);
-            for x in &mut s {
-                *x = 1.0 - *x;
-            }
-            s
         }
         /// p_{j+1}[c] = f·p_j[c] − p_{j−1}[c], every lane.
         #[inline(always)]
@@ -874,43 +825,22 @@ impl Arc {
             }
             next
         }
-        /// The strays' recurrence, e_{j+1} = f·e_j − e_{j−1} + h, every lane.
-        #[inline(always)]
-        fn step_stray<const L: usize>(
-            f: &[f64; L],
-            h: &[f64; L],
-            s: &([f64; L], [f64; L]),
-        ) -> ([f64; L], [f64; L]) {
-            let mut next = [0.0; L];
-            for l in 0..L {
-                next[l] = f[l] * s.1[l] - s.0[l] + h[l];
-            }
-            (s.1, next)
-        }
         let mut before = *p0;
-        let mut first = true;
         let mut j = 0;
         loop {
             let behind = step(&factor, &before, &at);
             let ahead = step(&factor, &at, &before);
             let (mut odd, mut even) = ((behind, at), (before, ahead));
-            if !first {
-                odd_stray = (stray(&behind), stray(&at));
-                even_stray = (stray(&before), stray(&ahead));
-            }
-            first = false;
             let stop = (j + RESTART).min(n);
             while j + 2 <= stop {
-                put(j, &odd.1, &odd_stray.1);
-                put(j + 1, &even.1, &even_stray.1);
+                put(j, &odd.1);
+                put(j + 1, &even.1);
                 odd = (odd.1, step(&factor2, &odd.1, &odd.0));
                 even = (even.1, step(&factor2, &even.1, &even.0));
-                odd_stray = step_stray(&stray_factor, &h2, &odd_stray);
-                even_stray = step_stray(&stray_factor, &h2, &even_stray);
                 j += 2;
             }
             if j < stop {
-                put(j, &odd.1, &odd_stray.1);
+                put(j, &odd.1);
                 j += 1;
             }
             if j == n {
@@ -930,58 +860,8 @@ impl Arc {
     }
 }
 
-/// |v|², as [`dot`] sums it.
-#[inline(always)]
-pub(crate) fn length_squared<const D: usize>(v: &[f64; D]) -> f64 {
-    dot(v, v)
-}
-
-/// v·w, summed as (v0·w0 + v2·w2) + (v1·w1 + v3·w3): two lanes at a time, as vector
-/// registers hold them.
-#[inline(always)]
-fn dot<const D: usize>(v: &[f64; D], w: &[f64; D]) -> f64 {
-    let (mut even, mut odd) = (0.0, 0.0);
-    for c in (0..D).step_by(2) {
-        even += v[c] * w[c];
-    }
-    for c in (1..D).step_by(2) {
-        odd += v[c] * w[c];
-    }
-    even + odd
-}
-
-/// [`dot`] of every lane of `v` and `w` (component by component, each a row of lanes), in
-/// [`dot`]'s order.
-#[inline(always)]
-fn dot_lanes<const D: usize, const L: usize>(v: &[[f64; L]; D], w: &[[f64; L]; D]) -> [f64; L] {
-    let (mut even, mut odd) = ([0.0; L], [0.0; L]);
-    for c in (0..D).step_by(2) {
-        for l in 0..L {
-            even[l] += v[c][l] * w[c][l];
-        }
-    }
-    for c in (1..D).step_by(2) {
-        for l in 0..L {
-            odd[l] += v[c][l] * w[c][l];
-        }
-    }
-    let mut sum = [0.0; L];
-    for l in 0..L {
-        sum[l] = even[l] + odd[l];
-    }
-    sum
-}
-
 /// Steps of [`Arc::run`]'s recurrence between two points computed directly.
 pub const RESTART: usize = 64;
-
-/// `w0·q0 + w1·q1`, normalized.
-#[inline(always)]
-pub fn combine_unit<const D: usize>(w0: f64, q0: &[f64; D], w1: f64, q1: &[f64; D]) -> [f64; D] {
-    let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
-    normalize(&mut out);
-    out
-}
 
 /// The largest `1 - |q0·q1|` for which [`slerp_by_series`] holds: arcs up to about 2.5°
 /// (consecutive samples of a bake by frame rate are rarely further apart).
@@ -1018,7 +898,9 @@ pub(crate) fn slerp_by_series<const D: usize>(
     for x in &p {
         len_sq += x * x;
     }
-    let scale = unit_scale(len_sq);
+    // Normalized only as `Arc::between` would have it (a select, not a branch).
+    let plain = slerps_near_unit(q0) & slerps_near_unit(q1);
+    let scale = if plain { 1.0 } else { unit_scale(len_sq) };
     (p.map(|x| x * scale), y <= SERIES_ARC)
 }
 
@@ -1210,22 +1092,19 @@ mod tests {
             let q0: [[f64; 4]; 4] = std::array::from_fn(|c| std::array::from_fn(|l| ends[l].0[c]));
             let q1: [[f64; 4]; 4] = std::array::from_fn(|c| std::array::from_fn(|l| ends[l].1[c]));
             for (du, n) in [(0.5, 1), (0.25, 3), (0.1, 9), (0.03, 33), (0.007, 142)] {
-                let mut lanes: [Vec<([f64; 4], f64)>; 4] = Default::default();
-                let ran = Arc::run_lanes(&arcs, &q0, &q1, du, n, |j, points, strays| {
+                let mut lanes: [Vec<[f64; 4]>; 4] = Default::default();
+                let ran = Arc::run_lanes(&arcs, &q0, &q1, du, n, |j, points| {
                     for l in 0..4 {
                         assert_eq!(lanes[l].len(), j);
-                        lanes[l].push((std::array::from_fn(|c| points[c][l]), strays[l]));
+                        lanes[l].push(std::array::from_fn(|c| points[c][l]));
                     }
                 });
                 assert!(ran);
                 for l in 0..4 {
                     let mut one = Vec::new();
-                    arcs[l].run(&ends[l].0, &ends[l].1, du, n, |p, e| one.push((p, e)));
-                    let bits = |v: &[([f64; 4], f64)]| {
-                        v.iter()
-                            .map(|(p, e)| (p.map(f64::to_bits), e.to_bits()))
-                            .collect::<Vec<_>>()
-                    };
+                    arcs[l].run(&ends[l].0, &ends[l].1, du, n, |p| one.push(p));
+                    let bits =
+                        |v: &[[f64; 4]]| v.iter().map(|p| p.map(f64::to_bits)).collect::<Vec<_>>();
                     assert_eq!(bits(&lanes[l]), bits(&one), "group {g}, lane {l}, ΔU {du}");
                 }
             }
@@ -1236,14 +1115,9 @@ mod tests {
         let mut arcs = [Arc::between(&q, &[0.0, 0.1, 0.0, 0.995]); 4];
         arcs[2] = Arc::between(&q, &q);
         let rows = [[0.0; 4]; 4];
-        assert!(!Arc::run_lanes(
-            &arcs,
-            &rows,
-            &rows,
-            0.1,
-            9,
-            |_, _, _| panic!("put")
-        ));
+        assert!(!Arc::run_lanes(&arcs, &rows, &rows, 0.1, 9, |_, _| panic!(
+            "put"
+        )));
     }
 
     #[test]
@@ -1261,9 +1135,9 @@ mod tests {
                 for du in [0.5, 0.1, 0.03, 0.001] {
                     let n = crate::sampling::interior_parameters(du).len();
                     let mut got = Vec::new();
-                    arc.run(&q0, &q1, du, n, |p, e| got.push((p, e)));
+                    arc.run(&q0, &q1, du, n, |p| got.push(p));
                     assert_eq!(got.len(), n);
-                    for (j, (p, stray)) in got.iter().enumerate() {
+                    for (j, p) in got.iter().enumerate() {
                         let u = (j + 1) as f64 * du;
                         // Independently: sin((1-u)a)/sin a·q0 - sin(ua)/sin a·q1 (q1 is
                         // stored on the far hemisphere), by the library's sines, or the
@@ -1279,14 +1153,69 @@ mod tests {
                         for k in 0..4 {
                             assert!((p[k] - want[k]).abs() < 1e-12, "{what}: {p:?} vs {want:?}");
                         }
-                        // The stray is the textbook point's, 1 − |p|², to within 1e-13
-                        // (worst seen 6e-14): its scale, 1 + stray/2 + …, is then within
-                        // 1e-13 of the point's, far inside the 1e-12 its f32 needs.
-                        let textbook = 1.0 - want.iter().map(|x| x * x).sum::<f64>();
-                        assert!(
-                            (stray - textbook).abs() < 1e-13,
-                            "{what}: stray {stray} vs {textbook}"
-                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn slerp_is_the_formula_between_unit_keys_and_normalized_between_others() {
+        // Keys as an asset stores them (unit, rounded to f32: |q|² off 1 by about 1e-7),
+        // arcs from 0.5° to 60°, and the same keys 0.1 % long. Against the textbook formula
+        // by the library's inverse cosine and sines: as it stands between the unit keys
+        // (and so the first key itself, to the bit, at its time), divided by its length
+        // between the long ones; the last key is that key, as stored.
+        let mut rng = crate::rng::SplitMix64::new(11);
+        for degrees in [0.5, 3.0, 20.0, 60.0] {
+            let axis: [f64; 3] = std::array::from_fn(|_| rng.next_f64() - 0.5);
+            let l = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let (sh, ch) = f64::sin_cos(0.5 * f64::to_radians(degrees));
+            let q0 = [0.5, -0.5, 0.5, 0.5];
+            let r = [axis[0] / l * sh, axis[1] / l * sh, axis[2] / l * sh, ch];
+            let q1 = [
+                r[3] * q0[0] + r[0] * q0[3] + r[1] * q0[2] - r[2] * q0[1],
+                r[3] * q0[1] - r[0] * q0[2] + r[1] * q0[3] + r[2] * q0[0],
+                r[3] * q0[2] + r[0] * q0[1] - r[1] * q0[0] + r[2] * q0[3],
+                r[3] * q0[3] - r[0] * q0[0] - r[1] * q0[1] - r[2] * q0[2],
+            ];
+            for stretch in [1.0, 1.001] {
+                let stored: Vec<f64> = q0
+                    .iter()
+                    .chain(&q1)
+                    .map(|&x| (x * stretch) as f32 as f64)
+                    .collect();
+                let (k0, k1) = (&stored[..4], &stored[4..]);
+                let normalized = stretch != 1.0;
+                let curve = Curve::new(Keys::rotations(&[0.0, 2.0], &stored), Shape::Linear);
+                let d: f64 = (0..4).map(|i| k0[i] * k1[i]).sum();
+                let a = d.min(1.0).acos();
+                for u in [0.0, 0.1, 0.25, 0.5, 0.9, 1.0] {
+                    let mut got = [0.0; 4];
+                    curve.eval(2.0 * u, &mut got);
+                    if u == 1.0 {
+                        assert_eq!(&got[..], k1, "{degrees}°: the last key is that key");
+                        continue;
+                    }
+                    // (The long keys' dot product passes 1 on short arcs: the lerp limit.)
+                    let (w0, w1) = if a == 0.0 {
+                        (1.0 - u, u)
+                    } else {
+                        (((1.0 - u) * a).sin() / a.sin(), (u * a).sin() / a.sin())
+                    };
+                    let mut want: [f64; 4] = std::array::from_fn(|i| w0 * k0[i] + w1 * k1[i]);
+                    let len = want.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    if normalized {
+                        want.iter_mut().for_each(|x| *x /= len);
+                    } else {
+                        assert!((len - 1.0).abs() < 2.5e-7, "{degrees}°, u {u}: |q| {len}");
+                    }
+                    for i in 0..4 {
+                        let what = format!("{degrees}°, stretch {stretch}, u {u}");
+                        assert!((got[i] - want[i]).abs() < 1e-15, "{what}: {got:?} {want:?}");
+                    }
+                    if !normalized && u == 0.0 {
+                        assert_eq!(&got[..], k0, "{degrees}°: the first key itself");
                     }
                 }
             }
@@ -1298,7 +1227,8 @@ mod tests {
         // Arcs from none to just past the series' limit, keys unit and 1e-7 or 1e-3 long
         // (stored f32 keys, and not quite unit ones), the second on either hemisphere, at
         // fractions across [0, 1]: against slerp by the library's inverse cosine and sines,
-        // normalized; and not claimed past the limit.
+        // normalized unless both keys are within 5e-7 of unit length in |q|²; and not
+        // claimed past the limit.
         let limit = (1.0 - SERIES_ARC).acos();
         let mut worst: f64 = 0.0;
         for k in 0..=400 {
@@ -1324,8 +1254,12 @@ mod tests {
                         };
                         let mut want: [f64; 4] =
                             std::array::from_fn(|i| w0 * q0[i] + far_side * w1 * q1[i]);
-                        let len = want.iter().map(|x| x * x).sum::<f64>().sqrt();
-                        want.iter_mut().for_each(|x| *x /= len);
+                        let unit =
+                            |q: &[f64; 4]| (q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs();
+                        if unit(&q0).max(unit(&q1)) >= 5e-7 {
+                            let len = want.iter().map(|x| x * x).sum::<f64>().sqrt();
+                            want.iter_mut().for_each(|x| *x /= len);
+                        }
                         for i in 0..4 {
                             worst = worst.max((got[i] - want[i]).abs());
                         }

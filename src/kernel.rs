@@ -11,9 +11,7 @@
 
 use glam::Vec4;
 
-use crate::curve::{
-    element, normalize, scale_for_stray, slerps_near_unit, Arc, Basis, Curve, Shape, Space,
-};
+use crate::curve::{element, normalize, Arc, Basis, Curve, Shape, Space};
 use crate::lanes::WriteAhead;
 use crate::sampling::{du_bases, du_interior, walk_samples, Rule, Visit};
 
@@ -193,7 +191,6 @@ struct Slerp<'c> {
     signs: StoredSigns<'c>,
     /// The ΔU step (0 by frame rate, where blocks are not used).
     du: f64,
-    unit: UnitKeys,
 }
 
 /// The sign of each segment's samples ([`stored_sign`]), found once a segment.
@@ -229,8 +226,8 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
         self.curve.slerp_segment::<D>(seg, b.u).map(|x| x * sign)
     }
 
-    /// A sample by frame rate is two sines and a normalization, with little else to
-    /// overlap them with: side by side they run as vectors.
+    /// A sample by frame rate is two sines (and a normalization, from keys off unit
+    /// length), with little else to overlap them with: side by side they run as vectors.
     const IN_LANES: bool = true;
 
     #[inline(always)]
@@ -247,11 +244,8 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
     }
 
     /// Under ΔU: the arc's points at the block's equally spaced parameters by the recurrence
-    /// of [`crate::curve::Arc::run`], each normalized as [`Kernel::eval`] normalizes it, to
-    /// within an ulp of its f32: where both keys are unit to f32 ([`slerps_near_unit`],
-    /// chosen once a segment), by the series in the point's stray from unit length, which
-    /// the recurrence carries alongside (no sum across the components a point); elsewhere
-    /// by a root.
+    /// of [`crate::curve::Arc::run`], within an ulp of [`Kernel::eval`]'s f32: as they come
+    /// where both keys are unit to f32, normalized where [`Arc::normalizes`] says so.
     #[inline(always)]
     fn block(&mut self, seg: usize, bases: &[Basis], out: &mut [f32]) {
         let sign = self.signs.of::<D>(seg);
@@ -262,37 +256,33 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
                 write_f32(slot, v);
             }
         };
-        let unit = self.unit.both(seg, q0, q1);
         // The segment's sign on both keys (exact, and the arc between them the same): the
         // points come out in the stored key's hemisphere.
         let (q0, q1) = (&scaled(*q0, sign), &scaled(*q1, sign));
-        if unit {
-            arc.run(q0, q1, self.du, bases.len(), |p, stray| {
-                put(scaled(p, scale_for_stray(stray)));
-            });
-        } else {
-            arc.run(q0, q1, self.du, bases.len(), |mut p, _| {
+        if arc.normalizes() {
+            arc.run(q0, q1, self.du, bases.len(), |mut p| {
                 normalize(&mut p);
                 put(p);
             });
+        } else {
+            arc.run(q0, q1, self.du, bases.len(), put);
         }
     }
 
     /// Four segments' recurrences side by side ([`Arc::run_lanes`]), where all four turn
-    /// from unit keys and none is on the lerp limit; the others one by one. The same bits
-    /// either way.
+    /// from unit keys (their points written as they come) and none is on the lerp limit;
+    /// the others one by one. The same bits either way.
     const BLOCKS_IN_LANES: bool = true;
 
     #[inline(always)]
     fn blocks(&mut self, first: usize, bases: &[Basis], out: &mut [f32], stride: usize) {
         let (keys, arcs) = self.curve.slerp_lanes::<D, LANES>(first);
-        // Each segment's sign, whether every key is unit, and the keys turned by their
-        // segment's sign, component by component.
+        // Each segment's sign, and the keys turned by it, component by component.
         let mut sign = [0.0; LANES];
         for (l, sign) in sign.iter_mut().enumerate() {
             *sign = stored_sign::<D>(self.curve, self.signs.stored, first + l);
         }
-        let unit = (0..=LANES).all(|k| slerps_near_unit(&element::<D>(keys, k)));
+        let unit = arcs.iter().all(|arc| !arc.normalizes());
         let (mut q0, mut q1) = ([[0.0; LANES]; D], [[0.0; LANES]; D]);
         for c in 0..D {
             for l in 0..LANES {
@@ -308,17 +298,13 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
                 self.du,
                 bases.len(),
                 #[inline(always)]
-                |j, points, strays| {
-                    // Scaled and rounded a component (every lane) at a time, as vectors;
-                    // then each lane's point stored whole.
-                    let mut scale = [0.0; LANES];
-                    for l in 0..LANES {
-                        scale[l] = scale_for_stray(strays[l]);
-                    }
+                |j, points| {
+                    // Rounded a component (every lane) at a time, as vectors; then each
+                    // lane's point stored whole.
                     let mut rounded = [[0.0f32; LANES]; D];
                     for c in 0..D {
                         for l in 0..LANES {
-                            rounded[c][l] = (points[c][l] * scale[l]) as f32;
+                            rounded[c][l] = points[c][l] as f32;
                         }
                     }
                     for l in 0..LANES {
@@ -336,27 +322,6 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
                 Kernel::<D>::block(self, first + l, bases, &mut out[l * stride..]);
             }
         }
-    }
-}
-
-/// Whether both keys of a segment are unit to f32 ([`slerps_near_unit`]), the second
-/// remembered for the next segment, whose first key it is.
-struct UnitKeys {
-    /// The segment last asked about, and whether its second key is unit.
-    last: (usize, bool),
-}
-
-impl UnitKeys {
-    #[inline(always)]
-    fn both<const D: usize>(&mut self, seg: usize, q0: &[f64; D], q1: &[f64; D]) -> bool {
-        let first = if seg > 0 && self.last.0 == seg - 1 {
-            self.last.1
-        } else {
-            slerps_near_unit(q0)
-        };
-        let second = slerps_near_unit(q1);
-        self.last = (seg, second);
-        first && second
     }
 }
 
@@ -583,9 +548,6 @@ impl<'a> Target<'a> {
                     du: match self.rule {
                         Rule::Du(du) => du,
                         Rule::Fps(_) => 0.0,
-                    },
-                    unit: UnitKeys {
-                        last: (usize::MAX, false),
                     },
                 };
                 self.fill::<D, _>(&mut kernel, out, exact)
@@ -1091,9 +1053,6 @@ mod tests {
                 curve: &curve,
                 signs: StoredSigns::new(&curve, &stored),
                 du,
-                unit: UnitKeys {
-                    last: (usize::MAX, false),
-                },
             };
             let mut one_by_one = vec![f32::NAN; in_lanes.len()];
             put::<4>(&mut one_by_one, 0, element::<4>(&stored, 0));
