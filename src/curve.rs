@@ -1308,16 +1308,27 @@ mod tests {
         let times: Vec<f64> = (0..values.len() / 4).map(|k| k as f64).collect();
         let keys = Keys::rotations(&times, &values);
         let curve = Curve::new(keys, Shape::Linear);
-        let bits = |a: &Arc| [a.angle, a.inv_sin, a.cos, a.sign].map(f64::to_bits);
-        let mut short = 0;
+        let bits = |a: &Arc| {
+            let fields = [a.angle, a.inv_sin, a.cos, a.sign].map(f64::to_bits);
+            (fields, a.normalizes)
+        };
+        let (mut short, mut normalized) = (0, 0);
         for (k, arc) in curve.arcs.iter().enumerate() {
             let one = Arc::between(keys.value(k), keys.value(k + 1));
             assert_eq!(bits(arc), bits(&one), "segment {k}");
             short += usize::from(arc.angle > 0.0 && arc.angle <= SMALL_ANGLE);
+            normalized += usize::from(arc.normalizes);
         }
         assert_eq!(curve.arcs.len(), times.len() - 1);
-        // Both paths were taken.
+        // Both paths were taken, and arcs from long keys normalize (every fifth key is
+        // long, so two segments in five), the others not.
         assert!(short > 1000 && short < 3000, "{short}");
+        assert_eq!(
+            normalized,
+            (0..times.len() - 1)
+                .filter(|k| k % 5 == 0 || k % 5 == 4)
+                .count()
+        );
     }
 
     #[test]
