@@ -915,6 +915,20 @@ fn sinc_of_squared(z: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// `q` turned by 2·`half` about `axis` (of any length): r·q, with r = (axis·sin half,
+    /// cos half) for the unit axis.
+    fn turned(q: &[f64; 4], axis: [f64; 3], half: f64) -> [f64; 4] {
+        let l = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let (sh, ch) = half.sin_cos();
+        let r = [axis[0] / l * sh, axis[1] / l * sh, axis[2] / l * sh, ch];
+        [
+            r[3] * q[0] + r[0] * q[3] + r[1] * q[2] - r[2] * q[1],
+            r[3] * q[1] - r[0] * q[2] + r[1] * q[3] + r[2] * q[0],
+            r[3] * q[2] + r[0] * q[1] - r[1] * q[0] + r[2] * q[3],
+            r[3] * q[3] - r[0] * q[0] - r[1] * q[1] - r[2] * q[2],
+        ]
+    }
+
     #[test]
     fn hermite_basis_is_eq_7() {
         // U^T M B with M from eq. 7, multiplied out independently of the basis functions.
@@ -1046,18 +1060,9 @@ mod tests {
         let mut rng = crate::rng::SplitMix64::new(3);
         let mut key = |half: f64, stretch: f64, far: bool| -> ([f64; 4], [f64; 4]) {
             let axis: [f64; 3] = std::array::from_fn(|_| rng.next_f64() - 0.5);
-            let l = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
             let (s, c) = f64::sin_cos(rng.next_f64() * 3.0);
             let q0 = [0.6 * s * stretch, 0.0, 0.8 * s * stretch, c * stretch];
-            // q0 turned by 2·half about the axis: q1 = r·q0, r = (axis·sin half, cos half).
-            let (sh, ch) = f64::sin_cos(half);
-            let r = [axis[0] / l * sh, axis[1] / l * sh, axis[2] / l * sh, ch];
-            let q1 = [
-                r[3] * q0[0] + r[0] * q0[3] + r[1] * q0[2] - r[2] * q0[1],
-                r[3] * q0[1] - r[0] * q0[2] + r[1] * q0[3] + r[2] * q0[0],
-                r[3] * q0[2] + r[0] * q0[1] - r[1] * q0[0] + r[2] * q0[3],
-                r[3] * q0[3] - r[0] * q0[0] - r[1] * q0[1] - r[2] * q0[2],
-            ];
+            let q1 = turned(&q0, axis, half);
             let sign = if far { -1.0 } else { 1.0 };
             (
                 q0.map(|x| x as f32 as f64),
@@ -1169,16 +1174,8 @@ mod tests {
         let mut rng = crate::rng::SplitMix64::new(11);
         for degrees in [0.5, 3.0, 20.0, 60.0] {
             let axis: [f64; 3] = std::array::from_fn(|_| rng.next_f64() - 0.5);
-            let l = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
-            let (sh, ch) = f64::sin_cos(0.5 * f64::to_radians(degrees));
             let q0 = [0.5, -0.5, 0.5, 0.5];
-            let r = [axis[0] / l * sh, axis[1] / l * sh, axis[2] / l * sh, ch];
-            let q1 = [
-                r[3] * q0[0] + r[0] * q0[3] + r[1] * q0[2] - r[2] * q0[1],
-                r[3] * q0[1] - r[0] * q0[2] + r[1] * q0[3] + r[2] * q0[0],
-                r[3] * q0[2] + r[0] * q0[1] - r[1] * q0[0] + r[2] * q0[3],
-                r[3] * q0[3] - r[0] * q0[0] - r[1] * q0[1] - r[2] * q0[2],
-            ];
+            let q1 = turned(&q0, axis, 0.5 * f64::to_radians(degrees));
             for stretch in [1.0, 1.001] {
                 let stored: Vec<f64> = q0
                     .iter()
@@ -1292,15 +1289,7 @@ mod tests {
                 rng.next_f64() - 0.5,
                 rng.next_f64() - 0.5,
             ];
-            let len = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
-            let (s, c) = (0.5 * step).sin_cos();
-            let r = [s * axis[0] / len, s * axis[1] / len, s * axis[2] / len, c];
-            q = [
-                r[3] * q[0] + r[0] * q[3] + r[1] * q[2] - r[2] * q[1],
-                r[3] * q[1] - r[0] * q[2] + r[1] * q[3] + r[2] * q[0],
-                r[3] * q[2] + r[0] * q[1] - r[1] * q[0] + r[2] * q[3],
-                r[3] * q[3] - r[0] * q[0] - r[1] * q[1] - r[2] * q[2],
-            ];
+            q = turned(&q, axis, 0.5 * step);
             let sign = if rng.next_f64() < 0.2 { -1.0 } else { 1.0 };
             let stretch = if k % 5 == 0 { 1.001 } else { 1.0 };
             values.extend(q.iter().map(|x| (sign * stretch * x) as f32 as f64));
