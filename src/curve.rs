@@ -334,9 +334,10 @@ fn normalize_lanes<const D: usize, const L: usize>(points: &mut [[f64; D]; L]) {
 /// The stray from unit length, 1 − |q|², below which [`unit_scale`] takes its series.
 const UNIT_STRAY: f64 = 1e-6;
 
-/// 1/√len_sq for a positive squared length, as [`normalize`] scales by it. Slerp between
-/// stored (f32, all but unit) keys lands within 1e-6 of unit length: there
-/// 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64, with no root or division.
+/// 1/√len_sq for a positive squared length, as [`normalize`] scales by it. For a point
+/// within 1e-6 of unit length (a Hermite sample at its key, slerp from keys just past
+/// [`slerps_near_unit`]'s bound) 1/√(1 - r) = 1 + r/2 + 3r²/8 + O(r³) is exact to f64,
+/// with no root or division.
 #[inline(always)]
 pub(crate) fn unit_scale(len_sq: f64) -> f64 {
     let stray = 1.0 - len_sq;
