@@ -371,6 +371,14 @@ pub(crate) fn slerps_near_unit(q: &[f64]) -> bool {
     (1.0 - len_sq).abs() < 5e-7
 }
 
+/// Whether slerp from `q0` to `q1` is the formula as it stands, not normalized: both ends
+/// unit to f32 ([`Arc::normalizes`] has the why). Both tested, with no branch between, for
+/// the lanes and selects that ask.
+#[inline(always)]
+fn slerps_plain(q0: &[f64], q1: &[f64]) -> bool {
+    slerps_near_unit(q0) & slerps_near_unit(q1)
+}
+
 /// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
 /// through x⁹ below 0.125 rad and through x¹⁵ above, each leaving a remainder below f64's
 /// rounding (adjacent keys are rarely further apart, and this is several times cheaper
@@ -532,10 +540,9 @@ impl Arc {
                 & (cos[l] <= LERP_LIMIT)
                 & (angle[l].abs() <= SMALL_ANGLE);
         }
-        let mut unit = [false; L];
-        for (l, unit) in unit.iter_mut().enumerate() {
-            *unit = slerps_near_unit(&keys[l * D..(l + 1) * D])
-                & slerps_near_unit(&keys[(l + 1) * D..(l + 2) * D]);
+        let mut plain = [false; L];
+        for (l, plain) in plain.iter_mut().enumerate() {
+            *plain = slerps_plain(&keys[l * D..(l + 1) * D], &keys[(l + 1) * D..(l + 2) * D]);
         }
         std::array::from_fn(|l| {
             if short[l] {
@@ -544,7 +551,7 @@ impl Arc {
                     inv_sin: inv_sin[l],
                     cos: cos[l],
                     sign: sign[l],
-                    normalizes: !unit[l],
+                    normalizes: !plain[l],
                 }
             } else {
                 let k = first + l;
@@ -560,7 +567,7 @@ impl Arc {
         let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
         let sign = if d < 0.0 { -1.0 } else { 1.0 };
         let cos = d.abs().min(1.0);
-        let normalizes = !(slerps_near_unit(q0) && slerps_near_unit(q1));
+        let normalizes = !slerps_plain(q0, q1);
         if cos > LERP_LIMIT {
             Arc {
                 angle: 0.0,
@@ -615,8 +622,7 @@ impl Arc {
     /// [`Arc::eval`] on quaternions of a size known at compile time (the hot loops').
     #[inline(always)]
     pub fn eval_fixed<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
-        let (w0, w1) = self.weights(u);
-        let mut out = std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c]);
+        let mut out = self.combination(q0, q1, u);
         if self.normalizes {
             normalize(&mut out);
         }
@@ -900,8 +906,11 @@ pub(crate) fn slerp_by_series<const D: usize>(
         len_sq += x * x;
     }
     // Normalized only as `Arc::between` would have it (a select, not a branch).
-    let plain = slerps_near_unit(q0) & slerps_near_unit(q1);
-    let scale = if plain { 1.0 } else { unit_scale(len_sq) };
+    let scale = if slerps_plain(q0, q1) {
+        1.0
+    } else {
+        unit_scale(len_sq)
+    };
     (p.map(|x| x * scale), y <= SERIES_ARC)
 }
 
