@@ -446,19 +446,20 @@ fn external_images_are_embedded_so_the_output_loads_anywhere() {
 }
 
 #[test]
-fn slerp_bakes_of_real_rotations_are_the_curve_rounded_to_f32() {
+fn slerp_bakes_of_real_rotations_are_appendix_c_rounded_to_f32() {
     use gltf_resample::load::Asset;
     use gltf_resample::methods::{by_name, Ends, Input};
     use gltf_resample::sampling::{self, Rule};
     use gltf_resample::track;
 
     // Fox's LINEAR rotations, keys stored as f32 (each a little off unit length), baked by
-    // ΔU through the recurrence of sines and of the points' strays from unit length (ΔU 0.01
-    // restarts it within each segment): every float is the curve's own slerp at its
-    // parameter (normalized from the point's summed length), in the stored key's
+    // ΔU through the recurrence of sines (ΔU 0.01 restarts it within each segment): every
+    // float is Appendix C's slerp of the stored keys at its parameter, written out here by
+    // the standard library's inverse cosine and sines, as it stands between keys within
+    // 5e-7 of unit length in |q|² and normalized between others, in the stored key's
     // hemisphere, rounded to nearest unless that lies within 1e-12 of halfway between two
-    // floats. A bake that left its points unnormalized, or a stray chain off by its constant
-    // term, fails here.
+    // floats. A bake that normalized the points between unit keys (moving them by up to
+    // 2.5e-7), or left those between others unnormalized, fails here.
     let asset = Asset::open(&testdata("Fox.glb")).unwrap();
     let mut checked = 0;
     for location in track::channels(&asset).filter(|l| l.path == Prop::Rotation) {
@@ -473,11 +474,27 @@ fn slerp_bakes_of_real_rotations_are_the_curve_rounded_to_f32() {
             let parameters = sampling::interior_parameters(du);
             let per_segment = parameters.len() + 1;
             assert_eq!(samples.len(), 1 + curve.segments() * per_segment, "ΔU {du}");
-            let mut want = [0.0; 4];
             for seg in 0..curve.segments() {
+                let (q0, q1) = (
+                    &track.values[seg * 4..seg * 4 + 4],
+                    &track.values[seg * 4 + 4..seg * 4 + 8],
+                );
+                let stray = |q: &[f64]| (q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs();
+                let normalized = stray(q0).max(stray(q1)) >= 5e-7;
+                let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
+                let (far, a) = (d.signum(), d.abs().min(1.0).acos());
                 for (j, &u) in parameters.iter().enumerate() {
                     let got = samples.value(seg * per_segment + 1 + j);
-                    curve.eval_segment(seg, u, &mut want);
+                    let (w0, w1) = if a < 1e-6 {
+                        (1.0 - u, u)
+                    } else {
+                        (((1.0 - u) * a).sin() / a.sin(), (u * a).sin() / a.sin())
+                    };
+                    let mut want: [f64; 4] = std::array::from_fn(|c| w0 * q0[c] + far * w1 * q1[c]);
+                    if normalized {
+                        let len = want.iter().map(|x| x * x).sum::<f64>().sqrt();
+                        want.iter_mut().for_each(|x| *x /= len);
+                    }
                     let d: f64 = got.iter().zip(&want).map(|(&g, w)| g as f64 * w).sum();
                     let sign = if d < 0.0 { -1.0 } else { 1.0 };
                     for c in 0..4 {
