@@ -27,7 +27,7 @@ command -v gltfpack >/dev/null || { echo "gltfpack not found: apt-get install gl
 [ -x /usr/bin/time ] || { echo "GNU time not found at /usr/bin/time: apt-get install time" >&2; exit 2; }
 # One build for both: an example may use dev-dependencies, whose features differ, so
 # building the binary and the example apart would compile the library twice.
-cargo build --release --quiet --bin gltf-resample --example write_floor
+cargo build --release --quiet -p gltf-resample-cli -p gltf-resample --bin gltf-resample --example write_floor
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 

@@ -7,12 +7,9 @@ use std::process::ExitCode;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
-use gltf_resample::atomic::Durability;
+use gltf_resample::lab::series;
 use gltf_resample::methods::{self, Ends, Method};
-use gltf_resample::pipeline::{self, OutputFile, Steps};
-use gltf_resample::sampling::Rule;
-use gltf_resample::track::Path;
-use gltf_resample::{inspect, load::Asset, series, Error, ErrorKind};
+use gltf_resample::{Asset, Durability, Error, ErrorKind, OutputFile, Rule, Steps, TargetPath};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -91,7 +88,7 @@ struct ResampleArgs {
     /// Animated properties to resample, comma-separated (translation, rotation, scale,
     /// weights) or `all`; other channels are carried over unchanged.
     #[arg(long, default_value = "translation", value_delimiter = ',', value_parser = parse_paths)]
-    paths: Vec<Vec<Path>>,
+    paths: Vec<Vec<TargetPath>>,
     #[arg(long, default_value = "auto", value_parser = parse_ends, help = ENDS_HELP)]
     ends: Ends,
     /// STEP channels: keep (carry them over unchanged) or bake (to LINEAR, jumps kept).
@@ -135,7 +132,7 @@ struct CompareArgs {
     file: PathBuf,
     /// Animated properties to compare, comma-separated, or `all`.
     #[arg(long, default_value = "all", value_delimiter = ',', value_parser = parse_paths)]
-    paths: Vec<Vec<Path>>,
+    paths: Vec<Vec<TargetPath>>,
     /// Methods to compare, comma-separated [default: every method that applies].
     #[arg(long, value_delimiter = ',', value_parser = method_parser())]
     methods: Vec<String>,
@@ -200,11 +197,11 @@ fn parse_fps(s: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_paths(s: &str) -> Result<Vec<Path>, String> {
+fn parse_paths(s: &str) -> Result<Vec<TargetPath>, String> {
     if s == "all" {
-        return Ok(Path::ALL.to_vec());
+        return Ok(TargetPath::ALL.to_vec());
     }
-    Path::from_name(s).map(|p| vec![p]).ok_or_else(|| {
+    TargetPath::from_name(s).map(|p| vec![p]).ok_or_else(|| {
         format!("unknown path {s:?}; one of translation, rotation, scale, weights, all")
     })
 }
@@ -272,7 +269,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let asset = Asset::open(&file)?;
             print!(
                 "{}",
-                inspect::listing(&asset).map_err(|e| e.in_file(&file))?
+                gltf_resample::inspect(&asset).map_err(|e| e.in_file(&file))?
             );
             Ok(())
         }
@@ -295,20 +292,20 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             .output
             .to_string_lossy()
             .ends_with(std::path::MAIN_SEPARATOR);
-    if !batch && pipeline::container_for(&args.output).is_err() {
+    if !batch && gltf_resample::container_for(&args.output).is_err() {
         usage_error(format!(
             "output {:?} must end in .glb or .gltf",
             args.output
         ));
     }
-    let mut paths: Vec<Path> = args.paths.into_iter().flatten().collect();
+    let mut paths: Vec<TargetPath> = args.paths.into_iter().flatten().collect();
     paths.sort();
     paths.dedup();
     let rule = match args.fps {
         Some(fps) => Rule::Fps(fps),
         None => Rule::Du(args.du.unwrap_or(0.1)),
     };
-    let options = pipeline::Options {
+    let options = gltf_resample::Options {
         method: method(&args.common.method),
         rule,
         paths,
@@ -333,8 +330,8 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             &options,
         );
     }
-    let report =
-        pipeline::run(&args.input[0], &args.output, &options)?.commit(args.report.as_deref())?;
+    let report = gltf_resample::plan(&args.input[0], &args.output, &options)?
+        .commit(args.report.as_deref())?;
     for skip in report
         .skipped
         .iter()
@@ -359,7 +356,7 @@ fn resample_batch(
     out_dir: &std::path::Path,
     report_dir: Option<&std::path::Path>,
     quiet: bool,
-    options: &pipeline::Options,
+    options: &gltf_resample::Options,
 ) -> Result<(), Error> {
     use gltf_resample::batch;
     use std::io::IsTerminal;
@@ -427,7 +424,7 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
         Some(path) => {
             let mut bytes = Vec::new();
             series::interpolate(&parsed, method, args.du, args.ends, &mut bytes)?;
-            gltf_resample::atomic::write_all(&[OutputFile {
+            gltf_resample::write_all(&[OutputFile {
                 path: path.clone(),
                 bytes,
             }])
@@ -443,7 +440,7 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
 }
 
 fn paper(args: PaperArgs) -> Result<(), Error> {
-    use gltf_resample::paper;
+    use gltf_resample::lab::paper;
     let data = if args.data == "uniform" {
         paper::Data::Uniform
     } else {
@@ -489,12 +486,12 @@ fn paper(args: PaperArgs) -> Result<(), Error> {
             put(&name, svg);
         }
     }
-    gltf_resample::atomic::write_all(&files)
+    gltf_resample::write_all(&files)
 }
 
 fn compare(args: CompareArgs) -> Result<(), Error> {
-    use gltf_resample::compare;
-    let mut paths: Vec<Path> = args.paths.into_iter().flatten().collect();
+    use gltf_resample::lab::compare;
+    let mut paths: Vec<TargetPath> = args.paths.into_iter().flatten().collect();
     paths.sort();
     paths.dedup();
     let methods: Vec<&'static dyn Method> = if args.methods.is_empty() {
@@ -522,5 +519,5 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
             bytes: result.html().into_bytes(),
         });
     }
-    gltf_resample::atomic::write_all(&files)
+    gltf_resample::write_all(&files)
 }

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use gltf_resample::load::Asset;
+use gltf_resample::internals::Asset;
 use serde_json::{json, Value};
 
 /// The bytes an accessor reads: its buffer view from the accessor's offset on, and its sparse

@@ -4,12 +4,12 @@
 mod common;
 
 use common::testdata;
-use gltf_resample::kernel;
-use gltf_resample::load::Asset;
-use gltf_resample::measure;
-use gltf_resample::methods::{by_name, Ends, Input, Method};
-use gltf_resample::sampling::{self, Rule};
-use gltf_resample::track::{self, Path};
+use gltf_resample::internals as kernel;
+use gltf_resample::internals as measure;
+use gltf_resample::internals::Asset;
+use gltf_resample::internals::{self as sampling, Rule};
+use gltf_resample::internals::{self as track, TargetPath};
+use gltf_resample::internals::{by_name, Ends, Input, Method};
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
@@ -23,7 +23,7 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
 fn reported_errors_match_brute_force() {
     let asset = Asset::open(&testdata("linear_jitter.glb")).unwrap();
     let location = track::channels(&asset)
-        .find(|l| l.path == track::Path::Translation)
+        .find(|l| l.path == track::TargetPath::Translation)
         .unwrap();
     let track = track::read(&asset, location).unwrap();
     let input = Input::from_track(&track, Ends::Paper);
@@ -32,8 +32,8 @@ fn reported_errors_match_brute_force() {
         let curve = method.fit(&input).unwrap();
         let source = by_name("source").unwrap().fit(&input).unwrap();
         let samples = sampling::bake(&curve, Rule::Du(0.5), &track.values);
-        let bake = measure::baking_error(&curve, samples.view(), Path::Translation, None);
-        let dev = measure::deviation(&curve, &source, Path::Translation);
+        let bake = measure::baking_error(&curve, samples.view(), TargetPath::Translation, None);
+        let dev = measure::deviation(&curve, &source, TargetPath::Translation);
 
         // Brute force: 4000 points per sample interval, plain Riemann sums.
         let (mut max, mut sum, mut total) = (0.0f64, 0.0, 0.0);
@@ -92,9 +92,9 @@ fn reported_errors_match_brute_force() {
 /// Brute force of the baking error: `n` points per sample interval, the curve against the
 /// spec's LINEAR playback (lerp, or slerp for rotations), plain Riemann sums.
 fn brute_baking_error(
-    curve: &gltf_resample::curve::Curve<'_>,
+    curve: &gltf_resample::internals::Curve<'_>,
     samples: &sampling::Samples,
-    path: Path,
+    path: TargetPath,
     n: usize,
 ) -> (f64, f64) {
     let dim = samples.dim;
@@ -107,8 +107,8 @@ fn brute_baking_error(
         for j in 0..=n {
             let s = j as f64 / n as f64;
             curve.eval(ta + s * (tb - ta), &mut on);
-            if path == Path::Rotation {
-                gltf_resample::curve::slerp(&a, &b, s, &mut off);
+            if path == TargetPath::Rotation {
+                gltf_resample::internals::slerp(&a, &b, s, &mut off);
             } else {
                 for c in 0..dim {
                     off[c] = a[c] + s * (b[c] - a[c]);
@@ -149,7 +149,7 @@ fn baking_error_matches_brute_force_by_frame_rate_and_by_du() {
                         "evaluated",
                         measure::baking_error(&curve, samples.view(), location.path, None),
                     )];
-                    if kernel::gives_exact(&curve, rule) {
+                    if kernel::bakes_exact(&curve, rule) {
                         let mut values = vec![0.0f32; samples.values.len()];
                         let mut exact = vec![f64::NAN; values.len()];
                         assert!(kernel::bake_values_exact(
@@ -171,7 +171,7 @@ fn baking_error_matches_brute_force_by_frame_rate_and_by_du() {
                     }
                     // Exact for vectors; for rotations the angle between two slerp arcs is
                     // all but a parabola across a piece, found to within 0.1 %.
-                    let under = if location.path == Path::Rotation {
+                    let under = if location.path == TargetPath::Rotation {
                         1e-3
                     } else {
                         1e-9

@@ -5,8 +5,8 @@
 mod common;
 
 use common::*;
-use gltf_resample::methods::REGISTRY;
-use gltf_resample::track::{Interpolation, Path as Prop};
+use gltf_resample::internals::REGISTRY;
+use gltf_resample::internals::{Interpolation, TargetPath as Prop};
 
 #[test]
 fn every_method_writes_unit_quaternions_and_keeps_rotation_keys() {
@@ -59,7 +59,7 @@ fn every_method_writes_unit_quaternions_and_keeps_rotation_keys() {
 fn normalized_short_rotations_decode_as_the_spec_says() {
     // gltfpack stores Fox's rotations as normalized SHORT: c / 32767, clamped at -1.
     let input = testdata("fox_quantized.glb");
-    let asset = gltf_resample::load::Asset::open(&input).unwrap();
+    let asset = gltf_resample::internals::Asset::open(&input).unwrap();
     let anim = &asset.json["animations"][0];
     let ch = anim["channels"]
         .as_array()
@@ -216,7 +216,7 @@ fn weights_are_resampled_together_as_scalar_accessors() {
         assert!(rows
             .iter()
             .all(|c| c["path"] == "weights" && c["units"] == "weight"));
-        let out = gltf_resample::load::Asset::open(&output).unwrap();
+        let out = gltf_resample::internals::Asset::open(&output).unwrap();
         for (a, b) in tracks(&input).iter().zip(&tracks(&output)) {
             assert_eq!(a.dim, b.dim, "one value per morph target");
             assert_eq!(b.len(), 1 + (a.len() - 1) * 10);

@@ -5,7 +5,7 @@ mod common;
 use std::path::Path;
 
 use common::*;
-use gltf_resample::track::{Interpolation, Path as Prop, Track};
+use gltf_resample::internals::{Interpolation, TargetPath as Prop, Track};
 
 const METHODS: [&str; 5] = ["linear", "cm", "cmp", "bp", "source"];
 
@@ -325,8 +325,8 @@ fn unchanged_parts_of_the_document_are_carried_over() {
     let input = testdata("Fox.glb");
     let output = dir.join("fox.glb");
     resample_ok(&[input.to_str().unwrap(), "--method", "bp", "-q"], &output);
-    let a = gltf_resample::load::Asset::open(&input).unwrap();
-    let b = gltf_resample::load::Asset::open(&output).unwrap();
+    let a = gltf_resample::internals::Asset::open(&input).unwrap();
+    let b = gltf_resample::internals::Asset::open(&output).unwrap();
     for key in [
         "asset",
         "nodes",
@@ -341,17 +341,17 @@ fn unchanged_parts_of_the_document_are_carried_over() {
         assert_eq!(a.json.get(key), b.json.get(key), "{key} changed");
     }
     // Accessor contents survive renumbering: the mesh's positions, bit for bit.
-    let pos = |asset: &gltf_resample::load::Asset| {
+    let pos = |asset: &gltf_resample::internals::Asset| {
         let i = asset.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
             .as_u64()
             .unwrap() as usize;
-        gltf_resample::accessor::read_f32(&asset.root, &asset.buffers, i)
+        gltf_resample::internals::read_f32(&asset.root, &asset.buffers, i)
             .unwrap()
             .values
             .into_owned()
     };
     assert_eq!(pos(&a), pos(&b));
-    let image = |asset: &gltf_resample::load::Asset| {
+    let image = |asset: &gltf_resample::internals::Asset| {
         let v = asset.root.images[0].buffer_view.unwrap().value();
         let view = &asset.root.buffer_views[v];
         let start = view.byte_offset.map_or(0, |o| o.0) as usize;
@@ -411,7 +411,7 @@ fn external_images_are_embedded_so_the_output_loads_anywhere() {
     let src_dir = dir.join("src");
     std::fs::create_dir_all(&src_dir).unwrap();
     // A real PNG: the texture embedded in Fox.glb.
-    let fox = gltf_resample::load::Asset::open(&testdata("Fox.glb")).unwrap();
+    let fox = gltf_resample::internals::Asset::open(&testdata("Fox.glb")).unwrap();
     let view = &fox.root.buffer_views[fox.root.images[0].buffer_view.unwrap().value()];
     let start = view.byte_offset.map_or(0, |o| o.0) as usize;
     let png = fox.buffers[0][start..start + view.byte_length.0 as usize].to_vec();
@@ -431,7 +431,7 @@ fn external_images_are_embedded_so_the_output_loads_anywhere() {
     for name in ["out.glb", "out.gltf"] {
         let output = dir.join(name);
         resample_ok(&[input.to_str().unwrap(), "--method", "cm", "-q"], &output);
-        let out = gltf_resample::load::Asset::open(&output).unwrap();
+        let out = gltf_resample::internals::Asset::open(&output).unwrap();
         let image = &out.json["images"][0];
         assert!(image.get("uri").is_none());
         assert_eq!(image["mimeType"], "image/png");
@@ -447,10 +447,10 @@ fn external_images_are_embedded_so_the_output_loads_anywhere() {
 
 #[test]
 fn slerp_bakes_of_real_rotations_are_appendix_c_rounded_to_f32() {
-    use gltf_resample::load::Asset;
-    use gltf_resample::methods::{by_name, Ends, Input};
-    use gltf_resample::sampling::{self, Rule};
-    use gltf_resample::track;
+    use gltf_resample::internals as track;
+    use gltf_resample::internals::Asset;
+    use gltf_resample::internals::{self as sampling, Rule};
+    use gltf_resample::internals::{by_name, Ends, Input};
 
     // Fox's LINEAR rotations, keys stored as f32 (each a little off unit length), baked by
     // ΔU through the recurrence of sines (ΔU 0.01 restarts it within each segment): every

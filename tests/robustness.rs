@@ -195,7 +195,7 @@ fn mutations_are_refused_with_the_place_named() {
     bad[8..12].copy_from_slice(&((fox.len() + 100) as u32).to_le_bytes());
     refused_with(&mutated(&dir, "total-length.glb", &bad), "GLB header", &[]);
     // Flipped bytes anywhere: a valid output or a clean refusal, never anything else.
-    let mut rng = gltf_resample::rng::SplitMix64::new(99);
+    let mut rng = gltf_resample::internals::SplitMix64::new(99);
     for i in 0..30 {
         let mut bad = fox.clone();
         for _ in 0..4 {

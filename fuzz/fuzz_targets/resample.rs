@@ -2,12 +2,12 @@
 //! abort, unbounded memory or a hang.
 #![no_main]
 
-use gltf_resample::atomic::Durability;
-use gltf_resample::load::Asset;
-use gltf_resample::methods::{by_name, Ends};
-use gltf_resample::pipeline::{run_asset_into, Options, Steps};
-use gltf_resample::sampling::Rule;
-use gltf_resample::track::Path;
+use gltf_resample::internals::Durability;
+use gltf_resample::internals::Asset;
+use gltf_resample::internals::{by_name, Ends};
+use gltf_resample::internals::{resample_asset_into, Options, Steps};
+use gltf_resample::internals::Rule;
+use gltf_resample::internals::TargetPath;
 use libfuzzer_sys::fuzz_target;
 use std::path::Path as FsPath;
 
@@ -21,7 +21,7 @@ fuzz_target!(|data: &[u8]| {
     let options = Options {
         method: by_name(method).unwrap(),
         rule: if selector & 4 == 0 { Rule::Du(0.25) } else { Rule::Fps(30.0) },
-        paths: Path::ALL.to_vec(),
+        paths: TargetPath::ALL.to_vec(),
         ends: Ends::Auto,
         steps: if selector & 8 == 0 { Steps::Keep } else { Steps::Bake },
         skip_invalid: selector & 32 != 0,
@@ -36,5 +36,5 @@ fuzz_target!(|data: &[u8]| {
     } else {
         ("out.gltf", Some(&mut bin as &mut dyn std::io::Write))
     };
-    let _ = run_asset_into(&asset, FsPath::new(out), &options, &mut main, bin);
+    let _ = resample_asset_into(&asset, FsPath::new(out), &options, &mut main, bin);
 });

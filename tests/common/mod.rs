@@ -5,36 +5,36 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use gltf_resample::load::Asset;
-use gltf_resample::track::{self, Track};
+use gltf_resample::internals::Asset;
+use gltf_resample::internals::{self as track, Track};
 
-pub fn testdata(name: &str) -> PathBuf {
+pub(crate) fn testdata(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("testdata")
         .join(name)
 }
 
 /// A fresh, empty folder for one test's outputs.
-pub fn out_dir(test: &str) -> PathBuf {
+pub(crate) fn out_dir(test: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(test);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
-pub fn run(args: &[&str]) -> Output {
+pub(crate) fn run(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gltf-resample"))
         .args(args)
         .output()
         .expect("the binary runs")
 }
 
-pub fn stderr(o: &Output) -> String {
+pub(crate) fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Runs `resample` and asserts success; validates the output.
-pub fn resample_ok(args: &[&str], output: &Path) -> Output {
+pub(crate) fn resample_ok(args: &[&str], output: &Path) -> Output {
     let mut all = vec!["resample"];
     all.extend_from_slice(args);
     let out_str = output.to_str().unwrap();
@@ -51,7 +51,7 @@ pub fn resample_ok(args: &[&str], output: &Path) -> Output {
 
 /// Runs `resample input -o output --report output.report.json EXTRA...`, asserts success
 /// and returns what it printed and the report. Does not validate (callers batch that).
-pub fn resample_reported(
+pub(crate) fn resample_reported(
     input: &Path,
     output: &Path,
     extra: &[&str],
@@ -73,21 +73,21 @@ pub fn resample_reported(
 
 /// Resamples `input` into `output` with `method` at step `du`, quietly, validates the output
 /// and returns the report.
-pub fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::Value {
+pub(crate) fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::Value {
     let (_, report) = resample_reported(input, output, &["--method", method, "--du", du, "-q"]);
     validate(&[output]);
     report
 }
 
 /// A valid `.gltf` with one translation channel of three keys, to edit in tests.
-pub fn one_channel_gltf(path: &Path) {
+pub(crate) fn one_channel_gltf(path: &Path) {
     let values = vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 2.0, 1.0, 0.0];
     synthetic_gltf(path, &[(vec![0.0, 1.0, 2.0], values, "LINEAR")]);
 }
 
 /// Fox.glb laid out again as `.gltf` + `.bin` at `output` (`source` at ΔU = 1 writes exactly
 /// the keys, so nothing else changes).
-pub fn fox_as_gltf(output: &Path) {
+pub(crate) fn fox_as_gltf(output: &Path) {
     let fox = testdata("Fox.glb");
     resample_ok(
         &[
@@ -103,7 +103,7 @@ pub fn fox_as_gltf(output: &Path) {
 }
 
 /// Runs the Khronos glTF-Validator (npm `gltf-validator`) and fails on any error.
-pub fn validate(files: &[&Path]) {
+pub(crate) fn validate(files: &[&Path]) {
     let o = validator(files);
     assert!(
         o.status.success(),
@@ -113,7 +113,7 @@ pub fn validate(files: &[&Path]) {
     );
 }
 
-pub fn validator(files: &[&Path]) -> Output {
+pub(crate) fn validator(files: &[&Path]) -> Output {
     let interop = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/interop");
     assert!(
         interop.join("node_modules/gltf-validator").is_dir(),
@@ -127,21 +127,21 @@ pub fn validator(files: &[&Path]) -> Output {
 }
 
 /// Every channel of a file, read back with the library.
-pub fn tracks(path: &Path) -> Vec<Track> {
+pub(crate) fn tracks(path: &Path) -> Vec<Track> {
     let asset = Asset::open(path).unwrap();
     track::channels(&asset)
         .map(|l| track::read(&asset, l).unwrap())
         .collect()
 }
 
-pub fn report(path: &Path) -> serde_json::Value {
+pub(crate) fn report(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
 }
 
 /// Writes a `.gltf` with one node per channel, each channel a translation, with the data in
 /// a data URI. `channels`: (times, values, interpolation); CUBICSPLINE values hold
 /// in-tangent, value, out-tangent per key as the spec lays them out.
-pub fn synthetic_gltf(path: &Path, channels: &[(Vec<f32>, Vec<f32>, &str)]) {
+pub(crate) fn synthetic_gltf(path: &Path, channels: &[(Vec<f32>, Vec<f32>, &str)]) {
     use base64::Engine as _;
     let mut bin: Vec<u8> = Vec::new();
     let (mut views, mut accessors, mut samplers, mut chans, mut nodes) =

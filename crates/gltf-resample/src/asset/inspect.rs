@@ -1,0 +1,74 @@
+//! `gltf-resample inspect`: what a file animates.
+
+use std::fmt::Write as _;
+
+use crate::asset::load::Asset;
+use crate::asset::track;
+use crate::error::Result;
+
+/// A listing of the animations and channels of `asset`: per channel its target, path,
+/// interpolation, key count and time range.
+pub fn listing(asset: &Asset) -> Result<String> {
+    let mut s = String::new();
+    let animations = &asset.root.animations;
+    let channel_count: usize = animations.iter().map(|a| a.channels.len()).sum();
+    let _ = writeln!(
+        s,
+        "{}: {} animations, {} channels, {} nodes",
+        asset.path.display(),
+        animations.len(),
+        channel_count,
+        asset.root.nodes.len()
+    );
+    let locations: Vec<track::Location> = track::channels(asset).collect();
+    for (a, anim) in animations.iter().enumerate() {
+        let tracks = locations
+            .iter()
+            .filter(|l| l.animation == a)
+            .map(|l| track::read(asset, l.clone()))
+            .collect::<Result<Vec<_>>>()?;
+        let start = tracks
+            .iter()
+            .map(|t| t.times[0])
+            .fold(f64::INFINITY, f64::min);
+        let end = tracks
+            .iter()
+            .map(|t| t.times[t.len() - 1])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let name = anim
+            .name
+            .as_deref()
+            .map(|n| format!(" {n:?}"))
+            .unwrap_or_default();
+        let _ = write!(s, "animation {a}{name}: {} channels", anim.channels.len());
+        if tracks.is_empty() {
+            let _ = writeln!(s);
+            continue;
+        }
+        let _ = writeln!(s, ", {start:.3} s to {end:.3} s ({:.3} s)", end - start);
+        let _ = writeln!(
+            s,
+            "  {:>3}  {:<24} {:<11} {:<11} {:>6} {:>9} {:>9}",
+            "ch", "node", "path", "interp", "keys", "start", "end"
+        );
+        for t in &tracks {
+            let l = &t.location;
+            let node = match &l.node_name {
+                Some(n) => format!("{} {n}", l.node),
+                None => l.node.to_string(),
+            };
+            let _ = writeln!(
+                s,
+                "  {:>3}  {:<24} {:<11} {:<11} {:>6} {:>9.3} {:>9.3}",
+                l.channel,
+                node,
+                l.path.name(),
+                t.interpolation.name(),
+                t.len(),
+                t.times[0],
+                t.times[t.len() - 1]
+            );
+        }
+    }
+    Ok(s)
+}

@@ -1,0 +1,520 @@
+//! Stage 1: load a glTF 2.0 asset (`.gltf` with external or data-URI resources, or `.glb`).
+//!
+//! The document is kept twice: as a `serde_json::Value`, so that everything the run does not
+//! change is written back exactly as it came (unknown extensions, extras, key order), and as
+//! the `gltf` crate's typed, validated [`Root`], which the later stages read.
+
+use std::path::{Path, PathBuf};
+
+use base64::Engine as _;
+use gltf::json::validation::{Error as RuleError, Validate};
+use gltf::json::Root;
+use serde_json::Value;
+
+use crate::asset::glb;
+use crate::error::{Context as _, Error, Result};
+
+/// A loaded asset: its document and the bytes of every buffer.
+pub struct Asset {
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The folder that relative URIs resolve against.
+    pub base_dir: PathBuf,
+    /// The document as written, for lossless carry-over.
+    pub json: Value,
+    /// The same document, typed and validated.
+    pub root: Root,
+    /// The bytes of each buffer, exactly `byteLength` long.
+    pub buffers: Buffers,
+    /// Bytes read: the file and its external buffers.
+    pub input_bytes: u64,
+}
+
+impl Asset {
+    /// Loads and validates the asset at `path`.
+    pub fn open(path: &Path) -> Result<Asset> {
+        let bytes = FileBytes::of(path).map_err(|e| Error::io(path, e))?;
+        Self::from_file_bytes(path, bytes).map_err(|e| e.in_file(path))
+    }
+
+    /// Loads an asset from bytes already read; `path` names it and locates its resources.
+    pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Asset> {
+        Self::from_file_bytes(path, FileBytes::Read(bytes.to_vec()))
+    }
+
+    /// [`Asset::from_bytes`] taking the bytes over: a GLB's binary chunk is buffer 0 where
+    /// it lies in them, not copied (a big file is held once).
+    fn from_file_bytes(path: &Path, bytes: FileBytes) -> Result<Asset> {
+        let base_dir = path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        let input_bytes = bytes.len() as u64;
+        let offset_in =
+            |part: &[u8], whole: &[u8]| part.as_ptr() as usize - whole.as_ptr() as usize;
+        let (json_range, bin_range) = if glb::is_glb(&bytes) {
+            let chunks = glb::parse(&bytes)?;
+            let json_at = offset_in(chunks.json, &bytes);
+            let bin = chunks.bin.map(|b| {
+                let at = offset_in(b, &bytes);
+                at..at + b.len()
+            });
+            (json_at..json_at + chunks.json.len(), bin)
+        } else {
+            let json = strip_bom(&bytes);
+            let at = offset_in(json, &bytes);
+            (at..at + json.len(), None)
+        };
+        // The document twice, side by side: as JSON values (which the writer edits and
+        // writes back, unknown fields and all) and as glTF's types (which everything else
+        // reads). From the bytes both times: the types from a copy of the values take twice
+        // as long (1.0 against 0.5 ms for an 86 KB document, whose values take 1.6 ms).
+        let text = &bytes[json_range];
+        let (json, root) = rayon::join(
+            || serde_json::from_slice::<Value>(text),
+            || serde_json::from_slice::<Root>(text),
+        );
+        let json = json.map_err(|e| Error::format(format!("not glTF JSON: {e}")))?;
+        if !json.is_object() {
+            return Err(Error::format(
+                "not glTF JSON: the top level is not an object",
+            ));
+        }
+        // Where the bytes fail as glTF's types, the values decide: they take the last of
+        // repeated keys, which the types' own reading refuses.
+        let root: Root = match root {
+            Ok(root) => root,
+            Err(_) => serde_json::from_value(json.clone())
+                .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?,
+        };
+        validate(&root)?;
+        let mut asset = Asset {
+            path: path.to_path_buf(),
+            base_dir,
+            json,
+            root,
+            buffers: Buffers::default(),
+            input_bytes,
+        };
+        asset.buffers = asset.resolve_buffers(bytes, bin_range)?;
+        Ok(asset)
+    }
+
+    /// Every buffer's bytes: the GLB binary chunk (`bin`, a range of `file`) where it lies
+    /// in the file, the others read or decoded.
+    fn resolve_buffers(
+        &mut self,
+        file: FileBytes,
+        mut bin: Option<std::ops::Range<usize>>,
+    ) -> Result<Buffers> {
+        let mut parts = Vec::with_capacity(self.root.buffers.len());
+        for (i, buffer) in self.root.buffers.iter().enumerate() {
+            let place = format!("buffer {i}");
+            let declared = buffer.byte_length.0;
+            let (part, present) = match &buffer.uri {
+                None if i == 0 && bin.is_some() => {
+                    let range = bin.take().unwrap_or_default();
+                    let present = range.len();
+                    (Part::InFile(range), present)
+                }
+                None => return Err(Error::invalid(
+                    "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
+                )
+                .at(place)),
+                Some(uri) => {
+                    let (data, external) = self.load_uri(uri).at(&place)?;
+                    if external {
+                        self.input_bytes += data.len() as u64;
+                    }
+                    let present = data.len();
+                    (Part::Own(data, 0..present), present)
+                }
+            };
+            if (present as u64) < declared {
+                return Err(Error::invalid(format!(
+                    "byteLength is {declared} but only {present} bytes are present"
+                ))
+                .at(place));
+            }
+            // A GLB chunk may carry up to 3 bytes of padding beyond byteLength.
+            parts.push(part.truncated(declared as usize));
+        }
+        Ok(Buffers { file, parts })
+    }
+
+    /// The files this asset reads besides itself: external buffers and images.
+    pub fn external_files(&self) -> Vec<PathBuf> {
+        let buffers = self.root.buffers.iter().filter_map(|b| b.uri.as_deref());
+        let images = self.root.images.iter().filter_map(|i| i.uri.as_deref());
+        buffers
+            .chain(images)
+            .filter(|uri| !uri.starts_with("data:"))
+            .filter_map(|uri| resolve_relative(&self.base_dir, uri).ok())
+            .collect()
+    }
+
+    /// Reads what a URI names: a data URI's payload, or a file inside the asset's folder.
+    /// Returns the bytes and whether they came from an external file.
+    pub fn read_uri(&self, uri: &str) -> Result<(Vec<u8>, bool)> {
+        let (data, external) = self.load_uri(uri)?;
+        let data = match data {
+            FileBytes::Read(bytes) => bytes,
+            FileBytes::Mapped(map) => map.to_vec(),
+        };
+        Ok((data, external))
+    }
+
+    /// [`Asset::read_uri`], a big file mapped rather than read ([`FileBytes::of`]).
+    fn load_uri(&self, uri: &str) -> Result<(FileBytes, bool)> {
+        if let Some(rest) = uri.strip_prefix("data:") {
+            return decode_data_uri(rest).map(|d| (FileBytes::Read(d), false));
+        }
+        let path = resolve_relative(&self.base_dir, uri)?;
+        // The error names the asset (set by the caller) and the resource as a place.
+        let data = FileBytes::of(&path)
+            .map_err(|e| Error::new(e.into()).at(format!("URI \"{uri}\" ({})", path.display())))?;
+        Ok((data, true))
+    }
+}
+
+/// The bytes of an asset's buffers, `buffers[i]` being buffer i's. A GLB's binary chunk is
+/// left where it lies in the file as read: neither copied nor moved (a big file is held
+/// once, and costs no pass over its bytes before they are decoded).
+#[derive(Default)]
+pub struct Buffers {
+    /// The asset's own file, when a buffer lies in it.
+    file: FileBytes,
+    parts: Vec<Part>,
+}
+
+enum Part {
+    /// Bytes of [`Buffers::file`].
+    InFile(std::ops::Range<usize>),
+    /// Bytes of their own (an external file's, a data URI's).
+    Own(FileBytes, std::ops::Range<usize>),
+}
+
+impl Part {
+    /// The first `len` bytes (at most as many as there are).
+    fn truncated(self, len: usize) -> Part {
+        let cut = |r: std::ops::Range<usize>| r.start..r.end.min(r.start + len);
+        match self {
+            Part::InFile(range) => Part::InFile(cut(range)),
+            Part::Own(data, range) => Part::Own(data, cut(range)),
+        }
+    }
+}
+
+/// A file's bytes: read into memory, or, for a big regular file, mapped into it.
+pub(crate) enum FileBytes {
+    Read(Vec<u8>),
+    Mapped(memmap2::Mmap),
+}
+
+/// Files from this size on are mapped rather than read: reading copies every byte from the
+/// system's cache into fresh memory (a page fault every 4 KiB, 10 ms for the 13 MB asset of
+/// issue 5 on this project's machine), mapping hands over the cache's own pages (1 ms).
+/// Below it a read is as quick, and simpler.
+const MAP_FROM: u64 = 1 << 20;
+
+impl FileBytes {
+    /// The bytes of the file at `path`: mapped if it is a regular file of at least
+    /// `MAP_FROM` (1 MiB) bytes (read if the system will not map it), read otherwise.
+    pub(crate) fn of(path: &Path) -> std::io::Result<FileBytes> {
+        Self::mapped_from(path, MAP_FROM)
+    }
+
+    /// [`FileBytes::of`], mapping from `map_from` bytes on.
+    fn mapped_from(path: &Path, map_from: u64) -> std::io::Result<FileBytes> {
+        use std::io::Read;
+        let mut file = std::fs::File::open(path)?;
+        let meta = file.metadata()?;
+        if meta.is_file() && meta.len() >= map_from {
+            // SAFETY: the mapping is read-only and private, and lives as long as the asset.
+            // Its bytes are those of the file as it is on disk while the run lasts: another
+            // program writing the file meanwhile would change what is read (every length
+            // and offset read from it is still checked before use), and one truncating it
+            // would end the run with SIGBUS: the trade every tool that maps its input makes
+            // (ripgrep, for one), against a copy of every byte of a big input.
+            let mapped = unsafe { memmap2::MmapOptions::new().populate().map(&file) };
+            if let Ok(map) = mapped {
+                return Ok(FileBytes::Mapped(map));
+            }
+        }
+        // One byte more than the size, so that `read_to_end` sees the end without growing.
+        let mut bytes = Vec::with_capacity((meta.len() as usize).saturating_add(1));
+        file.read_to_end(&mut bytes)?;
+        Ok(FileBytes::Read(bytes))
+    }
+}
+
+impl Default for FileBytes {
+    fn default() -> Self {
+        FileBytes::Read(Vec::new())
+    }
+}
+
+impl std::ops::Deref for FileBytes {
+    type Target = [u8];
+
+    fn deref(&self) -> &[u8] {
+        match self {
+            FileBytes::Read(bytes) => bytes,
+            FileBytes::Mapped(map) => map,
+        }
+    }
+}
+
+impl Buffers {
+    /// How many buffers there are.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+}
+
+impl std::ops::Index<usize> for Buffers {
+    type Output = [u8];
+
+    fn index(&self, i: usize) -> &[u8] {
+        match &self.parts[i] {
+            Part::InFile(range) => &self.file[range.clone()],
+            Part::Own(data, range) => &data[range.clone()],
+        }
+    }
+}
+
+/// Buffers of their own bytes each (tests, and callers that build an asset's buffers).
+impl From<Vec<Vec<u8>>> for Buffers {
+    fn from(buffers: Vec<Vec<u8>>) -> Self {
+        Buffers {
+            file: FileBytes::default(),
+            parts: buffers
+                .into_iter()
+                .map(|b| {
+                    let all = 0..b.len();
+                    Part::Own(FileBytes::Read(b), all)
+                })
+                .collect(),
+        }
+    }
+}
+
+fn strip_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
+/// Runs the `gltf` crate's validation. Unknown entries of `extensionsRequired` are not an
+/// error here: this tool carries extensions over untouched, so it need not understand them.
+fn validate(root: &Root) -> Result<()> {
+    // The gltf crate's primitive check indexes the POSITION accessor before the index itself
+    // is checked (gltf-json 1.4, mesh.rs), so check that one first.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position =
+                gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+            if let Some(index) = primitive.attributes.get(&position) {
+                if index.value() >= root.accessors.len() {
+                    return Err(Error::invalid(format!(
+                        "invalid glTF: meshes[{m}].primitives[{p}].attributes.POSITION: accessor {} does not exist",
+                        index.value()
+                    )));
+                }
+            }
+        }
+    }
+    // Nor does it check a channel's target node (gltf-json 1.4, animation.rs).
+    for (a, animation) in root.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            if channel.target.node.value() >= root.nodes.len() {
+                return Err(Error::invalid(format!(
+                    "invalid glTF: animations[{a}].channels[{c}].target.node: node {} does not exist",
+                    channel.target.node.value()
+                )));
+            }
+        }
+    }
+    let mut problems = Vec::new();
+    root.validate(root, gltf::json::Path::new, &mut |path, error| {
+        let path = path().to_string();
+        let ignorable = matches!(error, RuleError::Unsupported)
+            && (path.starts_with("extensionsRequired") || path.contains("extensions"));
+        if !ignorable {
+            problems.push(format!("{path}: {error}"));
+        }
+    });
+    match problems.len() {
+        0 => Ok(()),
+        1 => Err(Error::invalid(format!("invalid glTF: {}", problems[0]))),
+        n => Err(Error::invalid(format!(
+            "invalid glTF: {} (and {} more problems)",
+            problems[0],
+            n - 1
+        ))),
+    }
+}
+
+/// Decodes the part of a data URI after `data:`: `[<mediatype>][;base64],<payload>`.
+fn decode_data_uri(rest: &str) -> Result<Vec<u8>> {
+    let (meta, payload) = rest
+        .split_once(',')
+        .ok_or_else(|| Error::invalid("data URI has no ',' before its payload"))?;
+    if !meta.ends_with(";base64") {
+        return Err(Error::unsupported(format!(
+            "data URI \"data:{meta},...\" is not base64-encoded"
+        )));
+    }
+    base64::engine::general_purpose::GeneralPurpose::new(
+        &base64::alphabet::STANDARD,
+        base64::engine::GeneralPurposeConfig::new()
+            .with_decode_padding_mode(base64::engine::DecodePaddingMode::Indifferent)
+            .with_decode_allow_trailing_bits(true),
+    )
+    .decode(payload.trim_end())
+    .map_err(|e| Error::invalid(format!("data URI \"data:{meta},...\": bad base64: {e}")))
+}
+
+/// Resolves a relative URI to a file inside `base_dir`. Absolute paths, `..` segments and
+/// URI schemes (`file:`, `http:`, ...) are refused: an asset may only read its own folder.
+pub(crate) fn resolve_relative(base_dir: &Path, uri: &str) -> Result<PathBuf> {
+    let refuse = |why: &str| Err(Error::request(format!("URI \"{uri}\" refused: {why}")));
+    let has_scheme = uri.split_once(':').is_some_and(|(scheme, _)| {
+        !scheme.is_empty()
+            && scheme
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic())
+            && scheme
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '.'))
+    });
+    if has_scheme {
+        return refuse("only relative file references and data URIs are allowed");
+    }
+    let decoded = percent_decode(uri)
+        .ok_or_else(|| Error::invalid(format!("URI \"{uri}\" has a bad percent-encoding")))?;
+    if decoded.starts_with('/') || decoded.starts_with('\\') {
+        return refuse("absolute paths are not allowed");
+    }
+    if decoded.split(['/', '\\']).any(|seg| seg == "..") {
+        return refuse("it leaves the asset's folder");
+    }
+    Ok(base_dir.join(decoded))
+}
+
+/// Decodes `%XX` escapes; `None` on a malformed escape or non-UTF-8 result.
+fn percent_decode(s: &str) -> Option<String> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_repeated_key_counts_once_its_last_value() {
+        // JSON allows repeated keys; the values keep the last, and so must the types
+        // (whose own reading of the bytes refuses them).
+        let text =
+            br#"{"asset": {"version": "2.0"}, "asset": {"version": "2.0", "generator": "second"}}"#;
+        let asset = Asset::from_bytes(Path::new("repeated.gltf"), text).unwrap();
+        assert_eq!(asset.root.asset.generator.as_deref(), Some("second"));
+        assert_eq!(asset.json["asset"]["generator"], "second");
+        // A document that is not glTF still says so.
+        let Err(err) = Asset::from_bytes(Path::new("bad.gltf"), br#"{"asset": 3}"#) else {
+            panic!("a number for an asset loaded");
+        };
+        assert!(err.to_string().contains("not a glTF 2.0 document"), "{err}");
+    }
+
+    #[test]
+    fn data_uris_decode_with_or_without_padding() {
+        assert_eq!(
+            decode_data_uri("application/octet-stream;base64,AAECAw==").unwrap(),
+            vec![0, 1, 2, 3]
+        );
+        assert_eq!(
+            decode_data_uri("application/gltf-buffer;base64,AAECAw").unwrap(),
+            vec![0, 1, 2, 3]
+        );
+        assert!(decode_data_uri("application/octet-stream;base64,@@@").is_err());
+        assert!(decode_data_uri("text/plain,hello").is_err());
+    }
+
+    #[test]
+    fn a_mapped_file_loads_as_the_same_asset_as_a_read_one() {
+        let testdata = crate::testdata();
+        // A GLB (buffer 0 inside the mapping) and a .gltf with an external .bin (mapped too).
+        for name in ["Fox.glb", "animations_external.gltf"] {
+            let path = testdata.join(name);
+            let mapped = FileBytes::mapped_from(&path, 0).unwrap();
+            assert!(matches!(mapped, FileBytes::Mapped(_)), "{name}");
+            let read = FileBytes::mapped_from(&path, u64::MAX).unwrap();
+            assert!(matches!(read, FileBytes::Read(_)), "{name}");
+            assert!(*mapped == *read, "{name}");
+            let a = Asset::from_file_bytes(&path, mapped).unwrap();
+            let b = Asset::from_file_bytes(&path, read).unwrap();
+            assert_eq!(a.json, b.json, "{name}");
+            assert_eq!(a.buffers.len(), b.buffers.len(), "{name}");
+            for i in 0..a.buffers.len() {
+                assert!(a.buffers[i] == b.buffers[i], "{name}, buffer {i}");
+            }
+        }
+        // Files from MAP_FROM on are mapped; smaller ones, and what is not a regular file,
+        // read.
+        let dir = std::env::temp_dir().join(format!("gltf-resample-map-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let big = dir.join("big.bin");
+        let bytes: Vec<u8> = (0..MAP_FROM as usize + 5)
+            .map(|i| (i % 251) as u8)
+            .collect();
+        std::fs::write(&big, &bytes).unwrap();
+        {
+            let of = FileBytes::of(&big).unwrap();
+            assert!(matches!(of, FileBytes::Mapped(_)));
+            assert!(*of == *bytes);
+        } // unmapped before the file is cut short below
+        std::fs::write(&big, &bytes[..1000]).unwrap();
+        assert!(matches!(FileBytes::of(&big).unwrap(), FileBytes::Read(_)));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn uris_stay_inside_the_folder() {
+        let base = Path::new("assets");
+        assert_eq!(
+            resolve_relative(base, "a%20b.bin").unwrap(),
+            Path::new("assets/a b.bin")
+        );
+        assert_eq!(
+            resolve_relative(base, "sub/x.bin").unwrap(),
+            Path::new("assets/sub/x.bin")
+        );
+        for bad in [
+            "../x.bin",
+            "sub/../../x.bin",
+            "/etc/passwd",
+            "file:///etc/passwd",
+            "http://example.com/x.bin",
+            "%2e%2e/x.bin",
+        ] {
+            assert!(resolve_relative(base, bad).is_err(), "{bad} accepted");
+        }
+    }
+}

@@ -1,0 +1,11 @@
+//! The glTF file: GLB framing, loading with every bound checked, accessors decoded to `f32`,
+//! each channel's keyframes as a [`track::Track`], and the new document written out.
+//!
+//! Nothing here knows about interpolation methods: this stage reads and writes the format.
+
+pub(crate) mod accessor;
+pub(crate) mod glb;
+pub(crate) mod inspect;
+pub(crate) mod load;
+pub(crate) mod track;
+pub(crate) mod write;

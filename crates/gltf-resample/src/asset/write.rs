@@ -1,0 +1,641 @@
+//! Stage 5b: writing the new document.
+//!
+//! The output is the input's JSON with exactly these changes:
+//!
+//! - each resampled channel points to a new LINEAR sampler over two new float accessors
+//!   (key times with `min`/`max`, as the spec requires of sampler inputs, and values);
+//!   channels whose baked times are equal share one time accessor;
+//! - samplers, accessors and buffer views that only the replaced samplers used are dropped,
+//!   and every index that pointed past them is renumbered;
+//! - all binary data goes into one buffer (the GLB binary chunk, or one sibling `.bin`),
+//!   each kept buffer view copied whole; images stored as external files are embedded as
+//!   buffer views, so the output loads from wherever it is written.
+//!
+//! Everything else (meshes, skins, materials, cameras, extensions, extras, key order) is
+//! carried over as it was. Indices inside extensions this tool does not know cannot be
+//! renumbered, so when the file uses such an extension nothing old is dropped and nothing
+//! is renumbered (the replaced samplers' data then stays in the file, unused).
+
+use std::io::Write;
+
+use serde_json::{json, Map, Value};
+
+use crate::asset::load::Asset;
+use crate::asset::track::TargetPath;
+use crate::error::{Error, Result};
+
+/// A channel to point at new baked samples (known by their count before they exist).
+pub(crate) struct BakedChannel {
+    pub animation: usize,
+    pub channel: usize,
+    pub path: TargetPath,
+    /// Which of the run's distinct time series ([`build`]'s `times`) the samples are at.
+    pub times: usize,
+    /// Components per sample.
+    pub dim: usize,
+}
+
+/// The container to write.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Container {
+    /// One `.glb` file; the buffer is its binary chunk.
+    Glb,
+    /// A `.gltf` file whose buffer is the sibling file `bin_uri`.
+    Gltf { bin_uri: String },
+}
+
+/// What goes at one place of the output buffer.
+#[derive(Debug)]
+pub(crate) enum Piece {
+    /// Bytes `start..end` of the input's buffer `buffer` (a kept buffer view).
+    Input {
+        buffer: usize,
+        start: usize,
+        end: usize,
+    },
+    /// Bytes read while building (an embedded image).
+    Owned(Vec<u8>),
+    /// The run's time series `i`, as f32.
+    Times(usize),
+    /// The values of baked channel `i`, as f32: produced while writing.
+    Values(usize),
+}
+
+/// The new document, and where each piece of its one buffer goes: everything but the baked
+/// values, which [`Layout::write_bin`] asks for in order as it streams the buffer out.
+pub(crate) struct Layout {
+    pub json: Value,
+    /// (offset, piece), by increasing offset.
+    pub pieces: Vec<(usize, Piece)>,
+    /// The buffer's length, padded to 4.
+    pub bin_len: usize,
+}
+
+impl Layout {
+    /// The bytes of the main file before the buffer: for `.glb` the header, the JSON chunk
+    /// and the binary chunk's header (the buffer follows in the same file); for `.gltf` the
+    /// whole JSON text (the buffer goes to the sibling file).
+    pub(crate) fn main_prefix(&self, container: &Container) -> Result<Vec<u8>> {
+        match container {
+            Container::Glb => {
+                let json = serde_json::to_vec(&self.json).expect("JSON values serialize");
+                crate::asset::glb::header(&json, (self.bin_len > 0).then_some(self.bin_len))
+            }
+            Container::Gltf { .. } => {
+                let mut text =
+                    serde_json::to_vec_pretty(&self.json).expect("JSON values serialize");
+                text.push(b'\n');
+                Ok(text)
+            }
+        }
+    }
+
+    /// Streams the buffer into `out`: `values(i, out)` writes baked channel i's values and
+    /// returns how many bytes it wrote (it is called once per channel, in order).
+    pub(crate) fn write_bin(
+        &self,
+        asset: &Asset,
+        times: &[Vec<f32>],
+        out: &mut dyn Write,
+        values: &mut dyn FnMut(usize, &mut dyn Write) -> Result<usize>,
+    ) -> Result<()> {
+        let mut at = 0;
+        let io = |e| Error::io(&asset.path, e);
+        for (offset, piece) in &self.pieces {
+            out.write_all(&ZEROS[..offset - at]).map_err(io)?;
+            at = *offset;
+            at += match piece {
+                Piece::Input { buffer, start, end } => {
+                    out.write_all(&asset.buffers[*buffer][*start..*end])
+                        .map_err(io)?;
+                    end - start
+                }
+                Piece::Owned(bytes) => {
+                    out.write_all(bytes).map_err(io)?;
+                    bytes.len()
+                }
+                Piece::Times(i) => write_f32s(out, &times[*i]).map_err(io)?,
+                Piece::Values(i) => values(*i, out)?,
+            };
+        }
+        out.write_all(&ZEROS[..self.bin_len - at]).map_err(io)?;
+        Ok(())
+    }
+}
+
+const ZEROS: [u8; 16] = [0; 16];
+
+/// Writes f32s little-endian; returns the bytes written.
+pub(crate) fn write_f32s(out: &mut dyn Write, values: &[f32]) -> std::io::Result<usize> {
+    #[cfg(target_endian = "little")]
+    {
+        // The floats' own bytes are already glTF's little-endian layout: written as they
+        // lie, with no copy into a block first.
+        // SAFETY: f32 has no padding and every byte of it is initialized; the byte slice
+        // covers exactly the floats' memory and borrows `values` for as long as it lives.
+        let bytes = unsafe {
+            std::slice::from_raw_parts(values.as_ptr().cast::<u8>(), std::mem::size_of_val(values))
+        };
+        out.write_all(bytes)?;
+        Ok(bytes.len())
+    }
+    #[cfg(not(target_endian = "little"))]
+    {
+        write_f32s_swapped(out, values)
+    }
+}
+
+/// [`write_f32s`] on a big-endian machine: each float's bytes turned around, a block at a
+/// time.
+#[cfg(not(target_endian = "little"))]
+fn write_f32s_swapped(out: &mut dyn Write, values: &[f32]) -> std::io::Result<usize> {
+    let mut block = [0u8; 4096];
+    for chunk in values.chunks(1024) {
+        for (b, v) in block.chunks_exact_mut(4).zip(chunk) {
+            b.copy_from_slice(&v.to_le_bytes());
+        }
+        out.write_all(&block[..4 * chunk.len()])?;
+    }
+    Ok(4 * values.len())
+}
+
+/// The output buffer being laid out: where each piece will go, nothing copied yet.
+#[derive(Default)]
+struct BinLayout {
+    len: usize,
+    pieces: Vec<(usize, Piece)>,
+}
+
+impl BinLayout {
+    /// Places `len` bytes of `piece` at an offset congruent to `align_like` modulo 16, so
+    /// data keeps whatever alignment it had; returns the offset.
+    fn place(&mut self, len: usize, align_like: usize, piece: Piece) -> usize {
+        self.len += (align_like % 16 + 16 - self.len % 16) % 16;
+        let at = self.len;
+        self.pieces.push((at, piece));
+        self.len += len;
+        at
+    }
+}
+
+/// Extensions known to hold no accessor or buffer-view index other than those
+/// [`ACCESSOR_REFS`] and [`VIEW_REFS`] renumber.
+const KNOWN_EXTENSIONS: &[&str] = &[
+    "KHR_draco_mesh_compression",
+    "KHR_lights_punctual",
+    "KHR_mesh_quantization",
+    "KHR_texture_basisu",
+    "KHR_texture_transform",
+    "KHR_xmp_json_ld",
+    "EXT_mesh_gpu_instancing",
+    "EXT_texture_webp",
+    "EXT_texture_avif",
+    "EXT_lights_image_based",
+    "MSFT_texture_dds",
+];
+
+fn is_known_extension(name: &str) -> bool {
+    name.starts_with("KHR_materials_") || KNOWN_EXTENSIONS.contains(&name)
+}
+
+/// A step of a path to index slots in the JSON: a named member, or every element of an
+/// array / every member of an object.
+#[derive(Clone, Copy)]
+enum Step {
+    Key(&'static str),
+    Each,
+}
+use Step::{Each, Key};
+
+/// Every place in a glTF document that holds an accessor index.
+const ACCESSOR_REFS: &[&[Step]] = &[
+    &[
+        Key("meshes"),
+        Each,
+        Key("primitives"),
+        Each,
+        Key("attributes"),
+        Each,
+    ],
+    &[Key("meshes"), Each, Key("primitives"), Each, Key("indices")],
+    &[
+        Key("meshes"),
+        Each,
+        Key("primitives"),
+        Each,
+        Key("targets"),
+        Each,
+        Each,
+    ],
+    &[Key("skins"), Each, Key("inverseBindMatrices")],
+    &[Key("animations"), Each, Key("samplers"), Each, Key("input")],
+    &[
+        Key("animations"),
+        Each,
+        Key("samplers"),
+        Each,
+        Key("output"),
+    ],
+    &[
+        Key("nodes"),
+        Each,
+        Key("extensions"),
+        Key("EXT_mesh_gpu_instancing"),
+        Key("attributes"),
+        Each,
+    ],
+];
+
+/// Every place that holds a buffer-view index.
+const VIEW_REFS: &[&[Step]] = &[
+    &[Key("accessors"), Each, Key("bufferView")],
+    &[
+        Key("accessors"),
+        Each,
+        Key("sparse"),
+        Key("indices"),
+        Key("bufferView"),
+    ],
+    &[
+        Key("accessors"),
+        Each,
+        Key("sparse"),
+        Key("values"),
+        Key("bufferView"),
+    ],
+    &[Key("images"), Each, Key("bufferView")],
+    &[
+        Key("meshes"),
+        Each,
+        Key("primitives"),
+        Each,
+        Key("extensions"),
+        Key("KHR_draco_mesh_compression"),
+        Key("bufferView"),
+    ],
+];
+
+fn visit(value: &mut Value, path: &[Step], f: &mut dyn FnMut(&mut Value)) {
+    match path.split_first() {
+        None => f(value),
+        Some((Key(k), rest)) => {
+            if let Some(v) = value.get_mut(*k) {
+                visit(v, rest, f);
+            }
+        }
+        Some((Each, rest)) => match value {
+            Value::Array(items) => items.iter_mut().for_each(|v| visit(v, rest, f)),
+            Value::Object(members) => members.values_mut().for_each(|v| visit(v, rest, f)),
+            _ => {}
+        },
+    }
+}
+
+fn for_each_index(root: &mut Value, refs: &[&[Step]], f: &mut dyn FnMut(&mut Value)) {
+    for path in refs {
+        visit(root, path, f);
+    }
+}
+
+/// How often each of `len` objects is referenced from `refs`.
+fn count_refs(root: &mut Value, refs: &[&[Step]], len: usize) -> Vec<usize> {
+    let mut counts = vec![0; len];
+    for_each_index(root, refs, &mut |v| {
+        if let Some(i) = v.as_u64() {
+            if let Some(c) = counts.get_mut(i as usize) {
+                *c += 1;
+            }
+        }
+    });
+    counts
+}
+
+/// Keeps the elements of the array `root[key]` whose `keep` is true and renumbers the
+/// references in `refs`. Returns the new index of each old one.
+fn compact(root: &mut Value, key: &str, refs: &[&[Step]], keep: &[bool]) -> Vec<Option<usize>> {
+    let mut next = 0;
+    let remap: Vec<Option<usize>> = keep
+        .iter()
+        .map(|&k| {
+            k.then(|| {
+                next += 1;
+                next - 1
+            })
+        })
+        .collect();
+    if let Some(Value::Array(items)) = root.get_mut(key) {
+        let mut i = 0;
+        items.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+    }
+    for_each_index(root, refs, &mut |v| {
+        if let Some(Some(new)) = v.as_u64().and_then(|i| remap.get(i as usize)) {
+            *v = json!(new);
+        }
+    });
+    remap
+}
+
+fn array_len(root: &Value, key: &str) -> usize {
+    root.get(key).and_then(Value::as_array).map_or(0, Vec::len)
+}
+
+/// The top-level array `key`, created if absent.
+fn top_level_array<'a>(root: &'a mut Value, key: &str) -> &'a mut Vec<Value> {
+    root.as_object_mut()
+        .expect("validated: the document is an object")
+        .entry(key)
+        .or_insert_with(|| json!([]))
+        .as_array_mut()
+        .expect("validated: top-level members are arrays")
+}
+
+/// Places a piece of `len` bytes in the output buffer as a new buffer view; returns its
+/// index.
+fn push_view(root: &mut Value, bin: &mut BinLayout, len: usize, piece: Piece) -> usize {
+    let at = bin.place(len, 0, piece);
+    let views = top_level_array(root, "bufferViews");
+    views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": len}));
+    views.len() - 1
+}
+
+fn sniff_image_mime(bytes: &[u8], uri: &str) -> Option<&'static str> {
+    let lower = uri.to_ascii_lowercase();
+    if bytes.starts_with(b"\x89PNG") || lower.ends_with(".png") {
+        Some("image/png")
+    } else if bytes.starts_with(&[0xFF, 0xD8])
+        || lower.ends_with(".jpg")
+        || lower.ends_with(".jpeg")
+    {
+        Some("image/jpeg")
+    } else if bytes.get(8..12) == Some(b"WEBP") || lower.ends_with(".webp") {
+        Some("image/webp")
+    } else if bytes.starts_with(b"\xABKTX 20") || lower.ends_with(".ktx2") {
+        Some("image/ktx2")
+    } else {
+        None
+    }
+}
+
+/// Lays out the new document from `asset` with `baked` channels replaced; `times` are the
+/// run's distinct time series, which the channels point into.
+pub(crate) fn build(
+    asset: &Asset,
+    baked: &[BakedChannel],
+    times: &[Vec<f32>],
+    container: &Container,
+) -> Result<Layout> {
+    let mut root = asset.json.clone();
+    let extensions_used: Vec<String> = root
+        .get("extensionsUsed")
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    if extensions_used
+        .iter()
+        .any(|e| e == "EXT_meshopt_compression")
+    {
+        return Err(Error::unsupported(
+            "EXT_meshopt_compression: its compressed buffer views cannot be relocated yet",
+        ));
+    }
+    let may_renumber = extensions_used.iter().all(|e| is_known_extension(e));
+
+    let (accessor_count, view_count) = (
+        array_len(&root, "accessors"),
+        array_len(&root, "bufferViews"),
+    );
+    let accessors_before = count_refs(&mut root, ACCESSOR_REFS, accessor_count);
+    let views_before = count_refs(&mut root, VIEW_REFS, view_count);
+
+    // 1. Point each baked channel at a new sampler; its accessors are filled in at step 4.
+    let mut new_samplers = Vec::with_capacity(baked.len());
+    for b in baked {
+        let anim = &mut root["animations"][b.animation];
+        let samplers = anim["samplers"]
+            .as_array_mut()
+            .expect("validated: samplers array");
+        samplers.push(json!({"input": null, "output": null, "interpolation": "LINEAR"}));
+        let index = samplers.len() - 1;
+        anim["channels"][b.channel]["sampler"] = json!(index);
+        new_samplers.push(index);
+    }
+
+    // 2. Drop the samplers no channel uses any more (only in animations we changed).
+    let mut touched: Vec<usize> = baked.iter().map(|b| b.animation).collect();
+    touched.sort_unstable();
+    touched.dedup();
+    for &a in &touched {
+        let anim = &mut root["animations"][a];
+        let count = anim["samplers"].as_array().map_or(0, Vec::len);
+        let mut used = vec![false; count];
+        for ch in anim["channels"].as_array().into_iter().flatten() {
+            if let Some(s) = ch["sampler"].as_u64() {
+                used[s as usize] = true;
+            }
+        }
+        let channel_refs: &[&[Step]] = &[&[Key("channels"), Each, Key("sampler")]];
+        let remap = compact(anim, "samplers", channel_refs, &used);
+        for (b, slot) in baked.iter().zip(new_samplers.iter_mut()) {
+            if b.animation == a {
+                *slot = remap[*slot].expect("a new sampler is used by its channel");
+            }
+        }
+    }
+
+    // 3. Drop the accessors only the dropped samplers used.
+    let accessors_after = count_refs(&mut root, ACCESSOR_REFS, accessors_before.len());
+    let keep_accessor: Vec<bool> = accessors_before
+        .iter()
+        .zip(&accessors_after)
+        .map(|(&before, &after)| !may_renumber || before == 0 || after > 0)
+        .collect();
+    compact(&mut root, "accessors", ACCESSOR_REFS, &keep_accessor);
+
+    // 4. Append the new accessors (each time series once, before its first channel's
+    // values). Their data follows in one new buffer view, laid out in this order.
+    let mut new_data = Vec::new();
+    let mut new_len = 0;
+    let mut new_accessors = Vec::new();
+    let first_new = array_len(&root, "accessors");
+    let mut times_accessor: Vec<Option<usize>> = vec![None; times.len()];
+    for (i, (b, &sampler)) in baked.iter().zip(&new_samplers).enumerate() {
+        let t = &times[b.times];
+        let input = match times_accessor[b.times] {
+            Some(index) => index,
+            None => {
+                new_accessors.push(json!({
+                    "bufferView": null, "byteOffset": new_len, "componentType": 5126,
+                    "count": t.len(), "type": "SCALAR",
+                    "min": [t[0]], "max": [t[t.len() - 1]],
+                }));
+                new_data.push((4 * t.len(), Piece::Times(b.times)));
+                new_len += 4 * t.len();
+                let index = first_new + new_accessors.len() - 1;
+                times_accessor[b.times] = Some(index);
+                index
+            }
+        };
+        // Weights are SCALAR, one element per morph target per key (spec 3.11).
+        let (ty, count) = match b.path {
+            TargetPath::Translation | TargetPath::Scale => ("VEC3", t.len()),
+            TargetPath::Rotation => ("VEC4", t.len()),
+            TargetPath::Weights => ("SCALAR", t.len() * b.dim),
+        };
+        new_accessors.push(json!({
+            "bufferView": null, "byteOffset": new_len, "componentType": 5126,
+            "count": count, "type": ty,
+        }));
+        new_data.push((4 * t.len() * b.dim, Piece::Values(i)));
+        new_len += 4 * t.len() * b.dim;
+        let output = first_new + new_accessors.len() - 1;
+        let sampler = &mut root["animations"][b.animation]["samplers"][sampler];
+        sampler["input"] = json!(input);
+        sampler["output"] = json!(output);
+    }
+
+    // 5. Drop the buffer views only dropped accessors used.
+    let views_after = count_refs(&mut root, VIEW_REFS, views_before.len());
+    let keep_view: Vec<bool> = views_before
+        .iter()
+        .zip(&views_after)
+        .map(|(&before, &after)| !may_renumber || before == 0 || after > 0)
+        .collect();
+    compact(&mut root, "bufferViews", VIEW_REFS, &keep_view);
+
+    // 6. Lay out the one output buffer: kept views, embedded images, then the new data.
+    let mut bin = BinLayout::default();
+    let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
+    if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
+        for (view, &old) in views.iter_mut().zip(&kept_views) {
+            let source = &asset.root.buffer_views[old];
+            let buffer = source.buffer.value();
+            let start = source.byte_offset.map_or(0, |o| o.0) as usize;
+            let end = start + source.byte_length.0 as usize;
+            if asset.buffers[buffer].get(start..end).is_none() {
+                return Err(Error::invalid(format!(
+                    "buffer view {old}: bytes {start}..{end} run past the end of buffer {buffer}"
+                )));
+            }
+            let at = bin.place(end - start, start, Piece::Input { buffer, start, end });
+            view["buffer"] = json!(0);
+            view["byteOffset"] = json!(at);
+        }
+    }
+    embed_external_images(asset, &mut root, &mut bin)?;
+    if !new_accessors.is_empty() {
+        // One view over all the new data, its pieces back to back (f32s: 4-aligned).
+        let view = top_level_array(&mut root, "bufferViews").len();
+        bin.len = bin.len.next_multiple_of(16);
+        let start = bin.len;
+        for (len, piece) in new_data {
+            bin.pieces.push((bin.len, piece));
+            bin.len += len;
+        }
+        top_level_array(&mut root, "bufferViews")
+            .push(json!({"buffer": 0, "byteOffset": start, "byteLength": new_len}));
+        let accessors = top_level_array(&mut root, "accessors");
+        for mut a in new_accessors {
+            a["bufferView"] = json!(view);
+            accessors.push(a);
+        }
+    }
+    let bin_len = bin.len.next_multiple_of(4);
+
+    let object = root.as_object_mut().expect("validated: object");
+    if bin_len == 0 {
+        object.remove("buffers");
+        object.remove("bufferViews");
+    } else {
+        let mut buffer = Map::new();
+        buffer.insert("byteLength".into(), json!(bin_len));
+        if let Container::Gltf { bin_uri } = container {
+            buffer.insert("uri".into(), json!(bin_uri));
+        }
+        object.insert("buffers".into(), json!([buffer]));
+    }
+    Ok(Layout {
+        json: root,
+        pieces: bin.pieces,
+        bin_len,
+    })
+}
+
+/// Moves images stored in external files into the buffer, as buffer views with a MIME type.
+fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -> Result<()> {
+    let count = array_len(root, "images");
+    for i in 0..count {
+        let Some(uri) = root["images"][i]["uri"].as_str().map(String::from) else {
+            continue;
+        };
+        if uri.starts_with("data:") {
+            continue;
+        }
+        let (bytes, _) = asset
+            .read_uri(&uri)
+            .map_err(|e| e.at(format!("image {i}")))?;
+        let mime = root["images"][i]["mimeType"]
+            .as_str()
+            .map(String::from)
+            .or_else(|| sniff_image_mime(&bytes, &uri).map(String::from));
+        let Some(mime) = mime else {
+            return Err(Error::unsupported(format!(
+                "cannot tell the MIME type of \"{uri}\" to embed it"
+            ))
+            .at(format!("image {i}")));
+        };
+        let view = push_view(root, bin, bytes.len(), Piece::Owned(bytes));
+        let image = root["images"][i]
+            .as_object_mut()
+            .expect("validated: image object");
+        image.remove("uri");
+        image.insert("bufferView".into(), json!(view));
+        image.insert("mimeType".into(), json!(mime));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compaction_renumbers_every_reference() {
+        let mut root = json!({
+            "accessors": [{"n": 0}, {"n": 1}, {"n": 2}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 2}, "indices": 0,
+                                       "targets": [{"POSITION": 2}]}]}],
+            "skins": [{"inverseBindMatrices": 0}],
+        });
+        let remap = compact(&mut root, "accessors", ACCESSOR_REFS, &[true, false, true]);
+        assert_eq!(remap, vec![Some(0), None, Some(1)]);
+        assert_eq!(root["accessors"], json!([{"n": 0}, {"n": 2}]));
+        assert_eq!(
+            root["meshes"][0]["primitives"][0]["attributes"]["POSITION"],
+            1
+        );
+        assert_eq!(
+            root["meshes"][0]["primitives"][0]["targets"][0]["POSITION"],
+            1
+        );
+        assert_eq!(root["meshes"][0]["primitives"][0]["indices"], 0);
+        assert_eq!(root["skins"][0]["inverseBindMatrices"], 0);
+    }
+
+    #[test]
+    fn placing_keeps_alignment_class() {
+        let mut bin = BinLayout {
+            len: 3,
+            pieces: Vec::new(),
+        };
+        assert_eq!(bin.place(1, 20, Piece::Owned(vec![9])), 4);
+        assert_eq!(bin.place(1, 0, Piece::Owned(vec![9])), 16);
+        assert_eq!(bin.len, 17);
+    }
+}

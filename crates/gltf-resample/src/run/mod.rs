@@ -1,0 +1,8 @@
+//! One run end to end: the options, the plan (read, check, lay out), the streamed bake into
+//! files committed atomically, the report, and batch mode over many files.
+
+pub(crate) mod batch;
+pub(crate) mod files;
+pub(crate) mod options;
+pub(crate) mod plan;
+pub(crate) mod report;

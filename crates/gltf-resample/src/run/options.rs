@@ -1,0 +1,59 @@
+//! What a run is asked to do: [`Options`], as the command line's flags set them.
+
+use crate::asset::track::TargetPath;
+use crate::bake::Rule;
+use crate::curve::methods::{by_name, Ends, Method};
+use crate::run::files::Durability;
+
+/// What to do with STEP channels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Steps {
+    /// Carry them over unchanged (re-interpolating an intended jump destroys it).
+    Keep,
+    /// Bake them to LINEAR with their jumps kept (`bake_step`).
+    Bake,
+}
+
+/// What to do.
+#[derive(Clone)]
+pub struct Options {
+    /// The interpolation method ([`crate::methods::by_name`]).
+    pub method: &'static dyn Method,
+    /// Where to sample: `--du` or `--fps`.
+    pub rule: Rule,
+    /// The animated properties to resample; other channels are carried over unchanged.
+    pub paths: Vec<TargetPath>,
+    /// End condition of the tangent-deriving methods (`auto` decides per channel).
+    pub ends: Ends,
+    /// What to do with STEP channels.
+    pub steps: Steps,
+    /// Carry channels with invalid animation data over unchanged (listed under `skipped`,
+    /// with the reason) instead of failing.
+    pub skip_invalid: bool,
+    /// Measure both errors of every channel, which the report holds. Off, they are left
+    /// at zero: for runs whose report nobody sees (`--quiet` with no `--report`; batch
+    /// mode with no `--report`), where measuring would be most of the work. The output
+    /// file is the same either way.
+    pub measure: bool,
+    /// Whether the outputs are on the disk before the run returns (`--no-sync`: left to
+    /// the operating system).
+    pub durability: Durability,
+}
+
+impl Default for Options {
+    /// The command line's defaults: `cm` at ΔU 0.1 on translation channels, `--ends auto`,
+    /// STEP channels kept, both errors measured, the outputs synced.
+    fn default() -> Self {
+        Options {
+            method: by_name("cm").expect("cm is registered"),
+            rule: Rule::Du(0.1),
+            paths: vec![TargetPath::Translation],
+            ends: Ends::Auto,
+            steps: Steps::Keep,
+            skip_invalid: false,
+            measure: true,
+            durability: Durability::Synced,
+        }
+    }
+}

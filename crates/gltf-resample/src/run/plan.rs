@@ -1,0 +1,952 @@
+//! The whole `resample` job: load → tracks → curve → samples → write and report.
+//!
+//! [`plan`] reads and checks every channel and lays out the whole output (its JSON and where
+//! each byte of its buffer goes) without computing a sample value; [`Plan::commit`]
+//! then fits, samples and measures the channels in parallel batches, streaming each batch's
+//! values straight into the output file, and renames the files into place only when all is
+//! written. So memory stays near the input's size plus one batch, and a failed run leaves
+//! no partial output.
+
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::{Path as FsPath, PathBuf};
+
+use rayon::prelude::*;
+
+use crate::asset::load::Asset;
+use crate::asset::track::{self, CheckedChannel, Interpolation, Location, Track};
+use crate::asset::write::{self, BakedChannel, Container, Layout};
+use crate::bake::SampleView;
+use crate::bake::{self, Rule};
+use crate::curve::methods::{fitted_track, Ends, Input, Method, SourceInterpolation};
+use crate::curve::{Curve, Shape};
+use crate::error::{Error, ErrorKind, Result};
+use crate::measure;
+use crate::measure::ErrorStats;
+use crate::run::files::{OutputFile, Staged};
+use crate::run::options::{Options, Steps};
+use crate::run::report::{
+    self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
+};
+
+/// A run laid out and checked, nothing sampled or written yet.
+pub struct Plan {
+    asset: Asset,
+    output: PathBuf,
+    bin_path: Option<PathBuf>,
+    options: Options,
+    plan: Schedule,
+}
+
+impl Plan {
+    /// Bakes every channel into the output files (and writes the report to `report_path`,
+    /// if given), all atomically: on any error nothing is left behind.
+    pub fn commit(self, report_path: Option<&FsPath>) -> Result<Report> {
+        let (staged, report) = self.stage(report_path)?;
+        staged.commit()?;
+        Ok(report)
+    }
+
+    /// [`Plan::commit`] up to the files' syncs and renames, which [`Staged::commit`]
+    /// then does: every byte written to the temporary files.
+    pub fn stage(self, report_path: Option<&FsPath>) -> Result<(Staged, Report)> {
+        let mut staged = Staged::new(self.options.durability);
+        // Every byte's place is laid out already: the files' lengths are known. A `.gltf`'s
+        // buffer goes to its own file, a `.glb`'s follows the prefix.
+        let bin_len = self.plan.layout.bin_len as u64;
+        let main_len = if self.bin_path.is_some() {
+            self.plan.prefix.len() as u64
+        } else {
+            self.plan.output_bytes()
+        };
+        let mut main = staged.create_sized(&self.output, main_len)?;
+        let mut bin = self
+            .bin_path
+            .as_deref()
+            .map(|p| staged.create_sized(p, bin_len))
+            .transpose()?;
+        let bin_out = bin.as_mut().map(|w| w as &mut dyn Write);
+        let rows = stream(&self.asset, &self.plan, &self.options, &mut main, bin_out)
+            .map_err(|e| e.in_file(&self.asset.path))?;
+        if let (Some(path), Some(writer)) = (&self.bin_path, bin) {
+            staged.finish(path, writer)?;
+        }
+        staged.finish(&self.output, main)?;
+        let report = self
+            .plan
+            .report(&self.asset, &self.output, &self.options, rows);
+        if let Some(path) = report_path {
+            staged.write(path, &OutputFile::json(path, &report).bytes)?;
+        }
+        Ok((staged, report))
+    }
+}
+
+const STEP_REASON: &str = "STEP holds each key until the next; re-interpolating it would smear \
+     its jumps, so it is carried over unchanged (--steps bake bakes it with its jumps kept)";
+const SINGLE_KEY_REASON: &str = "a single key: nothing to interpolate, carried over unchanged";
+
+/// The container an output path asks for, by its extension.
+pub fn container_for(output: &FsPath) -> Result<Container> {
+    let ext = output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("glb") => Ok(Container::Glb),
+        Some("gltf") => {
+            let stem = output
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .ok_or_else(|| Error::request("output file name is not valid UTF-8"))?;
+            Ok(Container::Gltf {
+                bin_uri: percent_encode(&format!("{stem}.bin")),
+            })
+        }
+        _ => Err(Error::request("output must end in .glb or .gltf").in_file(output)),
+    }
+}
+
+/// Percent-encodes a file name for a URI (RFC 3986 unreserved characters stay).
+fn percent_encode(name: &str) -> String {
+    name.bytes()
+        .map(|b| match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' => {
+                (b as char).to_string()
+            }
+            _ => format!("%{b:02X}"),
+        })
+        .collect()
+}
+
+/// Reads and checks `input` and lays out the output files for `output`, writing nothing
+/// yet ([`Plan::commit`] does).
+pub fn plan(input: &FsPath, output: &FsPath, options: &Options) -> Result<Plan> {
+    let (container, bin_path) = outputs_for(output)?;
+    let asset = Asset::open(input)?;
+    // Neither the input nor any file it reads may be written over.
+    for protected in std::iter::once(input.to_path_buf()).chain(asset.external_files()) {
+        for out in std::iter::once(output).chain(bin_path.as_deref()) {
+            crate::run::files::refuse_overwriting_input(&protected, out)
+                .map_err(|e| e.in_file(input))?;
+        }
+    }
+    let plan = Schedule::new(&asset, &container, options).map_err(|e| e.in_file(input))?;
+    Ok(Plan {
+        asset,
+        output: output.to_path_buf(),
+        bin_path,
+        options: options.clone(),
+        plan,
+    })
+}
+
+/// Resamples `input` into `output` (a `.glb`, or a `.gltf` with a sibling `.bin`) as
+/// `options` ask: [`plan`], then [`Plan::commit`] with no report file. On an error nothing is
+/// written.
+pub fn resample(input: &FsPath, output: &FsPath, options: &Options) -> Result<Report> {
+    plan(input, output, options)?.commit(None)
+}
+
+/// The container `output` asks for, and the sibling `.bin` it writes (for `.gltf`).
+fn outputs_for(output: &FsPath) -> Result<(Container, Option<PathBuf>)> {
+    let container = container_for(output)?;
+    let bin_path = match &container {
+        Container::Glb => None,
+        Container::Gltf { .. } => Some(output.with_extension("bin")),
+    };
+    Ok((container, bin_path))
+}
+
+/// Resamples an asset already loaded, in memory, for an output at `output` (which names the
+/// files and picks the container): the report and the files' bytes, nothing written. The
+/// entry point for callers that hold the bytes themselves (a server). The output is held
+/// whole: [`resample_asset_into`] streams it instead.
+pub fn resample_asset(
+    asset: &Asset,
+    output: &FsPath,
+    options: &Options,
+) -> Result<(Report, Vec<OutputFile>)> {
+    let (_, bin_path) = outputs_for(output)?;
+    let mut main = Vec::new();
+    let mut bin = bin_path.as_ref().map(|_| Vec::new());
+    let bin_out = bin.as_mut().map(|b| b as &mut dyn Write);
+    let report = resample_asset_into(asset, output, options, &mut main, bin_out)?;
+    let mut files = vec![OutputFile {
+        path: output.to_path_buf(),
+        bytes: main,
+    }];
+    if let (Some(path), Some(bytes)) = (bin_path, bin) {
+        files.push(OutputFile { path, bytes });
+    }
+    Ok((report, files))
+}
+
+/// [`resample_asset`], the output's bytes streamed into `main` (the `.glb`, or the `.gltf`'s
+/// JSON) and `bin` (the `.gltf`'s buffer, which it needs: `None` for a `.glb`) as they are
+/// baked, so that memory holds a few batches of values whatever the output's size. Returns
+/// the report. On an error, what was written is incomplete.
+pub fn resample_asset_into(
+    asset: &Asset,
+    output: &FsPath,
+    options: &Options,
+    main: &mut dyn Write,
+    bin: Option<&mut dyn Write>,
+) -> Result<Report> {
+    let (container, bin_path) = outputs_for(output)?;
+    if bin_path.is_some() != bin.is_some() {
+        return Err(Error::request(format!(
+            "{}: a .gltf output needs a writer for its .bin, a .glb none",
+            output.display()
+        )));
+    }
+    let plan = Schedule::new(asset, &container, options)?;
+    let rows = stream(asset, &plan, options, main, bin)?;
+    Ok(plan.report(asset, output, options, rows))
+}
+
+/// A channel to bake, read and checked.
+struct Planned {
+    location: Location,
+    keys: usize,
+    dim: usize,
+    /// Index into [`Schedule::times`].
+    times: usize,
+}
+
+/// Everything decided before a sample value is computed.
+struct Schedule {
+    baked: Vec<Planned>,
+    skipped: Vec<SkippedChannel>,
+    untouched: usize,
+    /// The distinct time series the baked channels are sampled at.
+    times: Vec<Vec<f32>>,
+    layout: Layout,
+    /// The main file's bytes before the buffer.
+    prefix: Vec<u8>,
+}
+
+impl Schedule {
+    fn new(asset: &Asset, container: &Container, options: &Options) -> Result<Schedule> {
+        // Channels are independent: read and check them in parallel, in document order.
+        let locations: Vec<Location> = track::channels(asset).collect();
+        let prepared: Vec<Outcome> = in_order(
+            locations
+                .into_par_iter()
+                .map(|location| prepare(asset, location, options))
+                .collect(),
+        )?;
+        // The whole run's sample count is bounded before any sample time is computed.
+        let planned = prepared.iter().fold(0u64, |sum, p| {
+            sum.saturating_add(p.planned_samples(options.rule))
+        });
+        if planned > bake::MAX_TOTAL_SAMPLES {
+            return Err(Error::request(format!(
+                "the channels would be baked to {planned} samples in all, over the limit of {}; \
+                 use a larger --du, a lower --fps or fewer --paths",
+                bake::MAX_TOTAL_SAMPLES
+            )));
+        }
+        // Channels whose samples fall at the same times share one series, computed once: by
+        // frame rate, those spanning the same first and last key; by ΔU, those reading the
+        // same key-time accessor. (STEP's baked times depend on its values: its own.)
+        let key_of = |i: usize, p: &Outcome| match p {
+            Outcome::Ready(c) if c.interpolation == Interpolation::Step => TimesKey::Own(i),
+            Outcome::Ready(c) => match options.rule {
+                Rule::Fps(_) => TimesKey::Span(c.first.to_bits(), c.last.to_bits()),
+                Rule::Du(_) => {
+                    let l = &c.location;
+                    TimesKey::Input(
+                        asset.root.animations[l.animation].samplers[l.sampler]
+                            .input
+                            .value(),
+                    )
+                }
+            },
+            _ => TimesKey::Own(i),
+        };
+        let mut first_of: HashMap<TimesKey, usize> = HashMap::new();
+        let source_of: Vec<usize> = prepared
+            .iter()
+            .enumerate()
+            .map(|(i, p)| *first_of.entry(key_of(i, p)).or_insert(i))
+            .collect();
+        let computed: Vec<Option<Vec<f32>>> = prepared
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| (source_of[i] == i).then(|| p.sample_times(options.rule)))
+            .collect();
+        let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
+        let mut times: Vec<Vec<f32>> = Vec::new();
+        let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
+        let mut series_of: Vec<Option<usize>> = vec![None; prepared.len()];
+        for ((i, outcome), t) in prepared.into_iter().enumerate().zip(computed) {
+            match outcome {
+                Outcome::Untouched => untouched += 1,
+                Outcome::Skipped(skip) => skipped.push(skip),
+                Outcome::Ready(channel) => {
+                    let index = match (t, series_of[source_of[i]]) {
+                        (Some(t), _) => intern(&mut times, &mut by_hash, t),
+                        (None, Some(index)) => index,
+                        (None, None) => unreachable!("a series is computed at its first channel"),
+                    };
+                    series_of[i] = Some(index);
+                    baked.push(Planned {
+                        keys: channel.keys,
+                        dim: channel.dim,
+                        location: channel.location,
+                        times: index,
+                    });
+                }
+            }
+        }
+        let channels: Vec<BakedChannel> = baked
+            .iter()
+            .map(|p| BakedChannel {
+                animation: p.location.animation,
+                channel: p.location.channel,
+                path: p.location.path,
+                times: p.times,
+                dim: p.dim,
+            })
+            .collect();
+        let layout = write::build(asset, &channels, &times, container)?;
+        let prefix = layout.main_prefix(container)?;
+        Ok(Schedule {
+            baked,
+            skipped,
+            untouched,
+            times,
+            layout,
+            prefix,
+        })
+    }
+
+    fn output_bytes(&self) -> u64 {
+        (self.prefix.len() + self.layout.bin_len) as u64
+    }
+
+    fn report(
+        &self,
+        asset: &Asset,
+        output: &FsPath,
+        options: &Options,
+        channels: Vec<ChannelReport>,
+    ) -> Report {
+        let totals = Totals::new(&channels, self.skipped.len(), self.untouched);
+        Report {
+            tool: report::Tool::this(),
+            input: FileSize {
+                path: asset.path.display().to_string(),
+                bytes: asset.input_bytes,
+            },
+            output: FileSize {
+                path: output.display().to_string(),
+                bytes: self.output_bytes(),
+            },
+            options: Settings {
+                method: options.method.name().to_string(),
+                du: match options.rule {
+                    Rule::Du(du) => Some(du),
+                    Rule::Fps(_) => None,
+                },
+                fps: match options.rule {
+                    Rule::Fps(fps) => Some(fps),
+                    Rule::Du(_) => None,
+                },
+                paths: options.paths.clone(),
+                ends: options.ends,
+                steps: options.steps,
+            },
+            channels,
+            skipped: self.skipped.clone(),
+            totals,
+        }
+    }
+}
+
+/// What a channel's sample times are determined by.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum TimesKey {
+    /// Sampling by frame rate: the first and last key times (their bits).
+    Span(u64, u64),
+    /// Sampling by ΔU: the key-time accessor.
+    Input(usize),
+    /// Its own (the channel's position).
+    Own(usize),
+}
+
+/// The index of `t` among the distinct series `times`, added if new.
+fn intern(times: &mut Vec<Vec<f32>>, by_hash: &mut HashMap<u64, Vec<usize>>, t: Vec<f32>) -> usize {
+    // A multiplicative hash of the bits: only to find candidates, which are then compared.
+    let hash = t.iter().fold(t.len() as u64, |h, x| {
+        (h.rotate_left(5) ^ x.to_bits() as u64).wrapping_mul(0x517c_c1b7_2722_0a95)
+    });
+    let same = by_hash.entry(hash).or_default();
+    let equal = |a: &[f32], b: &[f32]| {
+        a.iter()
+            .map(|x| x.to_bits())
+            .eq(b.iter().map(|x| x.to_bits()))
+    };
+    if let Some(&i) = same.iter().find(|&&i| equal(&times[i], &t)) {
+        return i;
+    }
+    times.push(t);
+    same.push(times.len() - 1);
+    times.len() - 1
+}
+
+/// Values in one batch: channels are baked a batch at a time, in parallel, and the next
+/// batch is baked while this one is written, so memory holds about three batches of f32
+/// values besides the input (and at most one more in buffers kept for reuse, [`Recycled`]).
+const BATCH_VALUES: usize = 2 << 20;
+
+/// The baked channels in batches of about [`BATCH_VALUES`] values, in order.
+fn batches(plan: &Schedule) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let (mut start, mut size) = (0, 0);
+    for (i, p) in plan.baked.iter().enumerate() {
+        size += plan.times[p.times].len() * p.dim;
+        if size >= BATCH_VALUES {
+            out.push(start..i + 1);
+            (start, size) = (i + 1, 0);
+        }
+    }
+    if start < plan.baked.len() {
+        out.push(start..plan.baked.len());
+    }
+    out
+}
+
+type Baked = Result<Vec<(ChannelReport, Vec<f32>)>>;
+
+/// The value buffers of channels already written, for the next channels' bakes: a buffer
+/// taken again needs no zeroing (the bake overwrites every value), where a new one is
+/// zeroed when allocated, a pass over its memory that the bake then repeats. It holds up to
+/// [`BATCH_VALUES`] values: about the batch being written, which would be freed otherwise.
+#[derive(Default)]
+struct Recycled(std::sync::Mutex<Vec<Vec<f32>>>);
+
+impl Recycled {
+    /// A buffer of `len` values, their contents left from an earlier channel (or zero).
+    fn take(&self, len: usize) -> Vec<f32> {
+        let found = {
+            let mut held = self.0.lock().unwrap_or_else(|e| e.into_inner());
+            let fits = held.iter().position(|v| v.capacity() >= len);
+            fits.map(|i| held.swap_remove(i))
+        };
+        match found {
+            Some(mut v) => {
+                // Shortened, or lengthened within its capacity (the new tail zeroed).
+                v.resize(len, 0.0);
+                v
+            }
+            None => vec![0.0; len],
+        }
+    }
+
+    /// Keeps `v` for a later [`Recycled::take`], if the buffers held stay within
+    /// [`BATCH_VALUES`] values.
+    fn give(&self, v: Vec<f32>) {
+        let mut held = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        let kept: usize = held.iter().map(Vec::capacity).sum();
+        if kept + v.capacity() <= BATCH_VALUES {
+            held.push(v);
+        }
+    }
+}
+
+/// The results of channels worked on in parallel, or the error of the first channel (in
+/// document order) that failed: the same error on every run, whichever thread met its
+/// error first. (Rayon's own `collect` into a `Result` keeps whichever came first in time.)
+fn in_order<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
+    results.into_iter().collect()
+}
+
+/// Writes the main file's start into `main` and streams the buffer after it (or into `bin`,
+/// for `.gltf`), the channels' values baked batch by batch one batch ahead of the writing;
+/// returns the report's rows, in document order.
+fn stream(
+    asset: &Asset,
+    plan: &Schedule,
+    options: &Options,
+    main: &mut dyn Write,
+    bin: Option<&mut dyn Write>,
+) -> Result<Vec<ChannelReport>> {
+    main.write_all(&plan.prefix)
+        .map_err(|e| Error::io(&asset.path, e))?;
+    let out: &mut dyn Write = match bin {
+        Some(bin) => bin,
+        None => main,
+    };
+    let recycled = Recycled::default();
+    let bake = |range: std::ops::Range<usize>| -> Baked {
+        in_order(
+            plan.baked[range]
+                .par_iter()
+                .map(|p| bake_channel(asset, p, &plan.times[p.times], options, &recycled))
+                .collect(),
+        )
+    };
+    let mut ranges = batches(plan).into_iter();
+    // On a thread of rayon's pool (batch mode runs files in parallel) waiting for a batch
+    // would hold a worker that the batch needs: bake in turn there instead of ahead.
+    let ahead = rayon::current_thread_index().is_none();
+    std::thread::scope(|scope| {
+        let baked = ahead.then(|| {
+            let (ready, baked) = std::sync::mpsc::sync_channel::<Baked>(1);
+            let ranges = std::mem::replace(&mut ranges, Vec::new().into_iter());
+            scope.spawn(move || {
+                for range in ranges {
+                    let batch = bake(range);
+                    let failed = batch.is_err();
+                    // A closed channel: the writer stopped (and says why).
+                    if ready.send(batch).is_err() || failed {
+                        break;
+                    }
+                }
+            });
+            baked
+        });
+        let mut next_batch = || -> Baked {
+            match &baked {
+                Some(baked) => baked
+                    .recv()
+                    .expect("batches come until every channel is baked or one failed"),
+                None => bake(ranges.next().expect("a batch for every channel")),
+            }
+        };
+        let mut rows = Vec::with_capacity(plan.baked.len());
+        let mut pending = std::collections::VecDeque::new();
+        let mut values = |_: usize, out: &mut dyn Write| -> Result<usize> {
+            if pending.is_empty() {
+                let batch = next_batch()?;
+                for (row, v) in batch {
+                    rows.push(row);
+                    pending.push_back(v);
+                }
+            }
+            let v = pending.pop_front().expect("a batch holds a channel");
+            let written = write::write_f32s(out, &v).map_err(|e| Error::io(&asset.path, e));
+            recycled.give(v);
+            written
+        };
+        plan.layout
+            .write_bin(asset, &plan.times, out, &mut values)?;
+        Ok(rows)
+    })
+}
+
+/// What becomes of one channel.
+enum Outcome {
+    /// Outside `--paths`.
+    Untouched,
+    Skipped(SkippedChannel),
+    /// Read and checked, to be baked. (Only a STEP track keeps its values here, its baked
+    /// times depend on them, and only under ΔU do the others keep their key times. They are
+    /// read again when baked, so that the keys of all channels are never in memory at once.)
+    Ready(Box<CheckedChannel>),
+}
+
+impl Outcome {
+    /// How many samples baking this channel will write, at most.
+    fn planned_samples(&self, rule: Rule) -> u64 {
+        match self {
+            Outcome::Ready(channel) => planned_samples(channel, rule),
+            _ => 0,
+        }
+    }
+
+    /// The times baking this channel will write.
+    fn sample_times(&self, rule: Rule) -> Vec<f32> {
+        let Outcome::Ready(channel) = self else {
+            return Vec::new();
+        };
+        match (&channel.track, rule) {
+            (Some(track), _) if track.interpolation == Interpolation::Step => {
+                bake::bake_step(&Input::from_track(track, Ends::Paper).keys).times
+            }
+            (_, Rule::Fps(fps)) => bake::frame_times(channel.first, channel.last, fps),
+            (track, Rule::Du(_)) => {
+                let track = track
+                    .as_ref()
+                    .expect("planning keeps the key times under ΔU");
+                bake::sample_times(&track.times, rule)
+            }
+        }
+    }
+}
+
+/// How many samples baking `channel` by `rule` will write, at most.
+fn planned_samples(channel: &CheckedChannel, rule: Rule) -> u64 {
+    if channel.interpolation == Interpolation::Step {
+        return 2 * channel.keys as u64;
+    }
+    bake::planned_samples(rule, channel.keys, channel.first, channel.last)
+}
+
+/// Reads one channel and decides what to do with it.
+fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outcome> {
+    if !options.paths.contains(&location.path) {
+        return Ok(Outcome::Untouched);
+    }
+    let keep_times = matches!(options.rule, Rule::Du(_));
+    let channel = match track::check(asset, location.clone(), keep_times) {
+        Ok(channel) => channel,
+        Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {
+            return Ok(Outcome::Skipped(SkippedChannel {
+                id: ChannelId::new(&location, invalid_interpolation(asset, &location)),
+                keys: 0,
+                reason: format!("invalid animation data, carried over unchanged: {e}"),
+            }));
+        }
+        Err(e) => return Err(e),
+    };
+    let stepped = channel.interpolation == Interpolation::Step;
+    if (stepped && options.steps == Steps::Keep) || channel.keys == 1 {
+        let reason = if channel.keys == 1 {
+            SINGLE_KEY_REASON
+        } else {
+            STEP_REASON
+        };
+        return Ok(Outcome::Skipped(SkippedChannel {
+            id: ChannelId::new(&channel.location, channel.interpolation),
+            keys: channel.keys,
+            reason: reason.to_string(),
+        }));
+    }
+    if !stepped {
+        let planned = planned_samples(&channel, options.rule);
+        if planned > bake::MAX_SAMPLES {
+            return Err(Error::request(format!(
+                "{planned} samples over {} s exceed the limit of {} per channel; use a larger --du or a lower --fps",
+                channel.duration(),
+                bake::MAX_SAMPLES
+            ))
+            .at(&channel.location));
+        }
+    }
+    Ok(Outcome::Ready(Box::new(channel)))
+}
+
+/// The interpolation a channel's sampler names, for reporting a channel that could not be read.
+fn invalid_interpolation(asset: &Asset, location: &Location) -> Interpolation {
+    use gltf::json::animation::Interpolation as I;
+    use gltf::json::validation::Checked;
+    match asset.root.animations[location.animation].samplers[location.sampler].interpolation {
+        Checked::Valid(I::Step) => Interpolation::Step,
+        Checked::Valid(I::CubicSpline) => Interpolation::CubicSpline,
+        _ => Interpolation::Linear,
+    }
+}
+
+/// Bakes one planned channel at `times`: reads it again, fits the method, fills its values
+/// (in a buffer from `recycled`) and measures both errors. Returns the report's row and the
+/// values.
+fn bake_channel(
+    asset: &Asset,
+    planned: &Planned,
+    times: &[f32],
+    options: &Options,
+    recycled: &Recycled,
+) -> Result<(ChannelReport, Vec<f32>)> {
+    let track = track::read_checked(asset, planned.location.clone())?;
+    debug_assert_eq!((track.len(), track.dim), (planned.keys, planned.dim));
+    if track.interpolation == Interpolation::Step {
+        // Whatever `--method` says, the curve is the source's own, so the report names
+        // `source`.
+        let input = Input::from_track(&track, Ends::Paper);
+        let samples = bake::bake_step(&input.keys);
+        debug_assert_eq!(samples.times, times);
+        let curve = Curve::new(input.keys, Shape::Step);
+        let name = SourceInterpolation.name();
+        let baking_error = if options.measure {
+            measure::baking_error(&curve, samples.view(), track.location.path, None)
+        } else {
+            ErrorStats::default()
+        };
+        let row = report_row(
+            &track,
+            name,
+            None,
+            samples.len(),
+            baking_error,
+            ErrorStats::default(),
+        );
+        return Ok((row, samples.values));
+    }
+    let method = options.method;
+    let fitted = fitted_track(method, &track);
+    // `auto` is decided by looking at every key: not for methods that have no ends to set.
+    let ends = if method.uses_ends() {
+        options.ends
+    } else {
+        Ends::Paper
+    };
+    let input = Input::from_track(&fitted, ends);
+    let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
+    let mut values = recycled.take(times.len() * track.dim);
+    let path = track.location.path;
+    let baking_error = if options.measure {
+        bake_and_measure(&curve, options.rule, &track, times, &mut values)
+    } else {
+        crate::bake::bake_values(&curve, options.rule, &track.values, times, &mut values);
+        ErrorStats::default()
+    };
+    let samples = SampleView {
+        times,
+        values: &values,
+        dim: track.dim,
+    };
+    // `source` is the reference itself.
+    let deviation = if method.name() == SourceInterpolation.name() || !options.measure {
+        ErrorStats::default()
+    } else {
+        let source = SourceInterpolation.fit(&Input::from_track(&track, Ends::Paper))?;
+        measure::deviation(&curve, &source, path)
+    };
+    let ends = method.uses_ends().then_some(input.ends);
+    let row = report_row(
+        &track,
+        method.name(),
+        ends,
+        samples.len(),
+        baking_error,
+        deviation,
+    );
+    Ok((row, values))
+}
+
+/// Bakes `curve` into `values` at `times` and measures its baking error, reading the
+/// curve's values at the samples from the bake itself where it can give them
+/// ([`crate::bake::bake_values_exact`]), in a buffer each thread keeps from channel to
+/// channel (so that only its first fill zeroes it), up to [`EXACT_KEPT`] values: a thread
+/// of a long-lived caller does not hold its largest channel ever.
+fn bake_and_measure(
+    curve: &Curve<'_>,
+    rule: Rule,
+    track: &Track,
+    times: &[f32],
+    values: &mut [f32],
+) -> ErrorStats {
+    thread_local! {
+        static EXACT: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    EXACT.with_borrow_mut(|buffer| {
+        // Only where the bake gives exact values (by frame rate) is the buffer filled.
+        let mut exact = crate::bake::bakes_exact(curve, rule).then(|| {
+            if buffer.len() < values.len() {
+                buffer.resize(values.len(), 0.0);
+            }
+            &mut buffer[..values.len()]
+        });
+        match exact {
+            Some(ref mut exact) => {
+                let kept = crate::bake::bake_values_exact(
+                    curve,
+                    rule,
+                    &track.values,
+                    times,
+                    values,
+                    exact,
+                );
+                debug_assert!(kept, "bakes_exact said so");
+            }
+            None => crate::bake::bake_values(curve, rule, &track.values, times, values),
+        }
+        let samples = SampleView {
+            times,
+            values,
+            dim: track.dim,
+        };
+        let stats = measure::baking_error(curve, samples, track.location.path, exact.as_deref());
+        if buffer.len() > EXACT_KEPT {
+            *buffer = Vec::new();
+        }
+        stats
+    })
+}
+
+/// The most f64 values (8 MiB) a thread keeps for [`bake_and_measure`] between channels.
+const EXACT_KEPT: usize = 1 << 20;
+
+/// The report's row for a channel baked into `keys_out` samples, with its two errors.
+fn report_row(
+    track: &Track,
+    method: &str,
+    ends: Option<Ends>,
+    keys_out: usize,
+    baking_error: ErrorStats,
+    deviation: ErrorStats,
+) -> ChannelReport {
+    let path = track.location.path;
+    ChannelReport {
+        id: ChannelId::new(&track.location, track.interpolation),
+        method: method.to_string(),
+        ends,
+        keys_in: track.len(),
+        keys_out,
+        start: track.times[0],
+        end: track.times[track.len() - 1],
+        units: report::units(path),
+        baking_error,
+        deviation_from_source: deviation,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::asset::track::TargetPath;
+    use crate::run::files::Durability;
+
+    #[test]
+    fn containers_by_extension() {
+        assert_eq!(
+            container_for(FsPath::new("a/b.GLB")).unwrap(),
+            Container::Glb
+        );
+        assert_eq!(
+            container_for(FsPath::new("my walk.gltf")).unwrap(),
+            Container::Gltf {
+                bin_uri: "my%20walk.bin".into()
+            }
+        );
+        assert!(container_for(FsPath::new("x.obj")).is_err());
+    }
+
+    #[test]
+    fn recycled_buffers_are_reused_within_their_capacity_and_bounded() {
+        let recycled = Recycled::default();
+        let first = recycled.take(1000);
+        assert_eq!(first, vec![0.0; 1000]);
+        let mut given = first;
+        given.fill(7.0);
+        let at = given.as_ptr();
+        recycled.give(given);
+        // Shorter: the same memory, its old values left for the bake to overwrite.
+        let again = recycled.take(600);
+        assert_eq!((again.len(), again.as_ptr()), (600, at));
+        assert!(again.iter().all(|&v| v == 7.0));
+        recycled.give(again);
+        // Longer than any held: a new, zeroed buffer, the held one kept.
+        let big = recycled.take(5000);
+        assert!(big.iter().all(|&v| v == 0.0) && big.as_ptr() != at);
+        // Within the capacity: the tail past the old length zeroed.
+        let grown = recycled.take(900);
+        assert_eq!(grown.as_ptr(), at);
+        assert!(grown[..600].iter().all(|&v| v == 7.0) && grown[600..].iter().all(|&v| v == 0.0));
+        // No more than a batch of values is held.
+        recycled.give(vec![0.0; BATCH_VALUES]);
+        recycled.give(grown);
+        let held: usize = recycled.0.lock().unwrap().iter().map(Vec::capacity).sum();
+        assert!(held <= BATCH_VALUES, "{held}");
+        drop(big);
+    }
+
+    /// Options to resample every path by `method` and `rule`, STEP baked, measured.
+    fn every_path(method: &str, rule: Rule) -> Options {
+        Options {
+            method: crate::curve::methods::by_name(method).unwrap(),
+            rule,
+            paths: TargetPath::ALL.to_vec(),
+            ends: Ends::Auto,
+            steps: Steps::Bake,
+            skip_invalid: false,
+            measure: true,
+            durability: Durability::Synced,
+        }
+    }
+
+    #[test]
+    fn planning_keeps_key_times_only_where_the_samples_need_them() {
+        // By frame rate a channel's samples depend on its first and last key times alone:
+        // planning keeps none of its keys, STEP's aside (its baked times depend on its
+        // values). Under ΔU it keeps the times. Either way the samples are those of the
+        // whole track, read again.
+        let dir = crate::testdata();
+        let mut seen = [0; 3];
+        for (file, rule) in [
+            ("step.glb", Rule::Fps(30.0)),
+            ("BoxAnimated.gltf", Rule::Fps(24.0)),
+            ("BoxAnimated.gltf", Rule::Du(0.1)),
+            ("Fox.glb", Rule::Fps(120.0)),
+        ] {
+            let asset = Asset::open(&dir.join(file)).unwrap();
+            let options = every_path("source", rule);
+            for location in track::channels(&asset) {
+                let outcome = prepare(&asset, location.clone(), &options).unwrap();
+                let Outcome::Ready(channel) = &outcome else {
+                    continue;
+                };
+                let whole = track::read(&asset, location).unwrap();
+                let step = whole.interpolation == Interpolation::Step;
+                let kept = channel.track.as_ref();
+                assert_eq!(
+                    kept.is_some(),
+                    step || matches!(rule, Rule::Du(_)),
+                    "{file}"
+                );
+                if let Some(kept) = kept {
+                    assert_eq!(kept.times, whole.times, "{file}");
+                    assert_eq!(kept.values.is_empty(), !step, "{file}");
+                }
+                assert_eq!(channel.keys, whole.len());
+                assert_eq!(
+                    (channel.first, channel.last),
+                    (whole.times[0], whole.times[whole.len() - 1])
+                );
+                let expected = if step {
+                    bake::bake_step(&Input::from_track(&whole, Ends::Paper).keys).times
+                } else {
+                    bake::sample_times(&whole.times, rule)
+                };
+                assert_eq!(outcome.sample_times(rule), expected, "{file}");
+                seen[if step {
+                    0
+                } else if kept.is_some() {
+                    1
+                } else {
+                    2
+                }] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 0), "{seen:?}");
+    }
+
+    #[test]
+    fn run_asset_into_streams_what_run_asset_holds() {
+        let path = crate::testdata().join("BoxAnimated.gltf");
+        let asset = Asset::open(&path).unwrap();
+        let options = every_path("cm", Rule::Fps(60.0));
+        for out in ["out.glb", "out.gltf"] {
+            let (report, files) = resample_asset(&asset, FsPath::new(out), &options).unwrap();
+            let (mut main, mut bin) = (Vec::new(), Vec::new());
+            let bin_out = out.ends_with(".gltf").then_some(&mut bin as &mut dyn Write);
+            let streamed =
+                resample_asset_into(&asset, FsPath::new(out), &options, &mut main, bin_out)
+                    .unwrap();
+            assert_eq!(files[0].bytes, main, "{out}");
+            if out.ends_with(".gltf") {
+                assert_eq!(files[1].bytes, bin);
+            }
+            assert_eq!(
+                serde_json::to_string(&report).unwrap(),
+                serde_json::to_string(&streamed).unwrap()
+            );
+        }
+        // A .gltf needs somewhere for its .bin; a .glb has none.
+        let mut main = Vec::new();
+        let gltf = resample_asset_into(&asset, FsPath::new("o.gltf"), &options, &mut main, None);
+        assert!(gltf.is_err());
+        let mut bin = Vec::new();
+        let glb = resample_asset_into(
+            &asset,
+            FsPath::new("o.glb"),
+            &options,
+            &mut main,
+            Some(&mut bin),
+        );
+        assert!(glb.is_err());
+    }
+}

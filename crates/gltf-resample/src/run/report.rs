@@ -1,0 +1,359 @@
+//! Stage 5c: the report of what a run did and what it cost.
+//!
+//! The JSON field names are a contract, documented in the README ("Report schema"); add
+//! fields, never rename them.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::asset::track::{Interpolation, Location, TargetPath};
+use crate::curve::methods::Ends;
+use crate::measure::ErrorStats;
+use crate::run::options::Steps;
+
+/// The units errors of a path are measured in.
+pub(crate) fn units(path: TargetPath) -> &'static str {
+    match path {
+        TargetPath::Translation => "scene units",
+        TargetPath::Rotation => "degrees",
+        TargetPath::Scale => "ratio",
+        TargetPath::Weights => "weight",
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Tool {
+    pub name: &'static str,
+    pub version: &'static str,
+}
+
+impl Tool {
+    pub fn this() -> Tool {
+        Tool {
+            name: env!("CARGO_PKG_NAME"),
+            version: env!("CARGO_PKG_VERSION"),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FileSize {
+    pub path: String,
+    /// Bytes, external resources (`.bin`) included.
+    pub bytes: u64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Settings {
+    pub method: String,
+    /// ΔU, or `null` when sampling by `fps`.
+    pub du: Option<f64>,
+    /// Frames per second, or `null` when sampling by `du`.
+    pub fps: Option<f64>,
+    pub paths: Vec<TargetPath>,
+    pub ends: Ends,
+    pub steps: Steps,
+}
+
+/// Which channel a row is about.
+#[derive(Clone, Debug, Serialize)]
+pub struct ChannelId {
+    /// Index of the animation.
+    pub animation: usize,
+    /// Its name, if it has one.
+    pub animation_name: Option<String>,
+    /// Index of the channel within the animation.
+    pub channel: usize,
+    /// Index of the target node.
+    pub node: usize,
+    /// Its name, if it has one.
+    pub node_name: Option<String>,
+    /// The animated property.
+    pub path: TargetPath,
+    /// The sampler's interpolation in the input.
+    pub source_interpolation: Interpolation,
+}
+
+impl ChannelId {
+    /// The id of the channel at `location`.
+    pub fn new(location: &Location, interpolation: Interpolation) -> Self {
+        ChannelId {
+            animation: location.animation,
+            animation_name: location.animation_name.clone(),
+            channel: location.channel,
+            node: location.node,
+            node_name: location.node_name.clone(),
+            path: location.path,
+            source_interpolation: interpolation,
+        }
+    }
+}
+
+/// One resampled channel.
+#[derive(Clone, Debug, Serialize)]
+pub struct ChannelReport {
+    /// Which channel.
+    #[serde(flatten)]
+    pub id: ChannelId,
+    /// The method's name.
+    pub method: String,
+    /// The end condition applied (`auto` resolved), or `null` for a method without one.
+    pub ends: Option<Ends>,
+    /// Keys in the input.
+    pub keys_in: usize,
+    /// Keys written.
+    pub keys_out: usize,
+    /// The first key's time, seconds.
+    pub start: f64,
+    /// The last key's time, seconds.
+    pub end: f64,
+    /// Units of the errors.
+    pub units: &'static str,
+    /// The written LINEAR samples against the method's curve, over time.
+    pub baking_error: ErrorStats,
+    /// The method's curve against the source's own playback, over time.
+    pub deviation_from_source: ErrorStats,
+}
+
+/// A channel within `--paths` that was carried over unchanged, and why.
+#[derive(Clone, Debug, Serialize)]
+pub struct SkippedChannel {
+    /// Which channel.
+    #[serde(flatten)]
+    pub id: ChannelId,
+    /// Its keys.
+    pub keys: usize,
+    /// Why it was carried over.
+    pub reason: String,
+}
+
+/// Errors of all channels of one path, combined: the largest max, and the rms over all of
+/// them weighted by each channel's duration.
+#[derive(Clone, Debug, Serialize)]
+pub struct PathTotals {
+    pub channels: usize,
+    pub units: &'static str,
+    pub baking_error: ErrorStats,
+    pub deviation_from_source: ErrorStats,
+}
+
+/// The whole run in figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct Totals {
+    /// Channels resampled.
+    pub channels_resampled: usize,
+    /// Channels within `--paths` carried over unchanged (listed under `skipped`).
+    pub channels_skipped: usize,
+    /// Channels outside `--paths`, carried over unchanged.
+    pub channels_untouched: usize,
+    /// Keys in the resampled channels' input.
+    pub keys_in: usize,
+    /// Keys written for them.
+    pub keys_out: usize,
+    /// Errors by path.
+    pub by_path: BTreeMap<TargetPath, PathTotals>,
+}
+
+/// What a run did and what it cost: the JSON of `--report` (docs/report.md).
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// This tool's name and version.
+    pub tool: Tool,
+    /// The input file and its size.
+    pub input: FileSize,
+    /// The output file and its size.
+    pub output: FileSize,
+    /// What was asked.
+    pub options: Settings,
+    /// One row per resampled channel.
+    pub channels: Vec<ChannelReport>,
+    /// Channels within `--paths` carried over unchanged, and why.
+    pub skipped: Vec<SkippedChannel>,
+    /// Totals over the channels.
+    pub totals: Totals,
+}
+
+fn combine(parts: impl Iterator<Item = (ErrorStats, f64)>) -> ErrorStats {
+    let (mut max, mut sum_sq, mut duration) = (0.0f64, 0.0, 0.0);
+    for (e, d) in parts {
+        max = max.max(e.max);
+        sum_sq += e.rms * e.rms * d;
+        duration += d;
+    }
+    let rms = if duration > 0.0 {
+        (sum_sq / duration).sqrt()
+    } else {
+        0.0
+    };
+    ErrorStats { max, rms }
+}
+
+impl Totals {
+    /// The totals of `channels`, with the counts of skipped and untouched channels.
+    pub fn new(channels: &[ChannelReport], skipped: usize, untouched: usize) -> Totals {
+        let mut by_path = BTreeMap::new();
+        for path in TargetPath::ALL {
+            let of_path: Vec<&ChannelReport> =
+                channels.iter().filter(|c| c.id.path == path).collect();
+            if of_path.is_empty() {
+                continue;
+            }
+            let weighted = |f: fn(&ChannelReport) -> ErrorStats| {
+                combine(of_path.iter().map(|c| (f(c), c.end - c.start)))
+            };
+            by_path.insert(
+                path,
+                PathTotals {
+                    channels: of_path.len(),
+                    units: units(path),
+                    baking_error: weighted(|c| c.baking_error),
+                    deviation_from_source: weighted(|c| c.deviation_from_source),
+                },
+            );
+        }
+        Totals {
+            channels_resampled: channels.len(),
+            channels_skipped: skipped,
+            channels_untouched: untouched,
+            keys_in: channels.iter().map(|c| c.keys_in).sum(),
+            keys_out: channels.iter().map(|c| c.keys_out).sum(),
+            by_path,
+        }
+    }
+}
+
+/// Rows of the stderr table before it shows only the worst channels.
+const TABLE_ROWS: usize = 20;
+
+fn human_bytes(n: u64) -> String {
+    match n {
+        0..=9_999 => format!("{n} B"),
+        10_000..=9_999_999 => format!("{:.1} kB", n as f64 / 1e3),
+        _ => format!("{:.1} MB", n as f64 / 1e6),
+    }
+}
+
+fn name_of(index: usize, name: &Option<String>) -> String {
+    match name {
+        Some(n) => format!("{index} {n}"),
+        None => index.to_string(),
+    }
+}
+
+impl Report {
+    /// The short table printed on stderr: channels (the worst ones when there are many),
+    /// skips, and totals per path.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let o = &self.options;
+        let step = match (o.du, o.fps) {
+            (Some(du), _) => format!("ΔU {du}"),
+            (None, Some(fps)) => format!("{fps} fps"),
+            (None, None) => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "{} -> {}: method {}, {step}, ends {}",
+            self.input.path,
+            self.output.path,
+            o.method,
+            o.ends.name()
+        );
+        let mut rows: Vec<&ChannelReport> = self.channels.iter().collect();
+        let hidden = rows.len().saturating_sub(TABLE_ROWS);
+        if hidden > 0 {
+            // By how far the method strays from the source, then by what baking cost; when
+            // nothing strays (`--method source`), by what baking cost alone.
+            let strays = rows.iter().any(|c| c.deviation_from_source.max > 0.0);
+            let key = |c: &ChannelReport| (c.deviation_from_source.max, c.baking_error.max);
+            rows.sort_by(|a, b| {
+                let (a, b) = (key(a), key(b));
+                b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1))
+            });
+            rows.truncate(TABLE_ROWS);
+            let _ = if strays {
+                writeln!(
+                    s,
+                    "the {TABLE_ROWS} channels that deviate most from their source:"
+                )
+            } else {
+                writeln!(
+                    s,
+                    "the {TABLE_ROWS} channels that baking changed most (none deviates from its source):"
+                )
+            };
+        }
+        if !rows.is_empty() {
+            let _ = writeln!(
+                s,
+                "  {:<18} {:>3} {:<22} {:<11} {:<11} {:>13} {:>10} {:>10}",
+                "animation", "ch", "node", "path", "source", "keys in>out", "bake max", "dev max"
+            );
+        }
+        for c in rows {
+            let _ = writeln!(
+                s,
+                "  {:<18} {:>3} {:<22} {:<11} {:<11} {:>13} {:>10.3e} {:>10.3e}",
+                truncate(&name_of(c.id.animation, &c.id.animation_name), 18),
+                c.id.channel,
+                truncate(&name_of(c.id.node, &c.id.node_name), 22),
+                c.id.path.name(),
+                c.id.source_interpolation.name(),
+                format!("{}>{}", c.keys_in, c.keys_out),
+                c.baking_error.max,
+                c.deviation_from_source.max
+            );
+        }
+        if hidden > 0 {
+            let _ = writeln!(s, "  ... and {hidden} more channels (see --report)");
+        }
+        for k in &self.skipped {
+            let _ = writeln!(
+                s,
+                "  skipped animation {} channel {} ({}, {}): {}",
+                k.id.animation,
+                k.id.channel,
+                k.id.path.name(),
+                k.id.source_interpolation.name(),
+                k.reason
+            );
+        }
+        let t = &self.totals;
+        let _ = writeln!(
+            s,
+            "{} channels resampled ({} -> {} keys), {} skipped, {} outside --paths untouched",
+            t.channels_resampled, t.keys_in, t.keys_out, t.channels_skipped, t.channels_untouched
+        );
+        for (path, p) in &t.by_path {
+            let _ = writeln!(
+                s,
+                "  {:<11} baking error max {:.3e} rms {:.3e}; deviation from source max {:.3e} rms {:.3e} ({})",
+                path.name(),
+                p.baking_error.max,
+                p.baking_error.rms,
+                p.deviation_from_source.max,
+                p.deviation_from_source.rms,
+                p.units
+            );
+        }
+        let _ = writeln!(
+            s,
+            "size {} -> {}",
+            human_bytes(self.input.bytes),
+            human_bytes(self.output.bytes)
+        );
+        s
+    }
+}
+
+fn truncate(s: &str, width: usize) -> String {
+    if s.chars().count() <= width {
+        s.to_string()
+    } else {
+        let mut t: String = s.chars().take(width - 1).collect();
+        t.push('…');
+        t
+    }
+}
