@@ -227,9 +227,8 @@ fn method(name: &str) -> &'static dyn Method {
 /// Has the C allocator keep the memory it is given back, for the next allocation. A run
 /// allocates and frees the same large blocks over and over (each channel's keys, values
 /// and batches); glibc would map most of them afresh and unmap them when freed, so that
-/// every page of every channel was faulted in anew: on the 132 MB asset of issue 5, 57 000
-/// page faults and 0.3 s of system time, against 20 000 and 0.18 s with this (the same
-/// peak memory: the blocks are reused, not added to).
+/// every page of every channel was faulted in anew, costing system time for no gain in
+/// memory (the blocks are reused, not added to).
 fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets the allocator's parameters; called first thing in main,

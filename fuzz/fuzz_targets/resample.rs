@@ -2,12 +2,8 @@
 //! abort, unbounded memory or a hang.
 #![no_main]
 
-use gltf_resample::internals::Durability;
-use gltf_resample::internals::Asset;
-use gltf_resample::internals::{by_name, Ends};
-use gltf_resample::internals::{resample_asset_into, Options, Steps};
-use gltf_resample::internals::Rule;
-use gltf_resample::internals::TargetPath;
+use gltf_resample::methods::{by_name, Ends};
+use gltf_resample::{resample_asset_into, Asset, Durability, Options, Rule, Steps, TargetPath};
 use libfuzzer_sys::fuzz_target;
 use std::path::Path as FsPath;
 

@@ -3,7 +3,7 @@
 //! bakes it at ΔU = 0.1 (or `KERNEL_DU`) into f32 times and values in buffers allocated
 //! beforehand (as the output buffer is), and the baseline copies as many bytes between two
 //! buffers allocated beforehand. After the measurements, the throughput ratio kernel /
-//! memcpy of each method is printed (issue 5 asks for >= 0.8) two ways: from criterion's
+//! memcpy of each method is printed (the target is >= 0.8) two ways: from criterion's
 //! mean times, and from the best of rounds that time memcpy and every kernel in turn
 //! (interleaved, so that a neighbour's load on a shared machine falls on all of them alike).
 //! The two differ where the caches hold the buffers: criterion repeats one benchmark at a
@@ -13,7 +13,7 @@
 //! Two sizes by default, because the baseline itself changes with them: 100 000 keys (16 MB
 //! written a method), which the caches hold, so memcpy runs at cache speed and the kernels
 //! are limited by their arithmetic; and 400 000 keys (64 MB), beyond them, where memcpy and
-//! the kernels alike are limited by memory, as in issue 5's figure of 7 GB/s for both.
+//! the kernels alike are limited by memory, both at memory's speed.
 //!
 //!   cargo bench --bench kernels              # both sizes
 //!   cargo bench --bench kernels -- --quick   # criterion's quick mode, same sizes

@@ -1,4 +1,4 @@
-//! Where issue 5's command (`resample IN -o OUT --paths all --method source --fps 120`)
+//! Where the end-to-end command of `bench/compare.sh` (`resample IN -o OUT --paths all --method source --fps 120`)
 //! spends its CPU, stage by stage, on tracks like `tools/make_big_anim.py`'s: C channels of K
 //! keys about 1/30 s apart (jittered by ±30 %), LINEAR, for each of translation (3-D),
 //! rotation (quaternions, slerp) and scale (3-D, near 1). Per path it times, summed over the

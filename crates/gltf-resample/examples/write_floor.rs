@@ -3,7 +3,7 @@
 //! DST, its data synced in the background as it grows, `fsync`, renamed over DST), 4 MiB at
 //! a time from SRC mapped, not read, so that the only copy of the bytes is the writer's own,
 //! as in a run (whose bytes are computed in memory). What it takes is the least a run that
-//! leaves those bytes durably on disk pays on this machine (`bench/compare.sh`'s `floor`).
+//! leaves those bytes durably on disk pays on a machine (`bench/compare.sh`'s `floor`).
 //!
 //!   cargo run --release --example write_floor -- SRC DST
 

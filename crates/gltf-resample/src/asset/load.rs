@@ -1,4 +1,4 @@
-//! Stage 1: load a glTF 2.0 asset (`.gltf` with external or data-URI resources, or `.glb`).
+//! Loading a glTF 2.0 asset (`.gltf` with external or data-URI resources, or `.glb`).
 //!
 //! The document is kept twice: as a `serde_json::Value`, so that everything the run does not
 //! change is written back exactly as it came (unknown extensions, extras, key order), and as
@@ -67,8 +67,8 @@ impl Asset {
         };
         // The document twice, side by side: as JSON values (which the writer edits and
         // writes back, unknown fields and all) and as glTF's types (which everything else
-        // reads). From the bytes both times: the types from a copy of the values take twice
-        // as long (1.0 against 0.5 ms for an 86 KB document, whose values take 1.6 ms).
+        // reads). From the bytes both times: the types from a copy of the values take about
+        // twice as long.
         let text = &bytes[json_range];
         let (json, root) = rayon::join(
             || serde_json::from_slice::<Value>(text),
@@ -212,9 +212,8 @@ pub(crate) enum FileBytes {
 }
 
 /// Files from this size on are mapped rather than read: reading copies every byte from the
-/// system's cache into fresh memory (a page fault every 4 KiB, 10 ms for the 13 MB asset of
-/// issue 5 on this project's machine), mapping hands over the cache's own pages (1 ms).
-/// Below it a read is as quick, and simpler.
+/// system's cache into fresh memory (a page fault every 4 KiB), mapping hands over the
+/// cache's own pages. Below it a read is as quick, and simpler.
 const MAP_FROM: u64 = 1 << 20;
 
 impl FileBytes {

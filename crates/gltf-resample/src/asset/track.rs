@@ -1,4 +1,4 @@
-//! Stage 2: keyframe tracks, one per animation channel.
+//! Keyframe tracks, one per animation channel.
 //!
 //! A [`Track`] is keyframe *storage* only (times, values, source tangents, where it sits in
 //! the document); how to interpolate between the keys is the business of

@@ -1,4 +1,4 @@
-//! Stage 5b: writing the new document.
+//! Writing the new document.
 //!
 //! The output is the input's JSON with exactly these changes:
 //!

@@ -1,4 +1,4 @@
-//! Stage 4, baking: where samples go (the [`rule`]: `--du` or `--fps`, docs/sampling.md)
+//! Baking: where samples go (the [`rule`]: `--du` or `--fps`)
 //! and the curve's values there, as `f32`, into the output's buffer.
 //!
 //! The plain rule is [`rule::walk`]; [`fast`] holds the tuned variants that fill the output

@@ -1,4 +1,4 @@
-//! Stage 4: sampling a curve at a step ΔU (docs/paper-notes.md, "Sampling at a step ΔU").
+//! The sampling rule: sampling a curve at a step ΔU (docs/paper-notes.md, "Sampling at a step ΔU").
 //!
 //! Each segment is sampled at u = k·ΔU for k = 1, 2, ... while k·ΔU < 1 - 1e-9, then at
 //! u = 1 exactly; the first sample of the series is key 0. So a series of n keys gives

@@ -1,4 +1,4 @@
-//! Stage 5a: measuring what the resampling cost.
+//! Measuring what the resampling cost.
 //!
 //! Two errors per channel, both in the channel's units ([`difference`]: scene units for
 //! translation, degrees for rotation, a ratio for scale, weight for weights):

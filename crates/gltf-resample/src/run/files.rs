@@ -266,8 +266,8 @@ fn reserve(_: &File, _: u64) -> std::io::Result<()> {
 ///
 /// Why a thread and not only a hint to start writing (Linux's `sync_file_range`, which this
 /// replaced): what makes an `fsync` of a big file slow is mostly the disk's own flush of
-/// its cache, which only a sync asks for. On a virtual disk that flush took 60–100 ms for
-/// 48 MB however long before the pages had been handed to it; issued as the file grows, it
+/// its cache, which only a sync asks for, however long before the pages were handed to
+/// it; issued as the file grows, it
 /// overlaps the computing of what follows, and the final `fsync` in [`Staged::finish`]
 /// waits only for the last stretch.
 ///

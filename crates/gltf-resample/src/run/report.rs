@@ -1,4 +1,4 @@
-//! Stage 5c: the report of what a run did and what it cost.
+//! The report of what a run did and what it cost.
 //!
 //! The JSON field names are a contract, documented in the README ("Report schema"); add
 //! fields, never rename them.

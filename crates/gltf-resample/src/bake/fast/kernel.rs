@@ -1,4 +1,4 @@
-//! Stage 4b: the sampling kernels, which fill the output buffer with a curve's values at the
+//! The sampling kernels, which fill the output buffer with a curve's values at the
 //! samples of a rule ([`crate::bake::rule`] decides where the samples go; this file only
 //! evaluates there).
 //!

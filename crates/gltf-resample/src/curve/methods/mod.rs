@@ -1,4 +1,4 @@
-//! Stage 3: interpolation methods, one per file, behind one trait.
+//! Interpolation methods, one per file, behind one trait.
 //!
 //! A [`Method`] turns keys into a [`Curve`]. Adding a method is a new file with a type that
 //! implements the trait, and one line in [`REGISTRY`].
