@@ -168,6 +168,15 @@ pub struct SlerpArc {
 }
 
 impl SlerpArc {
+    /// The arc of every segment of quaternion keys, as [`SlerpArc::between`] gives it.
+    pub(crate) fn of_segments(keys: &crate::curve::Keys<'_>) -> Vec<SlerpArc> {
+        let segments = keys.len().saturating_sub(1);
+        (0..segments)
+            .map(|i| SlerpArc::between(keys.value(i), keys.value(i + 1)))
+            .collect()
+    }
+
+    /// The arc from `q0` to `q1`: its angle, sign and whether its points are normalized.
     pub fn between(q0: &[f64], q1: &[f64]) -> SlerpArc {
         let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
         let sign = if d < 0.0 { -1.0 } else { 1.0 };

@@ -14,21 +14,10 @@ use glam::Vec4;
 use crate::bake::rule::{du_bases, du_interior, Rule, Visit};
 use crate::bake::walk_samples;
 use crate::curve::{element, normalize, Basis, Curve, Shape, SlerpArc, Space};
-use crate::lanes::WriteAhead;
 
 /// A curve's value on one segment at one basis, as `D` components.
 trait Kernel<const D: usize> {
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D];
-
-    /// Whether a bake by frame rate hands this kernel its samples [`LANES`] at a time
-    /// ([`Kernel::eval_lanes`]): where evaluating them side by side beats one by one.
-    const IN_LANES: bool = false;
-
-    /// [`Kernel::eval`] at the parameters `us` of segment `seg`, the same values.
-    #[inline(always)]
-    fn eval_lanes(&mut self, seg: usize, us: &[f64; LANES]) -> [[f64; D]; LANES] {
-        us.map(|u| self.eval(seg, &Basis::at(u)))
-    }
 
     /// The values at every basis of `bases` on segment `seg`, into the first `bases.len() *
     /// D` floats of `out`: one block of a ΔU bake. Floats after those may be overwritten
@@ -55,8 +44,7 @@ trait Kernel<const D: usize> {
     }
 }
 
-/// Samples a bake by frame rate evaluates side by side ([`Kernel::eval_lanes`]), and
-/// segments a ΔU bake fills side by side ([`Kernel::blocks`]): four f64 lanes, an AVX2
+/// Segments a ΔU bake fills side by side ([`Kernel::blocks`]): four f64 lanes, an AVX2
 /// vector. (Eight segments, two vectors, were slower: more than the registers hold.)
 const LANES: usize = 4;
 
@@ -225,23 +213,6 @@ impl<const D: usize> Kernel<D> for Slerp<'_> {
     fn eval(&mut self, seg: usize, b: &Basis) -> [f64; D] {
         let sign = self.signs.of::<D>(seg);
         self.curve.slerp_segment::<D>(seg, b.u).map(|x| x * sign)
-    }
-
-    /// A sample by frame rate is two sines (and a normalization, from keys off unit
-    /// length), with little else to overlap them with: side by side they run as vectors.
-    const IN_LANES: bool = true;
-
-    #[inline(always)]
-    fn eval_lanes(&mut self, seg: usize, us: &[f64; LANES]) -> [[f64; D]; LANES] {
-        let sign = self.signs.of::<D>(seg);
-        let (q0, q1, arc) = self.curve.slerp_parts::<D>(seg);
-        let mut points = arc.eval_lanes(q0, q1, us);
-        for point in &mut points {
-            for x in point {
-                *x *= sign;
-            }
-        }
-        points
     }
 
     /// Under ΔU: the arc's points at the block's equally spaced parameters by the recurrence
@@ -593,12 +564,10 @@ impl<'a> Fill<'a> {
             // No segment lost a sample to colliding f32 times (each has at most
             // nb + 1): one block and its end key after another, nothing to check.
             let mut at = 1;
-            let mut ahead = WriteAhead::new();
             let mut first = 0;
             if K::BLOCKS_IN_LANES {
                 let stride = (nb + 1) * D;
                 while first + LANES <= segments {
-                    ahead.up_to(out, (at + LANES * (nb + 1)) * D);
                     kernel.blocks(first, bases, &mut out[at * D..], stride);
                     for i in 0..LANES {
                         let key = element::<D>(stored, first + i + 1);
@@ -609,7 +578,6 @@ impl<'a> Fill<'a> {
                 }
             }
             for seg in first..segments {
-                ahead.up_to(out, (at + nb + 1) * D);
                 kernel.block(seg, bases, &mut out[at * D..]);
                 at += nb;
                 put::<D>(out, at, element::<D>(stored, seg + 1));
@@ -638,8 +606,7 @@ impl<'a> Fill<'a> {
         at
     }
 
-    /// [`Fill::fill`] by frame rate: the walk over the samples, evaluated one by one or
-    /// [`LANES`] at a time.
+    /// [`Fill::fill`] by frame rate: the walk over the samples, evaluated one by one.
     #[inline(always)]
     fn fill_by_frame_rate<const D: usize, K: Kernel<D>>(
         &self,
@@ -663,15 +630,8 @@ impl<'a> Fill<'a> {
             out,
             exact,
             at: 0,
-            pending: PendingLanes {
-                seg: 0,
-                us: [0.0; LANES],
-                len: 0,
-                at: 0,
-            },
         };
         walk_samples(key_times, rule, times, &mut writer);
-        writer.flush();
         writer.at
     }
 }
@@ -687,35 +647,8 @@ struct FrameWriter<'o, 'k, K, X, const D: usize> {
     out: &'o mut [f32],
     exact: X,
     at: usize,
-    /// For a kernel [`Kernel::IN_LANES`]: the inner samples not yet
-    /// evaluated, all of one segment, the first of them at `pending.at`.
-    pending: PendingLanes,
 }
-/// Samples of one segment waiting to be evaluated side by side.
-struct PendingLanes {
-    seg: usize,
-    us: [f64; LANES],
-    len: usize,
-    at: usize,
-}
-impl<K: Kernel<D>, X: Exact, const D: usize> FrameWriter<'_, '_, K, X, D> {
-    /// Evaluates and writes the pending samples.
-    #[inline(always)]
-    fn flush(&mut self) {
-        let PendingLanes { seg, us, len, at } = self.pending;
-        if len == 0 {
-            return;
-        }
-        // (Lanes past `len` hold parameters of earlier samples: evaluated
-        // and not written.)
-        let values = self.kernel.eval_lanes(seg, &us);
-        for (l, v) in values.iter().enumerate().take(len) {
-            put::<D>(self.out, at + l, *v);
-            self.exact.put(at + l, v);
-        }
-        self.pending.len = 0;
-    }
-}
+
 impl<K: Kernel<D>, X: Exact, const D: usize> Visit for FrameWriter<'_, '_, K, X, D> {
     #[inline(always)]
     fn key(&mut self, k: usize, t32: f32) {
@@ -735,21 +668,9 @@ impl<K: Kernel<D>, X: Exact, const D: usize> Visit for FrameWriter<'_, '_, K, X,
     }
     #[inline(always)]
     fn inner(&mut self, seg: usize, b: &Basis, _: f32) {
-        if K::IN_LANES {
-            if self.pending.len == LANES || self.pending.seg != seg {
-                self.flush();
-            }
-            let pending = &mut self.pending;
-            if pending.len == 0 {
-                (pending.seg, pending.at) = (seg, self.at);
-            }
-            pending.us[pending.len] = b.u;
-            pending.len += 1;
-        } else {
-            let v = self.kernel.eval(seg, b);
-            put::<D>(self.out, self.at, v);
-            self.exact.put(self.at, &v);
-        }
+        let v = self.kernel.eval(seg, b);
+        put::<D>(self.out, self.at, v);
+        self.exact.put(self.at, &v);
         self.at += 1;
     }
 }

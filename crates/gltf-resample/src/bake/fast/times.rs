@@ -37,9 +37,7 @@ pub(crate) fn du_times(key_times: &[f64], bases: &[Basis], out: &mut Vec<f32>) {
     let mut last = key_times[0] as f32;
     spare[0].write(last);
     let mut at = 1;
-    let mut ahead = crate::lanes::WriteAhead::new();
     for seg in 0..key_times.len() - 1 {
-        ahead.up_to(spare, at + us.len() + 1);
         let (t0, t1) = (key_times[seg], key_times[seg + 1]);
         let h = t1 - t0;
         let next_key = t1 as f32;
