@@ -5,6 +5,8 @@ use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+mod interrupts;
+
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
 use gltf_resample::lab::series;
@@ -94,7 +96,8 @@ struct ResampleArgs {
     /// STEP channels: keep (carry them over unchanged) or bake (to LINEAR, jumps kept).
     #[arg(long, default_value = "keep", value_parser = parse_steps)]
     steps: Steps,
-    /// Write the JSON report here (in batch mode: a folder, one NAME.report.json per file).
+    /// Write the JSON report here, `-` for standard output (in batch mode: a folder, one
+    /// NAME.report.json per file).
     #[arg(long)]
     report: Option<PathBuf>,
     /// Carry channels with invalid animation data (non-finite values, key times that do not
@@ -121,7 +124,7 @@ struct CurveArgs {
     du: f64,
     #[arg(long, default_value = "paper", value_parser = parse_ends, help = ENDS_HELP)]
     ends: Ends,
-    /// Write the points here (stdout when absent).
+    /// Write the points here (standard output when absent or `-`).
     #[arg(short, long)]
     output: Option<PathBuf>,
 }
@@ -243,6 +246,7 @@ fn keep_freed_memory() {
 
 fn main() -> ExitCode {
     keep_freed_memory();
+    interrupts::install();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -321,6 +325,11 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         },
     };
     if batch {
+        if args.report.as_deref() == Some(std::path::Path::new("-")) {
+            usage_error(
+                "--report - (standard output) takes one input; a batch writes a folder".into(),
+            );
+        }
         return resample_batch(
             &args.input,
             &args.output,
@@ -329,8 +338,19 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             &options,
         );
     }
-    let report = gltf_resample::plan(&args.input[0], &args.output, &options)?
-        .commit(args.report.as_deref())?;
+    let to_stdout = args.report.as_deref() == Some(std::path::Path::new("-"));
+    let report_file = args.report.as_deref().filter(|_| !to_stdout);
+    let report =
+        gltf_resample::plan(&args.input[0], &args.output, &options)?.commit(report_file)?;
+    if to_stdout {
+        let stdout = std::io::stdout();
+        let mut lock = stdout.lock();
+        serde_json::to_writer_pretty(&mut lock, &report)
+            .map_err(std::io::Error::from)
+            .and_then(|()| writeln!(lock))
+            .and_then(|()| lock.flush())
+            .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))?;
+    }
     for skip in report
         .skipped
         .iter()
@@ -419,14 +439,18 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
         .unwrap_or_else(|| PathBuf::from("<stdin>"));
     let parsed = series::parse(&text).map_err(|e| e.in_file(&name))?;
     let method = method(&args.common.method);
-    match &args.output {
+    match args.output.as_ref().filter(|p| p.as_os_str() != "-") {
         Some(path) => {
             let mut bytes = Vec::new();
             series::interpolate(&parsed, method, args.du, args.ends, &mut bytes)?;
-            gltf_resample::write_all(&[OutputFile {
-                path: path.clone(),
-                bytes,
-            }])
+            let inputs: Vec<&std::path::Path> = args.file.as_deref().into_iter().collect();
+            gltf_resample::write_all(
+                &[OutputFile {
+                    path: path.clone(),
+                    bytes,
+                }],
+                &inputs,
+            )
         }
         None => {
             let stdout = std::io::stdout();
@@ -485,7 +509,7 @@ fn paper(args: PaperArgs) -> Result<(), Error> {
             put(&name, svg);
         }
     }
-    gltf_resample::write_all(&files)
+    gltf_resample::write_all(&files, &[])
 }
 
 fn compare(args: CompareArgs) -> Result<(), Error> {
@@ -518,5 +542,9 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
             bytes: result.html().into_bytes(),
         });
     }
-    gltf_resample::write_all(&files)
+    let read = asset.external_files();
+    let inputs: Vec<&std::path::Path> = std::iter::once(args.file.as_path())
+        .chain(read.iter().map(PathBuf::as_path))
+        .collect();
+    gltf_resample::write_all(&files, &inputs)
 }

@@ -372,7 +372,11 @@ fn the_output_never_overwrites_the_inputs_resources() {
         dir.join("fox.gltf").to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("is the input file"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("a file the input reads"),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(std::fs::read(dir.join("fox.bin")).unwrap(), bin_before);
 }
 

@@ -106,15 +106,66 @@ impl Error {
 }
 
 impl fmt::Display for Error {
+    /// `FILE: PLACE: WHAT` on one line: control characters from names and paths escaped,
+    /// and a message longer than [`MAX_PRINTED`] characters cut in the middle.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut text = String::new();
         if let Some(file) = &self.file {
-            write!(f, "{}: ", file.display())?;
+            text.push_str(&format!("{}: ", file.display()));
         }
         if let Some(place) = &self.place {
-            write!(f, "{place}: ")?;
+            text.push_str(&format!("{place}: "));
         }
-        write!(f, "{}", self.kind)
+        text.push_str(&self.kind.to_string());
+        f.write_str(&printable(&text))
     }
+}
+
+/// `text` with every line made [`printable`]: names from the file cannot move the cursor
+/// or split a row.
+pub(crate) fn printable_lines(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        let (body, end) = line.strip_suffix('\n').map_or((line, ""), |b| (b, "\n"));
+        out.push_str(&printable(body));
+        out.push_str(end);
+    }
+    out
+}
+
+/// The most characters of one message or value the tool prints: past it, the middle is
+/// left out (a name or value of megabytes is not worth a terminal's screenfuls).
+pub(crate) const MAX_PRINTED: usize = 600;
+
+/// `text` fit for one line of a terminal: control characters (newlines, escapes, carriage
+/// returns, ...) shown as escapes (`\n`, `\u{1b}`), so that nothing a file names can move
+/// the cursor, split a line or change colours; longer than [`MAX_PRINTED`] characters, cut
+/// in the middle, saying how much was left out.
+pub fn printable(text: &str) -> std::borrow::Cow<'_, str> {
+    let long = text.len() > MAX_PRINTED && text.chars().count() > MAX_PRINTED;
+    if !long && !text.chars().any(char::is_control) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let escape = |out: &mut String, c: char| {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    };
+    let mut out = String::new();
+    if long {
+        let count = text.chars().count();
+        let (head, tail) = (MAX_PRINTED * 2 / 3, MAX_PRINTED / 3);
+        text.chars().take(head).for_each(|c| escape(&mut out, c));
+        out.push_str(&format!(" [... {} characters ...] ", count - head - tail));
+        text.chars()
+            .skip(count - tail)
+            .for_each(|c| escape(&mut out, c));
+    } else {
+        text.chars().for_each(|c| escape(&mut out, c));
+    }
+    std::borrow::Cow::Owned(out)
 }
 
 impl std::error::Error for Error {

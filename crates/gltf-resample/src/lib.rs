@@ -55,12 +55,13 @@ fn testdata() -> std::path::PathBuf {
 
 pub use asset::inspect::listing as inspect;
 pub use asset::load::Asset;
+pub use asset::mapped::truncated_file_message;
 pub use asset::track::{Interpolation, TargetPath};
 pub use bake::{bake, sample_times, Rule, Samples};
 pub use curve::{Curve, Keys, Shape, Space};
-pub use error::{Error, ErrorKind, Result};
+pub use error::{printable, Error, ErrorKind, Result};
 pub use measure::ErrorStats;
-pub use run::files::{write_all, Durability, OutputFile};
+pub use run::files::{remove_temporary_files, write_all, Durability, OutputFile};
 pub use run::options::{Options, Steps};
 pub use run::plan::{container_for, plan, resample, resample_asset, resample_asset_into, Plan};
 pub use run::report::{ChannelId, ChannelReport, Report, SkippedChannel, Totals};

@@ -70,5 +70,5 @@ pub fn listing(asset: &Asset) -> Result<String> {
             );
         }
     }
-    Ok(s)
+    Ok(crate::error::printable_lines(&s))
 }

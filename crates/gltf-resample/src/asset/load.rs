@@ -12,6 +12,7 @@ use gltf::json::Root;
 use serde_json::Value;
 
 use crate::asset::glb;
+use crate::asset::mapped::Mapped;
 use crate::error::{Context as _, Error, Result};
 
 /// A loaded asset: its document and the bytes of every buffer.
@@ -87,6 +88,7 @@ impl Asset {
             Err(_) => serde_json::from_value(json.clone())
                 .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?,
         };
+        check_index_widths(&json, &mut String::new())?;
         validate(&root)?;
         let mut asset = Asset {
             path: path.to_path_buf(),
@@ -122,7 +124,7 @@ impl Asset {
                 )
                 .at(place)),
                 Some(uri) => {
-                    let (data, external) = self.load_uri(uri).at(&place)?;
+                    let (data, external) = self.load_uri_limited(uri, Some(declared)).at(&place)?;
                     if external {
                         self.input_bytes += data.len() as u64;
                     }
@@ -164,16 +166,41 @@ impl Asset {
         Ok((data, external))
     }
 
-    /// [`Asset::read_uri`], a big file mapped rather than read ([`FileBytes::of`]).
-    fn load_uri(&self, uri: &str) -> Result<(FileBytes, bool)> {
+    /// [`Asset::read_uri`], a big file mapped rather than read ([`FileBytes::of`]), at
+    /// most `limit` bytes of it read (a buffer's `byteLength`; images have none).
+    fn load_uri_limited(&self, uri: &str, limit: Option<u64>) -> Result<(FileBytes, bool)> {
         if let Some(rest) = uri.strip_prefix("data:") {
             return decode_data_uri(rest).map(|d| (FileBytes::Read(d), false));
         }
         let path = resolve_relative(&self.base_dir, uri)?;
+        let place = || format!("URI \"{uri}\" ({})", path.display());
+        confine(&self.base_dir, &path).map_err(|e| e.at(place()))?;
         // The error names the asset (set by the caller) and the resource as a place.
-        let data = FileBytes::of(&path)
-            .map_err(|e| Error::new(e.into()).at(format!("URI \"{uri}\" ({})", path.display())))?;
+        let data =
+            FileBytes::of_at_most(&path, limit).map_err(|e| Error::new(e.into()).at(place()))?;
         Ok((data, true))
+    }
+
+    fn load_uri(&self, uri: &str) -> Result<(FileBytes, bool)> {
+        self.load_uri_limited(uri, None)
+    }
+}
+
+/// Refuses `path` (a resource of the asset in `base_dir`, already free of `..` and absolute
+/// parts) if its real location, symlinks followed, is outside `base_dir`'s: a symlink in
+/// the folder may not lead the run to read what the asset does not own.
+fn confine(base_dir: &Path, path: &Path) -> Result<()> {
+    let (Ok(base), Ok(real)) = (base_dir.canonicalize(), path.canonicalize()) else {
+        // Missing: the read that follows names the error.
+        return Ok(());
+    };
+    if real.starts_with(&base) {
+        Ok(())
+    } else {
+        Err(Error::request(format!(
+            "refused: it is a symlink (or lies behind one) to {}, outside the asset's folder",
+            real.display()
+        )))
     }
 }
 
@@ -208,7 +235,7 @@ impl Part {
 /// A file's bytes: read into memory, or, for a big regular file, mapped into it.
 pub(crate) enum FileBytes {
     Read(Vec<u8>),
-    Mapped(memmap2::Mmap),
+    Mapped(Mapped),
 }
 
 /// Files from this size on are mapped rather than read: reading copies every byte from the
@@ -217,32 +244,57 @@ pub(crate) enum FileBytes {
 const MAP_FROM: u64 = 1 << 20;
 
 impl FileBytes {
-    /// The bytes of the file at `path`: mapped if it is a regular file of at least
-    /// `MAP_FROM` (1 MiB) bytes (read if the system will not map it), read otherwise.
+    /// The bytes of the regular file at `path`: mapped if it has at least `MAP_FROM`
+    /// (1 MiB) bytes (read if the system will not map it), read otherwise. Anything else (a
+    /// folder, a device such as `/dev/zero`, a FIFO, a socket) is refused before a byte is
+    /// read, and opening it never waits (a FIFO with no writer).
     pub(crate) fn of(path: &Path) -> std::io::Result<FileBytes> {
-        Self::mapped_from(path, MAP_FROM)
+        Self::mapped_from(path, MAP_FROM, None)
     }
 
-    /// [`FileBytes::of`], mapping from `map_from` bytes on.
-    fn mapped_from(path: &Path, map_from: u64) -> std::io::Result<FileBytes> {
+    /// [`FileBytes::of`], at most `limit` bytes of it read where it is read (mapped, the
+    /// whole file is in view, but only what is used is ever read).
+    pub(crate) fn of_at_most(path: &Path, limit: Option<u64>) -> std::io::Result<FileBytes> {
+        Self::mapped_from(path, MAP_FROM, limit)
+    }
+
+    /// [`FileBytes::of_at_most`], mapping from `map_from` bytes on.
+    fn mapped_from(path: &Path, map_from: u64, limit: Option<u64>) -> std::io::Result<FileBytes> {
         use std::io::Read;
-        let mut file = std::fs::File::open(path)?;
+        let mut options = std::fs::OpenOptions::new();
+        options.read(true);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            // Non-blocking, so that opening a FIFO returns at once; a regular file reads
+            // the same either way.
+            options.custom_flags(libc::O_NONBLOCK);
+        }
+        let file = options.open(path)?;
         let meta = file.metadata()?;
-        if meta.is_file() && meta.len() >= map_from {
+        if !meta.is_file() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "not a regular file (a folder, device, FIFO or socket): refused",
+            ));
+        }
+        if meta.len() >= map_from {
             // SAFETY: the mapping is read-only and private, and lives as long as the asset.
             // Its bytes are those of the file as it is on disk while the run lasts: another
             // program writing the file meanwhile would change what is read (every length
             // and offset read from it is still checked before use), and one truncating it
-            // would end the run with SIGBUS: the trade every tool that maps its input makes
-            // (ripgrep, for one), against a copy of every byte of a big input.
+            // raises SIGBUS on the lost pages, which the command line turns into one
+            // `error:` line naming the file ([`Mapped`] registers it for that).
             let mapped = unsafe { memmap2::MmapOptions::new().populate().map(&file) };
             if let Ok(map) = mapped {
-                return Ok(FileBytes::Mapped(map));
+                return Ok(FileBytes::Mapped(Mapped::new(map, path)));
             }
         }
-        // One byte more than the size, so that `read_to_end` sees the end without growing.
-        let mut bytes = Vec::with_capacity((meta.len() as usize).saturating_add(1));
-        file.read_to_end(&mut bytes)?;
+        let len = limit.map_or(meta.len(), |l| l.min(meta.len()));
+        // One byte more than the size, so that `read_to_end` sees the end without growing;
+        // never more than the size, however the file grows meanwhile.
+        let mut bytes = Vec::with_capacity((len as usize).saturating_add(1));
+        file.take(len).read_to_end(&mut bytes)?;
         Ok(FileBytes::Read(bytes))
     }
 }
@@ -404,6 +456,86 @@ pub(crate) fn resolve_relative(base_dir: &Path, uri: &str) -> Result<PathBuf> {
     Ok(base_dir.join(decoded))
 }
 
+/// The members of glTF objects (core and the extensions this tool reads) that hold indices
+/// into the document's arrays: alone, in arrays (`nodes`, `children`, `joints`) or as the
+/// values of objects (`attributes`, each morph target).
+const INDEX_MEMBERS: &[&str] = &[
+    "scene",
+    "nodes",
+    "children",
+    "mesh",
+    "skin",
+    "camera",
+    "joints",
+    "skeleton",
+    "inverseBindMatrices",
+    "attributes",
+    "indices",
+    "material",
+    "targets",
+    "bufferView",
+    "buffer",
+    "sampler",
+    "source",
+    "index",
+    "node",
+    "input",
+    "output",
+];
+
+/// Refuses any index of 2^32 or more. glTF's typed reading keeps indices in 32 bits and
+/// would cut such a number to its low bits, turning an index past every array into a valid
+/// one (4294967296 into 0); every index below that is checked against its array later.
+/// `extras` are any JSON and are not looked into.
+fn check_index_widths(value: &Value, at: &mut String) -> Result<()> {
+    let too_wide = |v: &Value| v.as_u64().is_some_and(|n| n > u64::from(u32::MAX));
+    match value {
+        Value::Object(members) => {
+            for (name, member) in members {
+                if name == "extras" {
+                    continue;
+                }
+                let len = at.len();
+                if !at.is_empty() {
+                    at.push('.');
+                }
+                at.push_str(name);
+                if INDEX_MEMBERS.contains(&name.as_str()) {
+                    let wide = match member {
+                        Value::Array(items) => items
+                            .iter()
+                            .position(too_wide)
+                            .map(|i| format!("{at}[{i}]")),
+                        Value::Object(entries) => entries
+                            .iter()
+                            .find(|(_, v)| too_wide(v))
+                            .map(|(k, _)| format!("{at}.{k}")),
+                        v if too_wide(v) => Some(at.clone()),
+                        _ => None,
+                    };
+                    if let Some(place) = wide {
+                        return Err(Error::invalid(format!(
+                            "{place} is an index of 2^32 or more, past every array"
+                        )));
+                    }
+                }
+                check_index_widths(member, at)?;
+                at.truncate(len);
+            }
+        }
+        Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                let len = at.len();
+                let _ = std::fmt::Write::write_fmt(at, format_args!("[{i}]"));
+                check_index_widths(item, at)?;
+                at.truncate(len);
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
 /// Decodes `%XX` escapes; `None` on a malformed escape or non-UTF-8 result.
 fn percent_decode(s: &str) -> Option<String> {
     let bytes = s.as_bytes();
@@ -462,9 +594,9 @@ mod tests {
         // A GLB (buffer 0 inside the mapping) and a .gltf with an external .bin (mapped too).
         for name in ["Fox.glb", "animations_external.gltf"] {
             let path = testdata.join(name);
-            let mapped = FileBytes::mapped_from(&path, 0).unwrap();
+            let mapped = FileBytes::mapped_from(&path, 0, None).unwrap();
             assert!(matches!(mapped, FileBytes::Mapped(_)), "{name}");
-            let read = FileBytes::mapped_from(&path, u64::MAX).unwrap();
+            let read = FileBytes::mapped_from(&path, u64::MAX, None).unwrap();
             assert!(matches!(read, FileBytes::Read(_)), "{name}");
             assert!(*mapped == *read, "{name}");
             let a = Asset::from_file_bytes(&path, mapped).unwrap();

@@ -7,5 +7,6 @@ pub(crate) mod accessor;
 pub(crate) mod glb;
 pub(crate) mod inspect;
 pub(crate) mod load;
+pub(crate) mod mapped;
 pub(crate) mod track;
 pub(crate) mod write;

@@ -37,16 +37,22 @@ fn is_gltf(path: &Path) -> bool {
     )
 }
 
+/// The `.gltf` and `.glb` files below `dir`, in order. Symlinked folders are not entered
+/// (a link to `.` or above would list the tree again, without end); a symlinked file is
+/// listed like any other.
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+    let mut entries: Vec<(PathBuf, std::fs::FileType)> = std::fs::read_dir(dir)
         .map_err(|e| Error::io(dir, e))?
-        .map(|e| e.map(|e| e.path()).map_err(|err| Error::io(dir, err)))
+        .map(|e| {
+            e.and_then(|e| Ok((e.path(), e.file_type()?)))
+                .map_err(|err| Error::io(dir, err))
+        })
         .collect::<Result<_>>()?;
-    entries.sort();
-    for path in entries {
-        if path.is_dir() {
+    entries.sort_by(|a, b| a.0.cmp(&b.0));
+    for (path, kind) in entries {
+        if kind.is_dir() {
             walk(&path, out)?;
-        } else if is_gltf(&path) {
+        } else if is_gltf(&path) && (kind.is_file() || path.is_file()) {
             out.push(path);
         }
     }

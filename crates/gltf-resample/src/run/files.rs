@@ -30,12 +30,180 @@ impl OutputFile {
     }
 }
 
-fn temp_path(target: &Path) -> PathBuf {
-    let name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    target.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+/// A fresh temporary name in `folder`: short (it fits wherever any file name fits) and
+/// unpredictable, so that nothing planted under it beforehand can be in the way.
+fn temp_name_in(folder: &Path) -> PathBuf {
+    folder.join(format!(".gltf-resample-{:016x}.tmp", random_u64()))
+}
+
+/// 64 random bits from the system (`getrandom`), or, where it has none to give, from the
+/// clock, the process and a counter, mixed.
+fn random_u64() -> u64 {
+    #[cfg(target_os = "linux")]
+    {
+        let mut bytes = [0u8; 8];
+        // SAFETY: writes at most `bytes.len()` bytes into `bytes`, which outlives the call.
+        let got = unsafe { libc::getrandom(bytes.as_mut_ptr().cast(), bytes.len(), 0) };
+        if got == bytes.len() as isize {
+            return u64::from_ne_bytes(bytes);
+        }
+    }
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64);
+    let count = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let mut rng =
+        crate::rng::SplitMix64::new(nanos ^ (u64::from(std::process::id()) << 32) ^ count);
+    rng.next_u64()
+}
+
+/// How a temporary file is named until it is renamed into place.
+enum TempName {
+    /// Nameless (Linux's `O_TMPFILE`): nothing in the folder until the commit links it, and
+    /// nothing left behind if the process dies, however it dies.
+    Anonymous,
+    /// Created under this name with `O_EXCL` where the file system has no nameless files.
+    Named(PathBuf),
+}
+
+/// Creates the temporary file for `target` in its folder: nameless where the file system
+/// allows it, else under a fresh name that nothing else holds. Its permissions are what
+/// `File::create` gives (0666 less the umask).
+fn create_temp(target: &Path) -> std::io::Result<(File, TempName)> {
+    let folder = folder_of(target);
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        let anonymous = std::fs::OpenOptions::new()
+            .write(true)
+            .custom_flags(libc::O_TMPFILE)
+            .mode(0o666)
+            .open(folder);
+        match anonymous {
+            Ok(file) => return Ok((file, TempName::Anonymous)),
+            // The file system cannot (EOPNOTSUPP, EISDIR on kernels without it, EINVAL):
+            // a named file instead. Any other error is the folder's, and final.
+            Err(e)
+                if !matches!(
+                    e.raw_os_error(),
+                    Some(libc::EOPNOTSUPP | libc::EISDIR | libc::EINVAL)
+                ) =>
+            {
+                return Err(e)
+            }
+            Err(_) => {}
+        }
+    }
+    loop {
+        let name = temp_name_in(folder);
+        let mut options = std::fs::OpenOptions::new();
+        options.write(true).create_new(true);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            options.custom_flags(libc::O_NOFOLLOW).mode(0o666);
+        }
+        match options.open(&name) {
+            Ok(file) => {
+                temporaries::add(&name);
+                return Ok((file, TempName::Named(name)));
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+/// Gives the nameless file `file` the fresh name it is renamed into place from, in
+/// `target`'s folder (Linux: `linkat` through `/proc/self/fd`).
+#[cfg(target_os = "linux")]
+fn link_anonymous(file: &File, target: &Path) -> std::io::Result<PathBuf> {
+    use std::os::fd::AsRawFd;
+    use std::os::unix::ffi::OsStrExt;
+    let from = std::ffi::CString::new(format!("/proc/self/fd/{}", file.as_raw_fd()))
+        .expect("no NUL in a number");
+    loop {
+        let name = temp_name_in(folder_of(target));
+        let to = std::ffi::CString::new(name.as_os_str().as_bytes())
+            .map_err(|_| std::io::Error::from(std::io::ErrorKind::InvalidInput))?;
+        // Registered first, under the registry's lock, so that an interrupted run that
+        // removes its temporaries cannot miss this one.
+        let done = temporaries::while_held(|names| {
+            // SAFETY: two NUL-terminated paths that outlive the call.
+            let linked = unsafe {
+                libc::linkat(
+                    libc::AT_FDCWD,
+                    from.as_ptr(),
+                    libc::AT_FDCWD,
+                    to.as_ptr(),
+                    libc::AT_SYMLINK_FOLLOW,
+                )
+            };
+            if linked == 0 {
+                names.push(name.clone());
+                Ok(true)
+            } else {
+                let e = std::io::Error::last_os_error();
+                if e.kind() == std::io::ErrorKind::AlreadyExists {
+                    Ok(false)
+                } else {
+                    Err(e)
+                }
+            }
+        })?;
+        if done {
+            return Ok(name);
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn link_anonymous(_: &File, _: &Path) -> std::io::Result<PathBuf> {
+    unreachable!("nameless files are made on Linux only")
+}
+
+/// The names of the temporary files that exist now, for removing them when the process is
+/// interrupted ([`remove_temporary_files`]). Every name is added, and every rename or
+/// removal of one done, under the list's lock.
+mod temporaries {
+    use std::path::{Path, PathBuf};
+    use std::sync::{Mutex, MutexGuard};
+
+    static NAMES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+    pub(super) fn lock() -> MutexGuard<'static, Vec<PathBuf>> {
+        NAMES.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Runs `f` on the list under its lock.
+    pub(super) fn while_held<R>(f: impl FnOnce(&mut Vec<PathBuf>) -> R) -> R {
+        f(&mut lock())
+    }
+
+    pub(super) fn add(name: &Path) {
+        lock().push(name.to_path_buf());
+    }
+
+    /// Forgets `name` in `names`: it no longer names a temporary file.
+    pub(super) fn forget_in(names: &mut Vec<PathBuf>, name: &Path) {
+        if let Some(i) = names.iter().position(|n| n == name) {
+            names.swap_remove(i);
+        }
+    }
+}
+
+/// Removes every temporary file this process holds under a name, and keeps any other from
+/// being named or renamed into place from then on: for the thread that handles a signal,
+/// just before the process exits (the command line does on SIGINT, SIGTERM and SIGHUP).
+/// Nameless temporary files need nothing: they vanish with the process.
+pub fn remove_temporary_files() {
+    let mut names = temporaries::lock();
+    for name in names.drain(..) {
+        let _ = std::fs::remove_file(name);
+    }
+    // The lock stays held: a rename waiting for it waits until the process exits.
+    std::mem::forget(names);
 }
 
 /// Whether files are made durable before they are renamed into place.
@@ -70,8 +238,8 @@ impl Durability {
 /// [`Staged::commit`]; dropped uncommitted, they are removed.
 #[derive(Default)]
 pub struct Staged {
-    /// (target, temporary file)
-    files: Vec<(PathBuf, PathBuf)>,
+    /// Each file's target and the temporary file it is written to.
+    files: Vec<(PathBuf, TempName)>,
     /// Files written whole ([`Staged::finish`]), each with its target, to be synced by
     /// [`Staged::commit`].
     finished: Vec<(PathBuf, SyncingFile)>,
@@ -109,9 +277,8 @@ impl Staged {
 
     /// Creates `target`'s temporary file, to be removed unless committed.
     fn open(&mut self, target: &Path) -> Result<File> {
-        let temp = temp_path(target);
-        let file = File::create(&temp).map_err(|e| Error::io(target, e))?;
-        self.files.push((target.to_path_buf(), temp));
+        let (file, name) = create_temp(target).map_err(|e| Error::io(target, e))?;
+        self.files.push((target.to_path_buf(), name));
         Ok(file)
     }
 
@@ -139,20 +306,66 @@ impl Staged {
         self.finish(target, writer)
     }
 
-    /// Syncs every finished file (unless [`Durability::Unsynced`]), renames every file into
-    /// place and, synced ([`Durability::Synced`]), then syncs the folders they are in,
-    /// since a rename is a change to the folder, not to the file: without it, a crash could
-    /// bring back the previous file after a run that had finished.
+    /// Syncs every finished file (unless [`Durability::Unsynced`]) and renames every file
+    /// into place, holding a lock on each of their folders meanwhile (so that two runs
+    /// writing the same files do not mix: one's renames all come after the other's); synced
+    /// ([`Durability::Synced`]), then syncs the folders, since a rename is a change to the
+    /// folder, not to the file: without it, a crash could bring back the previous file
+    /// after a run that had finished. On an error no file is renamed into place but those
+    /// renamed before it, and no temporary file is left.
     pub fn commit(mut self) -> Result<()> {
+        let mut synced = Vec::new();
         for (target, file) in std::mem::take(&mut self.finished) {
-            file.finish().map_err(|e| Error::io(&target, e))?;
+            synced.push((
+                target.clone(),
+                file.finish().map_err(|e| Error::io(&target, e))?,
+            ));
         }
         let files = std::mem::take(&mut self.files);
-        for (i, (target, temp)) in files.iter().enumerate() {
-            if let Err(e) = std::fs::rename(temp, target) {
-                for (_, t) in &files[i..] {
-                    let _ = std::fs::remove_file(t);
+        let _locks = lock_folders(files.iter().map(|(target, _)| target.as_path()))?;
+        // Every file named first, so that no rename waits on a failure to name another.
+        let mut named: Vec<(&Path, PathBuf)> = Vec::with_capacity(files.len());
+        let remove_named = |named: &[(&Path, PathBuf)]| {
+            temporaries::while_held(|names| {
+                for (_, name) in named {
+                    let _ = std::fs::remove_file(name);
+                    temporaries::forget_in(names, name);
                 }
+            })
+        };
+        for (target, temp) in &files {
+            let name = match temp {
+                TempName::Named(name) => Ok(name.clone()),
+                TempName::Anonymous => match synced.iter().find(|(t, _)| t == target) {
+                    Some((_, file)) => link_anonymous(file, target),
+                    None => Err(std::io::Error::other("written but never finished")),
+                },
+            };
+            match name {
+                Ok(name) => named.push((target, name)),
+                Err(e) => {
+                    remove_named(&named);
+                    let unnamed = files.iter().filter_map(|(t, temp)| match temp {
+                        TempName::Named(name) if !named.iter().any(|(n, _)| n == t) => {
+                            Some((t.as_path(), name.clone()))
+                        }
+                        _ => None,
+                    });
+                    remove_named(&unnamed.collect::<Vec<_>>());
+                    return Err(Error::io(target, e));
+                }
+            }
+        }
+        for (i, (target, name)) in named.iter().enumerate() {
+            let renamed = temporaries::while_held(|names| {
+                let renamed = std::fs::rename(name, target);
+                if renamed.is_ok() {
+                    temporaries::forget_in(names, name);
+                }
+                renamed
+            });
+            if let Err(e) = renamed {
+                remove_named(&named[i..]);
                 return Err(Error::io(target, e));
             }
         }
@@ -164,6 +377,43 @@ impl Staged {
         }
         Ok(())
     }
+}
+
+/// Locks (an exclusive advisory lock, `flock`) the folders of `targets`, each once, in one
+/// order for every run, so that two runs committing into the same folders take turns;
+/// released when the returned files are dropped.
+fn lock_folders<'a>(targets: impl Iterator<Item = &'a Path>) -> Result<Vec<File>> {
+    let mut folders: Vec<(PathBuf, &Path)> = targets
+        .map(|t| {
+            (
+                canonical(folder_of(t)).unwrap_or_else(|| folder_of(t).to_path_buf()),
+                t,
+            )
+        })
+        .collect();
+    folders.sort();
+    folders.dedup_by(|a, b| a.0 == b.0);
+    let mut locks = Vec::with_capacity(folders.len());
+    for (folder, target) in folders {
+        let dir =
+            File::open(&folder).map_err(|e| io_error_while(target, "locking its folder", &e))?;
+        #[cfg(unix)]
+        {
+            use std::os::fd::AsRawFd;
+            // SAFETY: a system call on the descriptor `dir` owns, which outlives the call.
+            if unsafe { libc::flock(dir.as_raw_fd(), libc::LOCK_EX) } != 0 {
+                let e = std::io::Error::last_os_error();
+                // A file system without locks: committed unlocked, as before locks existed.
+                if e.raw_os_error() != Some(libc::ENOLCK)
+                    && e.raw_os_error() != Some(libc::EOPNOTSUPP)
+                {
+                    return Err(io_error_while(target, "locking its folder", &e));
+                }
+            }
+        }
+        locks.push(dir);
+    }
+    Ok(locks)
 }
 
 /// Folders synced so far, each with how its sync went: what makes the renames of files into
@@ -340,8 +590,8 @@ impl SyncingFile {
     }
 
     /// Stops the background thread and makes the whole file durable (`fsync`, unless
-    /// [`Durability::Unsynced`]): the first error of either.
-    fn finish(mut self) -> std::io::Result<()> {
+    /// [`Durability::Unsynced`]): the first error of either, or the file.
+    fn finish(mut self) -> std::io::Result<File> {
         debug_assert!(
             self.reserved == 0 || self.written == self.reserved,
             "{} bytes written where {} were laid out",
@@ -355,10 +605,9 @@ impl SyncingFile {
             })?;
         }
         if self.durability.syncs_files() {
-            self.file.sync_all()
-        } else {
-            Ok(())
+            self.file.sync_all()?;
         }
+        Ok(self.file)
     }
 }
 
@@ -379,19 +628,101 @@ impl Write for SyncingFile {
 
 impl Drop for Staged {
     fn drop(&mut self) {
-        for (_, temp) in &self.files {
-            let _ = std::fs::remove_file(temp);
-        }
+        temporaries::while_held(|names| {
+            for (_, temp) in &self.files {
+                if let TempName::Named(name) = temp {
+                    let _ = std::fs::remove_file(name);
+                    temporaries::forget_in(names, name);
+                }
+            }
+        });
     }
 }
 
-/// Writes every file, or none of them.
-pub fn write_all(files: &[OutputFile]) -> Result<()> {
+/// Writes every file, or none of them. None may be one of `inputs` (the files the command
+/// read), nor two the same file, nor an existing file that is not a regular one
+/// ([`check_outputs`]).
+pub fn write_all(files: &[OutputFile], inputs: &[&Path]) -> Result<()> {
+    let targets: Vec<&Path> = files.iter().map(|f| f.path.as_path()).collect();
+    check_outputs(inputs, &targets)?;
     let mut staged = Staged::default();
     for f in files {
         staged.write(&f.path, &f.bytes)?;
     }
     staged.commit()
+}
+
+/// A file as the system knows it: its absolute, symlink-free path (where its folder
+/// exists) and, if it exists, its device and inode (which a hard link shares).
+struct Identity {
+    path: Option<PathBuf>,
+    inode: Option<(u64, u64)>,
+}
+
+impl Identity {
+    fn of(path: &Path) -> Identity {
+        #[cfg(unix)]
+        let inode = {
+            use std::os::unix::fs::MetadataExt;
+            std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
+        };
+        #[cfg(not(unix))]
+        let inode = None;
+        Identity {
+            path: canonical(path),
+            inode,
+        }
+    }
+
+    fn is(&self, other: &Identity) -> bool {
+        let same_path = matches!((&self.path, &other.path), (Some(a), Some(b)) if a == b);
+        let same_inode = matches!((self.inode, other.inode), (Some(a), Some(b)) if a == b);
+        same_path || same_inode
+    }
+}
+
+/// Checks every output of a run before anything is written: refused, with an error naming
+/// it, if it is one of `inputs` (the input file first, then every file it reads), if two outputs
+/// are the same file, or if it exists and is not a regular file (a folder, a device, a
+/// FIFO, a socket, or a symlink to one), which is never replaced.
+pub(crate) fn check_outputs(inputs: &[&Path], outputs: &[&Path]) -> Result<()> {
+    let inputs: Vec<(&Path, Identity)> = inputs.iter().map(|p| (*p, Identity::of(p))).collect();
+    let mut seen: Vec<(&Path, Identity)> = Vec::with_capacity(outputs.len());
+    for &out in outputs {
+        let id = Identity::of(out);
+        if let Some(k) = inputs.iter().position(|(_, i)| i.is(&id)) {
+            return Err(Error::request(if k == 0 {
+                format!(
+                    "output {} is the input file; write to another path",
+                    out.display()
+                )
+            } else {
+                format!(
+                    "output {} is {}, a file the input reads; write to another path",
+                    out.display(),
+                    inputs[k].0.display()
+                )
+            }));
+        }
+        if let Some((first, _)) = seen.iter().find(|(_, s)| s.is(&id)) {
+            return Err(Error::request(format!(
+                "{} and {} are the same file: each output needs a path of its own",
+                first.display(),
+                out.display()
+            )));
+        }
+        if let Ok(meta) = std::fs::metadata(out) {
+            if !meta.is_file() {
+                return Err(Error::request(format!(
+                    "{} exists and is not a regular file (a folder, device, FIFO or socket), \
+                     which is never replaced",
+                    out.display()
+                )));
+            }
+        }
+        seen.push((out, id));
+    }
+    Ok(())
 }
 
 /// The absolute, symlink-free form of a path that may not exist yet.
@@ -404,18 +735,6 @@ fn canonical(path: &Path) -> Option<PathBuf> {
         _ => std::env::current_dir().ok()?,
     };
     Some(parent.join(path.file_name()?))
-}
-
-/// Refuses an output path that is the input file (or one of its resources).
-pub(crate) fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
-    match (canonical(input), canonical(output)) {
-        (Some(a), Some(b)) if a == b => Err(Error::request(format!(
-            "output {} is the input file; write to another path",
-            output.display()
-        ))
-        .in_file(input)),
-        _ => Ok(()),
-    }
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ use crate::curve::{Curve, Shape};
 use crate::error::{Error, ErrorKind, Result};
 use crate::measure;
 use crate::measure::ErrorStats;
-use crate::run::files::{OutputFile, Staged};
+use crate::run::files::{check_outputs, OutputFile, Staged};
 use crate::run::options::{Options, Steps};
 use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
@@ -32,6 +32,8 @@ use crate::run::report::{
 /// A run laid out and checked, nothing sampled or written yet.
 pub struct Plan {
     asset: Asset,
+    /// The input file and every file it reads: none may be an output.
+    inputs: Vec<PathBuf>,
     output: PathBuf,
     bin_path: Option<PathBuf>,
     options: Options,
@@ -50,6 +52,12 @@ impl Plan {
     /// [`Plan::commit`] up to the files' syncs and renames, which [`Staged::commit`]
     /// then does: every byte written to the temporary files.
     pub fn stage(self, report_path: Option<&FsPath>) -> Result<(Staged, Report)> {
+        // Every output checked before any is written.
+        let outputs: Vec<&FsPath> = std::iter::once(self.output.as_path())
+            .chain(self.bin_path.as_deref())
+            .chain(report_path)
+            .collect();
+        check_outputs(&paths(&self.inputs), &outputs).map_err(|e| e.in_file(&self.asset.path))?;
         let mut staged = Staged::new(self.options.durability);
         // Every byte's place is laid out already: the files' lengths are known. A `.gltf`'s
         // buffer goes to its own file, a `.glb`'s follows the prefix.
@@ -125,15 +133,15 @@ pub fn plan(input: &FsPath, output: &FsPath, options: &Options) -> Result<Plan> 
     let (container, bin_path) = outputs_for(output)?;
     let asset = Asset::open(input)?;
     // Neither the input nor any file it reads may be written over.
-    for protected in std::iter::once(input.to_path_buf()).chain(asset.external_files()) {
-        for out in std::iter::once(output).chain(bin_path.as_deref()) {
-            crate::run::files::refuse_overwriting_input(&protected, out)
-                .map_err(|e| e.in_file(input))?;
-        }
-    }
+    let inputs: Vec<PathBuf> = std::iter::once(input.to_path_buf())
+        .chain(asset.external_files())
+        .collect();
+    let outputs: Vec<&FsPath> = std::iter::once(output).chain(bin_path.as_deref()).collect();
+    check_outputs(&paths(&inputs), &outputs).map_err(|e| e.in_file(input))?;
     let plan = Schedule::new(&asset, &container, options).map_err(|e| e.in_file(input))?;
     Ok(Plan {
         asset,
+        inputs,
         output: output.to_path_buf(),
         bin_path,
         options: options.clone(),
@@ -146,6 +154,11 @@ pub fn plan(input: &FsPath, output: &FsPath, options: &Options) -> Result<Plan> 
 /// written.
 pub fn resample(input: &FsPath, output: &FsPath, options: &Options) -> Result<Report> {
     plan(input, output, options)?.commit(None)
+}
+
+/// `paths` borrowed.
+fn paths(paths: &[PathBuf]) -> Vec<&FsPath> {
+    paths.iter().map(PathBuf::as_path).collect()
 }
 
 /// The container `output` asks for, and the sibling `.bin` it writes (for `.gltf`).
@@ -693,6 +706,20 @@ fn bake_channel(
         crate::bake::bake_values(&curve, options.rule, &track.values, times, &mut values);
         ErrorStats::default()
     };
+    // A cubic may overshoot its keys past the largest f32 (keys near ±3.4e38); lines and
+    // slerp stay within their keys, so only Hermite curves are checked.
+    if matches!(curve.shape, Shape::Hermite { .. }) {
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            let sample = k / track.dim;
+            return Err(Error::invalid(format!(
+                "method {}'s curve leaves the range of f32 at t = {} s (sample {sample}): \
+                 its values are too large to write",
+                method.name(),
+                times[sample]
+            ))
+            .at(&track.location));
+        }
+    }
     let samples = SampleView {
         times,
         values: &values,

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::asset::track::{Interpolation, Location, TargetPath};
 use crate::curve::methods::Ends;
+use crate::error::printable_lines;
 use crate::measure::ErrorStats;
 use crate::run::options::Steps;
 
@@ -344,11 +345,13 @@ impl Report {
             human_bytes(self.input.bytes),
             human_bytes(self.output.bytes)
         );
-        s
+        printable_lines(&s)
     }
 }
 
+/// `s` escaped ([`crate::error::printable`]) and cut to `width` characters.
 fn truncate(s: &str, width: usize) -> String {
+    let s = &*crate::error::printable(s);
     if s.chars().count() <= width {
         s.to_string()
     } else {
