@@ -545,3 +545,43 @@ fn names_and_paths_reach_the_terminal_escaped_and_short() {
     assert!(err.len() < 2_000, "{} characters", err.len());
     assert!(err.contains("key times must increase"), "{err}");
 }
+
+#[test]
+fn a_resource_named_many_times_is_read_and_written_once() {
+    let dir = out_dir("hostile_repeated");
+    let gltf = dir.join("fox.gltf");
+    fox_as_gltf(&gltf);
+    let bin_len = std::fs::metadata(dir.join("fox.bin")).unwrap().len();
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&gltf).unwrap()).unwrap();
+    // One image file named by 200 images, and 2 000 more views over the whole buffer,
+    // each used by an accessor so that it is kept.
+    std::fs::write(
+        dir.join("tex.png"),
+        [&b"\x89PNG\r\n\x1a\n"[..], &[0u8; 100_000]].concat(),
+    )
+    .unwrap();
+    doc["images"] = serde_json::json!((0..200)
+        .map(|_| serde_json::json!({"uri": "tex.png"}))
+        .collect::<Vec<_>>());
+    let views = doc["bufferViews"].as_array_mut().unwrap();
+    let first_new = views.len();
+    for _ in 0..2000 {
+        views.push(serde_json::json!({"buffer": 0, "byteLength": bin_len}));
+    }
+    let accessors = doc["accessors"].as_array_mut().unwrap();
+    for v in first_new..first_new + 2000 {
+        accessors.push(serde_json::json!({"bufferView": v, "componentType": 5121, "count": 1, "type": "SCALAR"}));
+    }
+    let input = dir.join("many.gltf");
+    std::fs::write(&input, doc.to_string()).unwrap();
+    let out = dir.join("out.glb");
+    let o = run(&["resample", s(&input), "-o", s(&out), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let written = std::fs::metadata(&out).unwrap().len();
+    // The buffer and the image once each, plus the JSON and the new samples.
+    assert!(
+        written < 2 * (bin_len + 100_008) + 2_000_000,
+        "{written} bytes"
+    );
+}

@@ -88,7 +88,7 @@ impl Asset {
             Err(_) => serde_json::from_value(json.clone())
                 .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?,
         };
-        check_index_widths(&json, &mut String::new())?;
+        check_index_widths(&json)?;
         validate(&root)?;
         let mut asset = Asset {
             path: path.to_path_buf(),
@@ -110,7 +110,12 @@ impl Asset {
         mut bin: Option<std::ops::Range<usize>>,
     ) -> Result<Buffers> {
         let mut parts = Vec::with_capacity(self.root.buffers.len());
-        for (i, buffer) in self.root.buffers.iter().enumerate() {
+        // A URI named by several buffers is read once, its bytes shared.
+        let mut loaded: std::collections::HashMap<&str, (std::sync::Arc<FileBytes>, u64)> =
+            std::collections::HashMap::new();
+        let mut external_bytes = 0;
+        let root = &self.root;
+        for (i, buffer) in root.buffers.iter().enumerate() {
             let place = format!("buffer {i}");
             let declared = buffer.byte_length.0;
             let (part, present) = match &buffer.uri {
@@ -124,10 +129,19 @@ impl Asset {
                 )
                 .at(place)),
                 Some(uri) => {
-                    let (data, external) = self.load_uri_limited(uri, Some(declared)).at(&place)?;
-                    if external {
-                        self.input_bytes += data.len() as u64;
-                    }
+                    let data = match loaded.get(uri.as_str()) {
+                        Some((data, limit)) if *limit >= declared => data.clone(),
+                        _ => {
+                            let (data, external) =
+                                self.load_uri_limited(uri, Some(declared)).at(&place)?;
+                            if external {
+                                external_bytes += data.len() as u64;
+                            }
+                            let data = std::sync::Arc::new(data);
+                            loaded.insert(uri, (data.clone(), declared));
+                            data
+                        }
+                    };
                     let present = data.len();
                     (Part::Own(data, 0..present), present)
                 }
@@ -141,6 +155,7 @@ impl Asset {
             // A GLB chunk may carry up to 3 bytes of padding beyond byteLength.
             parts.push(part.truncated(declared as usize));
         }
+        self.input_bytes += external_bytes;
         Ok(Buffers { file, parts })
     }
 
@@ -217,8 +232,9 @@ pub struct Buffers {
 enum Part {
     /// Bytes of [`Buffers::file`].
     InFile(std::ops::Range<usize>),
-    /// Bytes of their own (an external file's, a data URI's).
-    Own(FileBytes, std::ops::Range<usize>),
+    /// Bytes of their own (an external file's, a data URI's), which several buffers naming
+    /// one URI share.
+    Own(std::sync::Arc<FileBytes>, std::ops::Range<usize>),
 }
 
 impl Part {
@@ -347,7 +363,7 @@ impl From<Vec<Vec<u8>>> for Buffers {
                 .into_iter()
                 .map(|b| {
                     let all = 0..b.len();
-                    Part::Own(FileBytes::Read(b), all)
+                    Part::Own(std::sync::Arc::new(FileBytes::Read(b)), all)
                 })
                 .collect(),
         }
@@ -456,84 +472,131 @@ pub(crate) fn resolve_relative(base_dir: &Path, uri: &str) -> Result<PathBuf> {
     Ok(base_dir.join(decoded))
 }
 
-/// The members of glTF objects (core and the extensions this tool reads) that hold indices
-/// into the document's arrays: alone, in arrays (`nodes`, `children`, `joints`) or as the
-/// values of objects (`attributes`, each morph target).
-const INDEX_MEMBERS: &[&str] = &[
-    "scene",
-    "nodes",
-    "children",
-    "mesh",
-    "skin",
-    "camera",
-    "joints",
-    "skeleton",
-    "inverseBindMatrices",
-    "attributes",
-    "indices",
-    "material",
-    "targets",
-    "bufferView",
-    "buffer",
-    "sampler",
-    "source",
-    "index",
-    "node",
-    "input",
-    "output",
-];
+/// Whether `name` is a member of glTF objects (core and the extensions this tool reads) that
+/// holds indices into the document's arrays: alone, in arrays (`nodes`, `children`,
+/// `joints`) or as the values of objects (`attributes`, each morph target).
+fn holds_indices(name: &str) -> bool {
+    matches!(
+        name,
+        "scene"
+            | "nodes"
+            | "children"
+            | "mesh"
+            | "skin"
+            | "camera"
+            | "joints"
+            | "skeleton"
+            | "inverseBindMatrices"
+            | "attributes"
+            | "indices"
+            | "material"
+            | "targets"
+            | "bufferView"
+            | "buffer"
+            | "sampler"
+            | "source"
+            | "index"
+            | "node"
+            | "input"
+            | "output"
+    )
+}
+
+/// Whether `v` is an index of 2^32 or more.
+fn too_wide(v: &Value) -> bool {
+    v.as_u64().is_some_and(|n| n > u64::from(u32::MAX))
+}
+
+/// Where in `member` (the value of an index-holding member) an index is too wide: "" for
+/// the member itself, `[i]` or `.key` for an element.
+fn wide_in(member: &Value) -> Option<String> {
+    match member {
+        Value::Array(items) => items.iter().position(too_wide).map(|i| format!("[{i}]")),
+        Value::Object(entries) => entries
+            .iter()
+            .find(|(_, v)| too_wide(v))
+            .map(|(k, _)| format!(".{k}")),
+        v => too_wide(v).then(String::new),
+    }
+}
 
 /// Refuses any index of 2^32 or more. glTF's typed reading keeps indices in 32 bits and
 /// would cut such a number to its low bits, turning an index past every array into a valid
 /// one (4294967296 into 0); every index below that is checked against its array later.
 /// `extras` are any JSON and are not looked into.
-fn check_index_widths(value: &Value, at: &mut String) -> Result<()> {
-    let too_wide = |v: &Value| v.as_u64().is_some_and(|n| n > u64::from(u32::MAX));
+fn check_index_widths(root: &Value) -> Result<()> {
+    match find_wide_index(root, &mut Vec::new()) {
+        None => Ok(()),
+        Some(place) => Err(Error::invalid(format!(
+            "{place} is an index of 2^32 or more, past every array"
+        ))),
+    }
+}
+
+/// The place of the first index of 2^32 or more in `value`, below the members and elements
+/// `at` leads to (named only once one is found).
+fn find_wide_index<'a>(value: &'a Value, at: &mut Vec<PathStep<'a>>) -> Option<String> {
     match value {
         Value::Object(members) => {
             for (name, member) in members {
                 if name == "extras" {
                     continue;
                 }
-                let len = at.len();
-                if !at.is_empty() {
-                    at.push('.');
-                }
-                at.push_str(name);
-                if INDEX_MEMBERS.contains(&name.as_str()) {
-                    let wide = match member {
-                        Value::Array(items) => items
-                            .iter()
-                            .position(too_wide)
-                            .map(|i| format!("{at}[{i}]")),
-                        Value::Object(entries) => entries
-                            .iter()
-                            .find(|(_, v)| too_wide(v))
-                            .map(|(k, _)| format!("{at}.{k}")),
-                        v if too_wide(v) => Some(at.clone()),
-                        _ => None,
-                    };
-                    if let Some(place) = wide {
-                        return Err(Error::invalid(format!(
-                            "{place} is an index of 2^32 or more, past every array"
-                        )));
+                if holds_indices(name) {
+                    if let Some(tail) = wide_in(member) {
+                        at.push(PathStep::Member(name));
+                        return Some(format!("{}{tail}", place_of(at)));
                     }
                 }
-                check_index_widths(member, at)?;
-                at.truncate(len);
+                if member.is_object() || member.is_array() {
+                    at.push(PathStep::Member(name));
+                    let found = find_wide_index(member, at);
+                    if found.is_some() {
+                        return found;
+                    }
+                    at.pop();
+                }
             }
+            None
         }
         Value::Array(items) => {
             for (i, item) in items.iter().enumerate() {
-                let len = at.len();
-                let _ = std::fmt::Write::write_fmt(at, format_args!("[{i}]"));
-                check_index_widths(item, at)?;
-                at.truncate(len);
+                if item.is_object() || item.is_array() {
+                    at.push(PathStep::Element(i));
+                    let found = find_wide_index(item, at);
+                    if found.is_some() {
+                        return found;
+                    }
+                    at.pop();
+                }
             }
+            None
         }
-        _ => {}
+        _ => None,
     }
-    Ok(())
+}
+
+/// One step of a place in the document.
+enum PathStep<'a> {
+    Member(&'a str),
+    Element(usize),
+}
+
+/// `animations[0].channels[0].target`.
+fn place_of(steps: &[PathStep<'_>]) -> String {
+    let mut out = String::new();
+    for step in steps {
+        match step {
+            PathStep::Member(name) => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(name);
+            }
+            PathStep::Element(i) => out.push_str(&format!("[{i}]")),
+        }
+    }
+    out
 }
 
 /// Decodes `%XX` escapes; `None` on a malformed escape or non-UTF-8 result.

@@ -428,10 +428,15 @@ pub(crate) fn build(
     }
 
     // 2. Drop the samplers no channel uses any more (only in animations we changed).
-    let mut touched: Vec<usize> = baked.iter().map(|b| b.animation).collect();
-    touched.sort_unstable();
-    touched.dedup();
-    for &a in &touched {
+    // The baked channels of each animation, in order: (animation, index into `baked`).
+    let mut by_animation: Vec<(usize, usize)> = baked
+        .iter()
+        .enumerate()
+        .map(|(i, b)| (b.animation, i))
+        .collect();
+    by_animation.sort_unstable();
+    for group in by_animation.chunk_by(|x, y| x.0 == y.0) {
+        let a = group[0].0;
         let anim = &mut root["animations"][a];
         let count = anim["samplers"].as_array().map_or(0, Vec::len);
         let mut used = vec![false; count];
@@ -442,10 +447,8 @@ pub(crate) fn build(
         }
         let channel_refs: &[&[Step]] = &[&[Key("channels"), Each, Key("sampler")]];
         let remap = compact(anim, "samplers", channel_refs, &used);
-        for (b, slot) in baked.iter().zip(new_samplers.iter_mut()) {
-            if b.animation == a {
-                *slot = remap[*slot].expect("a new sampler is used by its channel");
-            }
+        for &(_, i) in group {
+            new_samplers[i] = remap[new_samplers[i]].expect("a new sampler is used by its channel");
         }
     }
 
@@ -512,6 +515,10 @@ pub(crate) fn build(
     // 6. Lay out the one output buffer: kept views, embedded images, then the new data.
     let mut bin = BinLayout::default();
     let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
+    // Bytes of a view that lie inside a view placed before it (the same view named twice,
+    // a view over part of another) are written once: (buffer, start) -> (end, offset).
+    let mut placed: std::collections::BTreeMap<(usize, usize), (usize, usize)> =
+        std::collections::BTreeMap::new();
     if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
         for (view, &old) in views.iter_mut().zip(&kept_views) {
             let source = &asset.root.buffer_views[old];
@@ -523,7 +530,19 @@ pub(crate) fn build(
                     "buffer view {old}: bytes {start}..{end} run past the end of buffer {buffer}"
                 )));
             }
-            let at = bin.place(end - start, start, Piece::Input { buffer, start, end });
+            let inside = placed
+                .range(..=(buffer, start))
+                .next_back()
+                .filter(|((b, s), (e, _))| *b == buffer && *s <= start && end <= *e)
+                .map(|((_, s), (_, at))| at + (start - s));
+            let at = match inside {
+                Some(at) => at,
+                None => {
+                    let at = bin.place(end - start, start, Piece::Input { buffer, start, end });
+                    placed.insert((buffer, start), (end, at));
+                    at
+                }
+            };
             view["buffer"] = json!(0);
             view["byteOffset"] = json!(at);
         }
@@ -568,13 +587,27 @@ pub(crate) fn build(
 }
 
 /// Moves images stored in external files into the buffer, as buffer views with a MIME type.
+/// An image file named by several images is read and embedded once, its view shared.
 fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -> Result<()> {
     let count = array_len(root, "images");
+    let mut embedded: std::collections::HashMap<String, (usize, String)> =
+        std::collections::HashMap::new();
     for i in 0..count {
         let Some(uri) = root["images"][i]["uri"].as_str().map(String::from) else {
             continue;
         };
         if uri.starts_with("data:") {
+            continue;
+        }
+        if let Some((view, mime)) = embedded.get(&uri) {
+            let image = root["images"][i]
+                .as_object_mut()
+                .expect("validated: image object");
+            image.remove("uri");
+            image.insert("bufferView".into(), json!(view));
+            if !image.contains_key("mimeType") {
+                image.insert("mimeType".into(), json!(mime));
+            }
             continue;
         }
         let (bytes, _) = asset
@@ -597,6 +630,7 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -
         image.remove("uri");
         image.insert("bufferView".into(), json!(view));
         image.insert("mimeType".into(), json!(mime));
+        embedded.insert(uri, (view, mime));
     }
     Ok(())
 }

@@ -438,15 +438,31 @@ type Baked = Result<Vec<(ChannelReport, Vec<f32>)>>;
 /// zeroed when allocated, a pass over its memory that the bake then repeats. It holds up to
 /// [`BATCH_VALUES`] values: about the batch being written, which would be freed otherwise.
 #[derive(Default)]
-struct Recycled(std::sync::Mutex<Vec<Vec<f32>>>);
+struct Recycled(std::sync::Mutex<Held>);
+
+/// The buffers [`Recycled`] holds, and their capacities summed.
+#[derive(Default)]
+struct Held {
+    buffers: Vec<Vec<f32>>,
+    values: usize,
+}
+
+/// Buffers [`Recycled`] holds at most, so that finding one is quick however many channels
+/// the run has; a buffer smaller than [`RECYCLED_FROM`] values is not worth keeping.
+const RECYCLED_MOST: usize = 64;
+const RECYCLED_FROM: usize = 4096;
 
 impl Recycled {
     /// A buffer of `len` values, their contents left from an earlier channel (or zero).
     fn take(&self, len: usize) -> Vec<f32> {
         let found = {
             let mut held = self.0.lock().unwrap_or_else(|e| e.into_inner());
-            let fits = held.iter().position(|v| v.capacity() >= len);
-            fits.map(|i| held.swap_remove(i))
+            let fits = held.buffers.iter().position(|v| v.capacity() >= len);
+            fits.map(|i| {
+                let v = held.buffers.swap_remove(i);
+                held.values -= v.capacity();
+                v
+            })
         };
         match found {
             Some(mut v) => {
@@ -459,12 +475,15 @@ impl Recycled {
     }
 
     /// Keeps `v` for a later [`Recycled::take`], if the buffers held stay within
-    /// [`BATCH_VALUES`] values.
+    /// [`BATCH_VALUES`] values and [`RECYCLED_MOST`] buffers.
     fn give(&self, v: Vec<f32>) {
+        if v.capacity() < RECYCLED_FROM {
+            return;
+        }
         let mut held = self.0.lock().unwrap_or_else(|e| e.into_inner());
-        let kept: usize = held.iter().map(Vec::capacity).sum();
-        if kept + v.capacity() <= BATCH_VALUES {
-            held.push(v);
+        if held.values + v.capacity() <= BATCH_VALUES && held.buffers.len() < RECYCLED_MOST {
+            held.values += v.capacity();
+            held.buffers.push(v);
         }
     }
 }
@@ -845,29 +864,40 @@ mod tests {
     #[test]
     fn recycled_buffers_are_reused_within_their_capacity_and_bounded() {
         let recycled = Recycled::default();
-        let first = recycled.take(1000);
-        assert_eq!(first, vec![0.0; 1000]);
+        let first = recycled.take(10_000);
+        assert_eq!(first, vec![0.0; 10_000]);
         let mut given = first;
         given.fill(7.0);
         let at = given.as_ptr();
         recycled.give(given);
         // Shorter: the same memory, its old values left for the bake to overwrite.
-        let again = recycled.take(600);
-        assert_eq!((again.len(), again.as_ptr()), (600, at));
+        let again = recycled.take(6_000);
+        assert_eq!((again.len(), again.as_ptr()), (6_000, at));
         assert!(again.iter().all(|&v| v == 7.0));
         recycled.give(again);
         // Longer than any held: a new, zeroed buffer, the held one kept.
-        let big = recycled.take(5000);
+        let big = recycled.take(50_000);
         assert!(big.iter().all(|&v| v == 0.0) && big.as_ptr() != at);
         // Within the capacity: the tail past the old length zeroed.
-        let grown = recycled.take(900);
+        let grown = recycled.take(9_000);
         assert_eq!(grown.as_ptr(), at);
-        assert!(grown[..600].iter().all(|&v| v == 7.0) && grown[600..].iter().all(|&v| v == 0.0));
-        // No more than a batch of values is held.
+        assert!(
+            grown[..6_000].iter().all(|&v| v == 7.0) && grown[6_000..].iter().all(|&v| v == 0.0)
+        );
+        // No more than a batch of values is held, in at most RECYCLED_MOST buffers, and
+        // small ones are not held at all.
         recycled.give(vec![0.0; BATCH_VALUES]);
         recycled.give(grown);
-        let held: usize = recycled.0.lock().unwrap().iter().map(Vec::capacity).sum();
-        assert!(held <= BATCH_VALUES, "{held}");
+        recycled.give(vec![0.0; RECYCLED_FROM - 1]);
+        for _ in 0..2 * RECYCLED_MOST {
+            recycled.give(vec![0.0; RECYCLED_FROM]);
+        }
+        let held = recycled.0.lock().unwrap();
+        let sum: usize = held.buffers.iter().map(Vec::capacity).sum();
+        assert_eq!(sum, held.values);
+        assert!(held.values <= BATCH_VALUES, "{}", held.values);
+        assert!(held.buffers.len() <= RECYCLED_MOST);
+        assert!(held.buffers.iter().all(|v| v.capacity() >= RECYCLED_FROM));
         drop(big);
     }
 
