@@ -83,13 +83,15 @@ impl Asset {
         }
         // Where the bytes fail as glTF's types, the values decide: they take the last of
         // repeated keys, which the types' own reading refuses.
+        // Or a copy of them with what the typed reading refuses of a valid file filled in or
+        // left out (`typed_view`).
         let root: Root = match root {
             Ok(root) => root,
-            Err(_) => serde_json::from_value(json.clone())
+            Err(_) => serde_json::from_value(typed_view(&json))
                 .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?,
         };
         check_index_widths(&json)?;
-        validate(&root)?;
+        validate(&root, &json)?;
         let mut asset = Asset {
             path: path.to_path_buf(),
             base_dir,
@@ -376,7 +378,7 @@ fn strip_bom(bytes: &[u8]) -> &[u8] {
 
 /// Runs the `gltf` crate's validation. Unknown entries of `extensionsRequired` are not an
 /// error here: this tool carries extensions over untouched, so it need not understand them.
-fn validate(root: &Root) -> Result<()> {
+fn validate(root: &Root, json: &Value) -> Result<()> {
     // The gltf crate's primitive check indexes the POSITION accessor before the index itself
     // is checked (gltf-json 1.4, mesh.rs), so check that one first.
     for (m, mesh) in root.meshes.iter().enumerate() {
@@ -396,6 +398,9 @@ fn validate(root: &Root) -> Result<()> {
     // Nor does it check a channel's target node (gltf-json 1.4, animation.rs).
     for (a, animation) in root.animations.iter().enumerate() {
         for (c, channel) in animation.channels.iter().enumerate() {
+            if is_pointer_channel(json, a, c) {
+                continue;
+            }
             if channel.target.node.value() >= root.nodes.len() {
                 return Err(Error::invalid(format!(
                     "invalid glTF: animations[{a}].channels[{c}].target.node: node {} does not exist",
@@ -407,8 +412,9 @@ fn validate(root: &Root) -> Result<()> {
     let mut problems = Vec::new();
     root.validate(root, gltf::json::Path::new, &mut |path, error| {
         let path = path().to_string();
-        let ignorable = matches!(error, RuleError::Unsupported)
-            && (path.starts_with("extensionsRequired") || path.contains("extensions"));
+        let ignorable = (matches!(error, RuleError::Unsupported)
+            && (path.starts_with("extensionsRequired") || path.contains("extensions")))
+            || allowed_by_the_spec(json, &path);
         if !ignorable {
             problems.push(format!("{path}: {error}"));
         }
@@ -422,6 +428,125 @@ fn validate(root: &Root) -> Result<()> {
             n - 1
         ))),
     }
+}
+
+/// Whether channel `c` of animation `a` targets a `KHR_animation_pointer` (it has no node).
+pub(crate) fn is_pointer_channel(json: &Value, a: usize, c: usize) -> bool {
+    let target = &json["animations"][a]["channels"][c]["target"];
+    target.get("node").is_none() || target["path"] == "pointer"
+}
+
+/// Whether the typed validation's complaint at `path` is about something the specification
+/// allows and the typed reading does not know: a pointer channel's target (no node, path
+/// `pointer`), or an application-specific attribute (a name starting with `_`).
+fn allowed_by_the_spec(json: &Value, path: &str) -> bool {
+    let index = |after: &str| -> Option<usize> {
+        let rest = path.split_once(after)?.1;
+        rest.split(']').next()?.parse().ok()
+    };
+    if path.starts_with("animations[") && path.contains("].target") {
+        return match (index("animations["), index("channels[")) {
+            (Some(a), Some(c)) => is_pointer_channel(json, a, c),
+            _ => false,
+        };
+    }
+    if path.contains("attributes[\"<invalid semantic name>\"]") {
+        if let (Some(m), Some(p)) = (index("meshes["), index("primitives[")) {
+            let primitive = &json["meshes"][m]["primitives"][p];
+            let named = std::iter::once(&primitive["attributes"])
+                .chain(primitive["targets"].as_array().into_iter().flatten());
+            // Every attribute the typed reading does not know is an application's own.
+            return named
+                .filter_map(Value::as_object)
+                .flat_map(|a| a.keys())
+                .all(|name| name.starts_with('_') || is_core_semantic(name));
+        }
+    }
+    false
+}
+
+/// The attribute semantics of core glTF 2.0 (3.7.2.1).
+fn is_core_semantic(name: &str) -> bool {
+    let numbered = |prefix: &str| {
+        name.strip_prefix(prefix)
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    };
+    matches!(name, "POSITION" | "NORMAL" | "TANGENT")
+        || ["TEXCOORD_", "COLOR_", "JOINTS_", "WEIGHTS_"]
+            .iter()
+            .any(|p| numbered(p))
+}
+
+/// The document as glTF's typed reading will take it, where it refuses what the
+/// specification allows: a scene without `nodes` gets an empty list, `extras` (which may be
+/// any JSON value) are left out, and a `KHR_animation_pointer` channel gets node 0 (a node
+/// is added if there is none), so that the channels keep their indices; such channels are
+/// never read as node channels ([`is_pointer_channel`]). Only this copy changes: the
+/// document written out is `json`, as it was.
+fn typed_view(json: &Value) -> Value {
+    fn drop_extras(value: &mut Value) {
+        match value {
+            Value::Object(members) => {
+                members.shift_remove("extras");
+                members.values_mut().for_each(drop_extras);
+            }
+            Value::Array(items) => items.iter_mut().for_each(drop_extras),
+            _ => {}
+        }
+    }
+    let mut view = json.clone();
+    drop_extras(&mut view);
+    // (`get_mut`, not indexing, which would add the member as `null` where it is absent.)
+    let list = |view: &mut Value, key: &str| -> Vec<Value> {
+        view.get_mut(key)
+            .and_then(Value::as_array_mut)
+            .map(std::mem::take)
+            .unwrap_or_default()
+    };
+    let mut scenes = list(&mut view, "scenes");
+    for scene in &mut scenes {
+        if let Some(scene) = scene.as_object_mut() {
+            scene
+                .entry("nodes")
+                .or_insert_with(|| Value::Array(Vec::new()));
+        }
+    }
+    let mut animations = list(&mut view, "animations");
+    let mut pointers = false;
+    for animation in &mut animations {
+        let channels = animation.get_mut("channels").and_then(Value::as_array_mut);
+        for channel in channels.into_iter().flatten() {
+            let target = channel.get_mut("target").and_then(Value::as_object_mut);
+            if let Some(target) = target {
+                if !target.contains_key("node") {
+                    target.insert("node".into(), Value::from(0));
+                    pointers = true;
+                }
+            }
+        }
+    }
+    for (key, items) in [("scenes", scenes), ("animations", animations)] {
+        // Put back where one was taken (a member that is not a list was left as it was).
+        if let Some(member) = view
+            .get_mut(key)
+            .filter(|m| m.as_array().is_some_and(Vec::is_empty))
+        {
+            *member = Value::Array(items);
+        }
+    }
+    if pointers {
+        if let Some(doc) = view.as_object_mut() {
+            let nodes = doc
+                .entry("nodes")
+                .or_insert_with(|| Value::Array(Vec::new()));
+            if let Some(nodes) = nodes.as_array_mut() {
+                if nodes.is_empty() {
+                    nodes.push(Value::Object(Default::default()));
+                }
+            }
+        }
+    }
+    view
 }
 
 /// Decodes the part of a data URI after `data:`: `[<mediatype>][;base64],<payload>`.

@@ -202,6 +202,11 @@ impl Track {
 
 /// Where a channel sits, read from the (validated) document.
 pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<Location> {
+    // A channel with no node (`KHR_animation_pointer`, or another extension's target) is
+    // not a node channel, whatever the typed view holds for it.
+    if crate::asset::load::is_pointer_channel(&asset.json, animation, channel) {
+        return None;
+    }
     let anim = &asset.root.animations[animation];
     let ch = &anim.channels[channel];
     let Checked::Valid(property) = &ch.target.path else {

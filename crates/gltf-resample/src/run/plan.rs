@@ -243,12 +243,13 @@ impl Schedule {
     fn new(asset: &Asset, container: &Container, options: &Options) -> Result<Schedule> {
         // Channels are independent: read and check them in parallel, in document order.
         let locations: Vec<Location> = track::channels(asset).collect();
-        let prepared: Vec<Outcome> = in_order(
+        let mut prepared: Vec<Outcome> = in_order(
             locations
                 .into_par_iter()
                 .map(|location| prepare(asset, location, options))
                 .collect(),
         )?;
+        skip_where_hermite_cannot_apply(&mut prepared, options);
         // The whole run's sample count is bounded before any sample time is computed.
         let planned = prepared.iter().fold(0u64, |sum, p| {
             sum.saturating_add(p.planned_samples(options.rule))
@@ -659,6 +660,38 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
         }
     }
     Ok(Outcome::Ready(Box::new(channel)))
+}
+
+/// `hermite` follows a CUBICSPLINE source's own tangents, which LINEAR channels do not have:
+/// where the run has CUBICSPLINE channels, the others (STEP aside, which has its own rule)
+/// are carried over and listed under `skipped`. A run with none keeps them, so that
+/// fitting fails with the method's own error: nothing in it could be resampled so.
+fn skip_where_hermite_cannot_apply(prepared: &mut [Outcome], options: &Options) {
+    if options.method.name() != crate::curve::methods::Hermite.name() {
+        return;
+    }
+    let applies = |c: &CheckedChannel| c.interpolation == Interpolation::CubicSpline;
+    let any = prepared
+        .iter()
+        .any(|p| matches!(p, Outcome::Ready(c) if applies(c)));
+    if !any {
+        return;
+    }
+    for outcome in prepared.iter_mut() {
+        if let Outcome::Ready(c) = outcome {
+            if !applies(c) && c.interpolation != Interpolation::Step {
+                *outcome = Outcome::Skipped(SkippedChannel {
+                    id: ChannelId::new(&c.location, c.interpolation),
+                    keys: c.keys,
+                    reason: format!(
+                        "method hermite follows CUBICSPLINE tangents, which a {} channel does not \
+                         have: carried over unchanged",
+                        c.interpolation.name()
+                    ),
+                });
+            }
+        }
+    }
 }
 
 /// The interpolation a channel's sampler names, for reporting a channel that could not be read.
