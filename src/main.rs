@@ -87,6 +87,10 @@ struct ResampleArgs {
     /// to its last (always included).
     #[arg(long, value_parser = parse_fps, conflicts_with = "du")]
     fps: Option<f64>,
+    /// With --fps: keep every original key besides the frame grid, so that no key is lost
+    /// and the bake is faithful (under --du every key is kept anyway).
+    #[arg(long)]
+    keep_keys: bool,
     /// Animated properties to resample, comma-separated (translation, rotation, scale,
     /// weights) or `all`; other channels are carried over unchanged.
     #[arg(long, default_value = "translation", value_delimiter = ',', value_parser = parse_paths)]
@@ -305,6 +309,7 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
     paths.sort();
     paths.dedup();
     let rule = match args.fps {
+        Some(fps) if args.keep_keys => Rule::FpsAndKeys(fps),
         Some(fps) => Rule::Fps(fps),
         None => Rule::Du(args.du.unwrap_or(0.1)),
     };

@@ -186,3 +186,46 @@ fn numbers_carried_over_keep_their_text() {
         );
     }
 }
+
+#[test]
+fn keep_keys_makes_a_frame_rate_bake_faithful() {
+    let dir = out_dir("valid_keep_keys");
+    let input = dir.join("off-grid.gltf");
+    // A jump at a key between 60 Hz frames: t = 0.025 s lies between 1/60 and 2/60.
+    let times = vec![0.0, 0.02, 0.025, 0.03, 0.1];
+    let values = vec![
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ];
+    synthetic_gltf(&input, &[(times.clone(), values, "LINEAR")]);
+    let faithful = ["--method", "source", "--fps", "60", "-q"];
+    let (_, lossy) = resampled(&input, "grid-only", &faithful);
+    let (out, kept) = resampled(
+        &input,
+        "grid-and-keys",
+        &[&faithful[..], &["--keep-keys"]].concat(),
+    );
+    // On the grid alone the peak at 0.025 s is missed; with the keys, nothing is lost.
+    let missed = lossy["channels"][0]["baking_error"]["max"]
+        .as_f64()
+        .unwrap();
+    let met = kept["channels"][0]["baking_error"]["max"].as_f64().unwrap();
+    assert!(missed > 1.0, "{missed}");
+    assert!(met < 1e-5, "{met}");
+    assert_eq!(kept["options"]["keep_keys"], true);
+    assert_eq!(lossy["options"]["keep_keys"], false);
+    // Every key time is an output time, and every frame too.
+    let written = tracks(&dir.join("grid-and-keys.gltf"));
+    let out_times: Vec<f32> = written[0].times.iter().map(|&t| t as f32).collect();
+    for t in &times {
+        assert!(out_times.contains(t), "key {t} lost: {out_times:?}");
+    }
+    for k in 0..=6 {
+        let frame = (k as f64 / 60.0) as f32;
+        assert!(out_times.contains(&frame), "frame {k} lost: {out_times:?}");
+    }
+    assert!(out_times.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(
+        out["animations"][0]["samplers"][0]["interpolation"],
+        "LINEAR"
+    );
+}

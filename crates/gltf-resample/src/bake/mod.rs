@@ -56,6 +56,11 @@ pub fn sample_times_into(key_times: &[f64], rule: Rule, out: &mut Vec<f32>) {
     let du = match rule {
         Rule::Du(du) => du,
         Rule::Fps(fps) => return fps_times(key_times[0], key_times[key_times.len() - 1], fps, out),
+        Rule::FpsAndKeys(fps) => {
+            rule::grid_and_keys(key_times, fps, |t| out.push(t));
+            out.push(key_times[key_times.len() - 1] as f32);
+            return;
+        }
     };
     let bases = du_bases(du);
     crate::lanes::widest(

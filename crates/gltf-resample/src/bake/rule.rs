@@ -43,6 +43,9 @@ pub(crate) fn planned_samples(rule: Rule, keys: usize, first: f64, last: f64) ->
                 u64::MAX
             }
         }
+        Rule::FpsAndKeys(fps) => {
+            planned_samples(Rule::Fps(fps), keys, first, last).saturating_add(keys as u64)
+        }
     }
 }
 
@@ -60,6 +63,24 @@ pub enum Rule {
     /// (keys in between are not kept unless they fall on the grid). Each sample is the
     /// curve's value at its time as stored (rounded to f32), where a player reaches it.
     Fps(f64),
+    /// The frame grid of [`Rule::Fps`] and every key besides (`--fps F --keep-keys`): no
+    /// key is lost, and every frame is still a sample.
+    FpsAndKeys(f64),
+}
+
+impl Rule {
+    /// The frame rate, for the rules that sample by one.
+    pub fn frame_rate(self) -> Option<f64> {
+        match self {
+            Rule::Du(_) => None,
+            Rule::Fps(fps) | Rule::FpsAndKeys(fps) => Some(fps),
+        }
+    }
+
+    /// Whether every key is a sample.
+    pub fn keeps_keys(self) -> bool {
+        !matches!(self, Rule::Fps(_))
+    }
 }
 
 /// The basis at each interior parameter of a ΔU segment.
@@ -120,6 +141,38 @@ pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
             let mut place = FramePlace::new(times);
             frame_grid(times[0], times[n - 1], fps, |t32| place.visit(t32, visit));
             visit.key(n - 1, times[n - 1] as f32);
+        }
+        Rule::FpsAndKeys(fps) => {
+            let mut place = FramePlace::new(times);
+            grid_and_keys(times, fps, |t32| place.visit(t32, visit));
+            visit.key(n - 1, times[n - 1] as f32);
+        }
+    }
+}
+
+/// [`frame_grid`] and every key before the last, merged in order (a key on a grid point is
+/// one sample): a key's f32 time is its own, so the walk there visits the key.
+pub(super) fn grid_and_keys(times: &[f64], fps: f64, mut keep: impl FnMut(f32)) {
+    let n = times.len();
+    let mut next = 0;
+    let mut last = f32::NEG_INFINITY;
+    let mut emit = |t: f32, keep: &mut dyn FnMut(f32)| {
+        if t > last {
+            keep(t);
+            last = t;
+        }
+    };
+    frame_grid(times[0], times[n - 1], fps, |t32| {
+        while next < n - 1 && (times[next] as f32) <= t32 {
+            emit(times[next] as f32, &mut keep);
+            next += 1;
+        }
+        emit(t32, &mut keep);
+    });
+    let end32 = times[n - 1] as f32;
+    for &t in &times[next..n - 1] {
+        if (t as f32) < end32 {
+            emit(t as f32, &mut keep);
         }
     }
 }

@@ -374,6 +374,33 @@ fn channel_plot(full: &Track, options: &Options) -> Result<String> {
         .map_err(|e| crate::Error::new(crate::ErrorKind::Io(std::io::Error::other(e))))
 }
 
+/// `x` for people: three significant digits, as a plain decimal from 0.001 to 99 999
+/// (`0.0870`, `1.72`, `123`), in scientific notation beyond (`1.23e-5`).
+fn for_people(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor();
+    if (-3.0..5.0).contains(&magnitude) {
+        let decimals = (2.0 - magnitude).max(0.0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+/// `k` as an English ordinal: 1st, 2nd, 3rd, 4th, 11th, 12th, 13th, 21st, ...
+fn ordinal(k: usize) -> String {
+    let suffix = match (k % 10, k % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{k}{suffix}")
+}
+
 impl Comparison {
     /// The ranked tables, one per path and decimation.
     pub fn table(&self) -> String {
@@ -405,8 +432,13 @@ impl Comparison {
                 + 1;
             let _ = writeln!(
                 s,
-                "    {:>4} {:<12} {:>12.4e} {:>12.4e} {:>12.4e} {:>10.1}",
-                rank, r.method, r.error, r.rms_error, r.max_error, r.ns_per_sample
+                "    {:>4} {:<12} {:>12} {:>12} {:>12} {:>10.1}",
+                rank,
+                r.method,
+                for_people(r.error),
+                for_people(r.rms_error),
+                for_people(r.max_error),
+                r.ns_per_sample
             );
         }
         if !self.skipped.is_empty() {
@@ -448,18 +480,20 @@ impl Comparison {
                 .filter(|r| r.path == path && r.keep_every == k)
                 .collect();
             h.push_str(&format!(
-                "<h2>{path}, every {k}th key kept ({} channels, {})</h2><table><tr><th>rank</th><th>method</th>\
+                "<h2>{path}, every {} key kept ({} channels, {})</h2><table><tr><th>rank</th><th>method</th>\
                  <th>mean at dropped keys</th><th>rms</th><th>max</th><th>ns / sample</th></tr>",
-                rows[0].channels, rows[0].units
+                ordinal(k),
+                rows[0].channels,
+                rows[0].units
             ));
             for (i, r) in rows.iter().enumerate() {
                 h.push_str(&format!(
-                    "<tr><td>{}</td><td>{}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.1}</td></tr>",
+                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td></tr>",
                     i + 1,
                     r.method,
-                    r.error,
-                    r.rms_error,
-                    r.max_error,
+                    for_people(r.error),
+                    for_people(r.rms_error),
+                    for_people(r.max_error),
                     r.ns_per_sample
                 ));
             }
@@ -479,6 +513,26 @@ impl Comparison {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_and_ordinals_read_as_people_write_them() {
+        assert_eq!(for_people(8.6955e-2), "0.0870");
+        assert_eq!(for_people(1.7166), "1.72");
+        assert_eq!(for_people(123.4), "123");
+        assert_eq!(for_people(0.0012345), "0.00123");
+        assert_eq!(for_people(1.2345e-5), "1.23e-5");
+        assert_eq!(for_people(0.0), "0");
+        let names: Vec<String> = [1, 2, 3, 4, 11, 12, 13, 21, 22, 23, 101, 111]
+            .map(ordinal)
+            .to_vec();
+        assert_eq!(
+            names,
+            [
+                "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st", "22nd", "23rd",
+                "101st", "111th"
+            ]
+        );
+    }
 
     #[test]
     fn kept_indices_cover_the_ends() {

@@ -268,7 +268,7 @@ impl Schedule {
             Outcome::Ready(c) if c.interpolation == Interpolation::Step => TimesKey::Own(i),
             Outcome::Ready(c) => match options.rule {
                 Rule::Fps(_) => TimesKey::Span(c.first.to_bits(), c.last.to_bits()),
-                Rule::Du(_) => {
+                Rule::Du(_) | Rule::FpsAndKeys(_) => {
                     let l = &c.location;
                     TimesKey::Input(
                         asset.root.animations[l.animation].samplers[l.sampler]
@@ -362,12 +362,10 @@ impl Schedule {
                 method: options.method.name().to_string(),
                 du: match options.rule {
                     Rule::Du(du) => Some(du),
-                    Rule::Fps(_) => None,
+                    Rule::Fps(_) | Rule::FpsAndKeys(_) => None,
                 },
-                fps: match options.rule {
-                    Rule::Fps(fps) => Some(fps),
-                    Rule::Du(_) => None,
-                },
+                fps: options.rule.frame_rate(),
+                keep_keys: options.rule.keeps_keys(),
                 paths: options.paths.clone(),
                 ends: options.ends,
                 steps: options.steps,
@@ -600,7 +598,7 @@ impl Outcome {
                 bake::bake_step(&Input::from_track(track, Ends::Paper).keys).times
             }
             (_, Rule::Fps(fps)) => bake::frame_times(channel.first, channel.last, fps),
-            (track, Rule::Du(_)) => {
+            (track, Rule::Du(_) | Rule::FpsAndKeys(_)) => {
                 let track = track
                     .as_ref()
                     .expect("planning keeps the key times under ΔU");
@@ -623,7 +621,7 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
     if !options.paths.contains(&location.path) {
         return Ok(Outcome::Untouched);
     }
-    let keep_times = matches!(options.rule, Rule::Du(_));
+    let keep_times = options.rule.keeps_keys();
     let channel = match track::check(asset, location.clone(), keep_times) {
         Ok(channel) => channel,
         Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {

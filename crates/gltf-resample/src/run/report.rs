@@ -53,6 +53,8 @@ pub struct Settings {
     pub du: Option<f64>,
     /// Frames per second, or `null` when sampling by `du`.
     pub fps: Option<f64>,
+    /// Whether every key is a sample: always under `du`, with `--keep-keys` by `fps`.
+    pub keep_keys: bool,
     pub paths: Vec<TargetPath>,
     pub ends: Ends,
     pub steps: Steps,
@@ -251,6 +253,7 @@ impl Report {
         let o = &self.options;
         let step = match (o.du, o.fps) {
             (Some(du), _) => format!("ΔU {du}"),
+            (None, Some(fps)) if o.keep_keys => format!("{fps} fps and every key"),
             (None, Some(fps)) => format!("{fps} fps"),
             (None, None) => String::new(),
         };

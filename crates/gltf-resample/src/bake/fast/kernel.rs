@@ -352,7 +352,7 @@ pub fn bake_values(curve: &Curve<'_>, rule: Rule, stored: &[f64], times: &[f32],
 /// up to four components. (Under ΔU the vector kernels compute in f32; more components go
 /// through the curve's general evaluator.)
 pub fn bakes_exact(curve: &Curve<'_>, rule: Rule) -> bool {
-    matches!(rule, Rule::Fps(_)) && curve.dim() <= 4
+    rule.frame_rate().is_some() && curve.dim() <= 4
 }
 
 /// [`bake_values`] by frame rate, also writing into `exact` (`times.len() * dim` f64s) each
@@ -448,7 +448,7 @@ fn bake_into(
 fn bases_for(rule: Rule) -> Vec<Basis> {
     match rule {
         Rule::Du(du) => du_bases(du),
-        Rule::Fps(_) => Vec::new(),
+        Rule::Fps(_) | Rule::FpsAndKeys(_) => Vec::new(),
     }
 }
 
@@ -519,7 +519,7 @@ impl<'a> Fill<'a> {
                     signs: StoredSigns::new(curve, self.stored),
                     du: match self.rule {
                         Rule::Du(du) => du,
-                        Rule::Fps(_) => 0.0,
+                        Rule::Fps(_) | Rule::FpsAndKeys(_) => 0.0,
                     },
                 };
                 self.fill::<D, _>(&mut kernel, out, exact)
@@ -542,7 +542,7 @@ impl<'a> Fill<'a> {
         match self.rule {
             // (No exact values under ΔU: `bake_values_exact` does not ask.)
             Rule::Du(_) => self.fill_by_du(kernel, out),
-            Rule::Fps(_) => self.fill_by_frame_rate(kernel, out, exact),
+            Rule::Fps(_) | Rule::FpsAndKeys(_) => self.fill_by_frame_rate(kernel, out, exact),
         }
     }
 

@@ -74,9 +74,9 @@ pub(crate) fn du_times(key_times: &[f64], bases: &[Basis], out: &mut Vec<f32>) {
 /// ([`crate::lanes::widest`]) evaluates its samples with them too.
 #[inline(always)]
 pub(crate) fn walk_samples(key_times: &[f64], rule: Rule, samples: &[f32], visit: &mut impl Visit) {
-    let Rule::Fps(_) = rule else {
+    if rule.frame_rate().is_none() {
         return walk(key_times, rule, visit);
-    };
+    }
     // The last sample is the last key; every one before it is one `walk` took off the grid.
     let Some((&end32, grid)) = samples.split_last() else {
         return;
