@@ -267,26 +267,31 @@ fn a_long_output_name_that_fits_is_written() {
     assert_eq!(listing(&dir), [name]);
 }
 
+/// Starts baking every path of `input` by `source` at 120 fps into `out`, its stderr piped.
+fn start_big_bake(input: &Path, out: &Path) -> std::process::Child {
+    binary()
+        .args([
+            "resample",
+            s(input),
+            "-o",
+            s(out),
+            "--paths",
+            "all",
+            "--method",
+            "source",
+        ])
+        .args(["--fps", "120"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
 #[test]
 fn signals_end_the_run_cleanly_and_leave_nothing() {
     let dir = out_dir("hostile_signals");
     let input = big_asset(&dir, 3000);
     for (signal, code) in [("INT", 130), ("TERM", 143), ("HUP", 129), ("KILL", -1)] {
-        let out = dir.join("out.glb");
-        let child = binary()
-            .args([
-                "resample",
-                s(&input),
-                "-o",
-                s(&out),
-                "--paths",
-                "all",
-                "--fps",
-                "120",
-            ])
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let child = start_big_bake(&input, &dir.join("out.glb"));
         std::thread::sleep(Duration::from_millis(300));
         let sent = Command::new("kill")
             .args([&format!("-{signal}"), &child.id().to_string()])
@@ -312,21 +317,7 @@ fn a_mapped_input_cut_short_ends_in_one_error_line() {
     let dir = out_dir("hostile_truncated");
     let input = big_asset(&dir, 3000);
     let out = dir.join("out.glb");
-    let child = binary()
-        .args([
-            "resample",
-            s(&input),
-            "-o",
-            s(&out),
-            "--paths",
-            "all",
-            "--method",
-            "source",
-        ])
-        .args(["--fps", "120"])
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = start_big_bake(&input, &out);
     std::thread::sleep(Duration::from_millis(200));
     std::fs::OpenOptions::new()
         .write(true)

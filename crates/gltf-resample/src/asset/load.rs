@@ -661,42 +661,33 @@ fn check_index_widths(root: &Value) -> Result<()> {
 /// The place of the first index of 2^32 or more in `value`, below the members and elements
 /// `at` leads to (named only once one is found).
 fn find_wide_index<'a>(value: &'a Value, at: &mut Vec<PathStep<'a>>) -> Option<String> {
+    // Into `child` by `step`, where it may hold indices deeper down.
+    let descend = |step: PathStep<'a>, child: &'a Value, at: &mut Vec<PathStep<'a>>| {
+        if !(child.is_object() || child.is_array()) {
+            return None;
+        }
+        at.push(step);
+        let found = find_wide_index(child, at);
+        at.pop();
+        found
+    };
     match value {
-        Value::Object(members) => {
-            for (name, member) in members {
-                if name == "extras" {
-                    continue;
-                }
+        Value::Object(members) => members
+            .iter()
+            .filter(|(name, _)| *name != "extras")
+            .find_map(|(name, member)| {
                 if holds_indices(name) {
                     if let Some(tail) = wide_in(member) {
                         at.push(PathStep::Member(name));
                         return Some(format!("{}{tail}", place_of(at)));
                     }
                 }
-                if member.is_object() || member.is_array() {
-                    at.push(PathStep::Member(name));
-                    let found = find_wide_index(member, at);
-                    if found.is_some() {
-                        return found;
-                    }
-                    at.pop();
-                }
-            }
-            None
-        }
-        Value::Array(items) => {
-            for (i, item) in items.iter().enumerate() {
-                if item.is_object() || item.is_array() {
-                    at.push(PathStep::Element(i));
-                    let found = find_wide_index(item, at);
-                    if found.is_some() {
-                        return found;
-                    }
-                    at.pop();
-                }
-            }
-            None
-        }
+                descend(PathStep::Member(name), member, at)
+            }),
+        Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, item)| descend(PathStep::Element(i), item, at)),
         _ => None,
     }
 }
