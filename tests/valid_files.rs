@@ -129,30 +129,74 @@ fn optional_and_application_specific_fields_are_read() {
 }
 
 #[test]
-fn pointer_channels_are_carried_over_and_node_channels_resampled() {
+fn pointer_channels_to_nodes_are_resampled_and_the_others_carried_over() {
     let dir = out_dir("valid_pointer");
     let input = triangle(&dir, "pointer.gltf", |d| {
-        let pointer = serde_json::json!({"sampler": 0, "target": {"path": "pointer",
+        // Roughness keyed at the rotation's times: a copy of the times' accessor as output.
+        let times = d["animations"][0]["samplers"][0]["input"].clone();
+        let copy = d["accessors"][times.as_u64().unwrap() as usize].clone();
+        let accessors = d["accessors"].as_array_mut().unwrap();
+        accessors.push(copy);
+        let roughness = accessors.len() - 1;
+        d["animations"][0]["samplers"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({"input": times, "output": roughness}));
+        let node = serde_json::json!({"sampler": 0, "target": {"path": "pointer",
             "extensions": {"KHR_animation_pointer": {"pointer": "/nodes/0/rotation"}}}});
+        let material = serde_json::json!({"sampler": 1, "target": {"path": "pointer",
+            "extensions": {"KHR_animation_pointer":
+                {"pointer": "/materials/0/pbrMetallicRoughness/roughnessFactor"}}}});
         d["animations"][0]["channels"]
             .as_array_mut()
             .unwrap()
-            .push(pointer);
+            .extend([node, material]);
+        d["materials"] = serde_json::json!([{"pbrMetallicRoughness": {"roughnessFactor": 0.5}}]);
+        d["meshes"][0]["primitives"][0]["material"] = serde_json::json!(0);
         d["extensionsUsed"] = serde_json::json!(["KHR_animation_pointer"]);
     });
-    let (out, report) = resampled(&input, "pointer-out", &["--paths", "all", "-q"]);
-    assert_eq!(report["totals"]["channels_resampled"], 1);
-    let channels = out["animations"][0]["channels"].as_array().unwrap();
-    assert_eq!(channels.len(), 2);
+    let (out, report) = resampled(&input, "pointer-out", &["--paths", "rotation", "-q"]);
+    // The node channel and the pointer to the node's rotation, resampled; the report names
+    // the pointer.
+    let channels = report["channels"].as_array().unwrap();
+    assert_eq!(channels.len(), 2, "{channels:?}");
+    assert!(channels[0].get("pointer").is_none());
+    assert_eq!(channels[1]["pointer"], "/nodes/0/rotation");
+    assert_eq!(channels[1]["node"], 0);
+    assert_eq!(channels[0]["keys_out"], channels[1]["keys_out"]);
+    // The material's pointer is carried over, its sampler's data as it was.
+    let before = json_of(&input);
+    let out_channels = out["animations"][0]["channels"].as_array().unwrap();
+    assert_eq!(out_channels.len(), 3);
     assert_eq!(
-        channels[1]["target"],
-        json_of(&input)["animations"][0]["channels"][1]["target"]
+        out_channels[2]["target"],
+        before["animations"][0]["channels"][2]["target"]
     );
-    // Its sampler is the original one, with the original key count.
     let sampler =
-        &out["animations"][0]["samplers"][channels[1]["sampler"].as_u64().unwrap() as usize];
-    let input_keys = &out["accessors"][sampler["input"].as_u64().unwrap() as usize]["count"];
-    assert_eq!(input_keys, &json_of(&input)["accessors"][2]["count"]);
+        &out["animations"][0]["samplers"][out_channels[2]["sampler"].as_u64().unwrap() as usize];
+    let keys = &out["accessors"][sampler["output"].as_u64().unwrap() as usize]["count"];
+    assert_eq!(
+        keys,
+        &before["accessors"][before["accessors"].as_array().unwrap().len() - 1]["count"]
+    );
+    // `inspect` lists both, with their pointers.
+    let o = run(&["inspect", s(&input)]);
+    let listing = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        listing.contains("(KHR_animation_pointer /nodes/0/rotation)"),
+        "{listing}"
+    );
+    assert!(
+        listing.contains("KHR_animation_pointer /materials/0/pbrMetallicRoughness/roughnessFactor (carried over unchanged)"),
+        "{listing}"
+    );
+    // `--paths` applies to pointers to nodes as to node channels.
+    let (_, report) = resampled(
+        &input,
+        "translation-only",
+        &["--paths", "translation", "-q"],
+    );
+    assert_eq!(report["channels"].as_array().unwrap().len(), 0);
 }
 
 #[test]

@@ -20,11 +20,15 @@ pub fn listing(asset: &Asset) -> Result<String> {
         channel_count,
         asset.root.nodes.len()
     );
-    let locations: Vec<track::Location> = track::channels(asset).collect();
+    // Each animation's node channels (in document order, so each a run of the list).
+    let mut by_animation: Vec<Vec<track::Location>> = vec![Vec::new(); animations.len()];
+    for location in track::channels(asset) {
+        by_animation[location.animation].push(location);
+    }
     for (a, anim) in animations.iter().enumerate() {
-        let tracks = locations
+        let located = &by_animation[a];
+        let tracks = located
             .iter()
-            .filter(|l| l.animation == a)
             .map(|l| track::read(asset, l.clone()))
             .collect::<Result<Vec<_>>>()?;
         let start = tracks
@@ -43,6 +47,7 @@ pub fn listing(asset: &Asset) -> Result<String> {
         let _ = write!(s, "animation {a}{name}: {} channels", anim.channels.len());
         if tracks.is_empty() {
             let _ = writeln!(s);
+            list_other_channels(&mut s, asset, a, located);
             continue;
         }
         let _ = writeln!(s, ", {start:.3} s to {end:.3} s ({:.3} s)", end - start);
@@ -53,13 +58,18 @@ pub fn listing(asset: &Asset) -> Result<String> {
         );
         for t in &tracks {
             let l = &t.location;
+            let pointer = l
+                .pointer
+                .as_deref()
+                .map(|p| format!("  (KHR_animation_pointer {p})"))
+                .unwrap_or_default();
             let node = match &l.node_name {
                 Some(n) => format!("{} {n}", l.node),
                 None => l.node.to_string(),
             };
             let _ = writeln!(
                 s,
-                "  {:>3}  {:<24} {:<11} {:<11} {:>6} {:>9.3} {:>9.3}",
+                "  {:>3}  {:<24} {:<11} {:<11} {:>6} {:>9.3} {:>9.3}{pointer}",
                 l.channel,
                 node,
                 l.path.name(),
@@ -69,6 +79,26 @@ pub fn listing(asset: &Asset) -> Result<String> {
                 t.times[t.len() - 1]
             );
         }
+        list_other_channels(&mut s, asset, a, located);
     }
     Ok(crate::error::printable_lines(&s))
+}
+
+/// The channels of animation `a` that are not node channels (pointers to other properties,
+/// which a run carries over unchanged), one line each.
+fn list_other_channels(s: &mut String, asset: &Asset, a: usize, located: &[track::Location]) {
+    let count = asset.root.animations[a].channels.len();
+    let mut node_channel = vec![false; count];
+    for l in located {
+        node_channel[l.channel] = true;
+    }
+    for (c, _) in node_channel.iter().enumerate().filter(|(_, &node)| !node) {
+        let target = &asset.json["animations"][a]["channels"][c]["target"];
+        let pointer = &target["extensions"]["KHR_animation_pointer"]["pointer"];
+        let what = match pointer.as_str() {
+            Some(p) => format!("KHR_animation_pointer {p}"),
+            None => format!("path {}", target["path"]),
+        };
+        let _ = writeln!(s, "  {c:>3}  {what} (carried over unchanged)");
+    }
 }

@@ -436,6 +436,33 @@ pub(crate) fn is_pointer_channel(json: &Value, a: usize, c: usize) -> bool {
     target.get("node").is_none() || target["path"] == "pointer"
 }
 
+/// The node, property and pointer of a `KHR_animation_pointer` channel that targets a
+/// node's `translation`, `rotation`, `scale` or `weights` (`/nodes/3/rotation`): such a
+/// channel is resampled as a node channel. `None` for any other pointer.
+pub(crate) fn node_pointer(
+    json: &Value,
+    a: usize,
+    c: usize,
+) -> Option<(usize, &'static str, String)> {
+    let pointer = json["animations"][a]["channels"][c]["target"]["extensions"]
+        ["KHR_animation_pointer"]["pointer"]
+        .as_str()?;
+    let rest = pointer.strip_prefix("/nodes/")?;
+    let (index, property) = rest.split_once('/')?;
+    // A JSON pointer's index: digits, no leading zero.
+    if index.is_empty() || (index.len() > 1 && index.starts_with('0')) {
+        return None;
+    }
+    let node: usize = index.parse().ok()?;
+    if node >= json["nodes"].as_array().map_or(0, Vec::len) {
+        return None;
+    }
+    let property = ["translation", "rotation", "scale", "weights"]
+        .into_iter()
+        .find(|p| *p == property)?;
+    Some((node, property, pointer.to_string()))
+}
+
 /// Whether the typed validation's complaint at `path` is about something the specification
 /// allows and the typed reading does not know: a pointer channel's target (no node, path
 /// `pointer`), or an application-specific attribute (a name starting with `_`).
@@ -513,13 +540,19 @@ fn typed_view(json: &Value) -> Value {
     }
     let mut animations = list(&mut view, "animations");
     let mut pointers = false;
-    for animation in &mut animations {
+    for (a, animation) in animations.iter_mut().enumerate() {
         let channels = animation.get_mut("channels").and_then(Value::as_array_mut);
-        for channel in channels.into_iter().flatten() {
+        for (c, channel) in channels.into_iter().flatten().enumerate() {
             let target = channel.get_mut("target").and_then(Value::as_object_mut);
             if let Some(target) = target {
                 if !target.contains_key("node") {
-                    target.insert("node".into(), Value::from(0));
+                    // A node's property by pointer: that node and property.
+                    let (node, path) = match node_pointer(json, a, c) {
+                        Some((node, path, _)) => (node, Value::from(path)),
+                        None => (0, target.get("path").cloned().unwrap_or(Value::Null)),
+                    };
+                    target.insert("node".into(), Value::from(node));
+                    target.insert("path".into(), path);
                     pointers = true;
                 }
             }

@@ -104,6 +104,8 @@ pub struct Location {
     pub node: usize,
     pub node_name: Option<String>,
     pub path: TargetPath,
+    /// The `KHR_animation_pointer` the channel targets the node's property by, if it does.
+    pub pointer: Option<String>,
 }
 
 impl fmt::Display for Location {
@@ -203,10 +205,14 @@ impl Track {
 /// Where a channel sits, read from the (validated) document.
 pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<Location> {
     // A channel with no node (`KHR_animation_pointer`, or another extension's target) is
-    // not a node channel, whatever the typed view holds for it.
-    if crate::asset::load::is_pointer_channel(&asset.json, animation, channel) {
-        return None;
-    }
+    // not a node channel, whatever the typed view holds for it, unless its pointer names a
+    // node's translation, rotation, scale or weights (the typed view then holds those).
+    let pointer = if crate::asset::load::is_pointer_channel(&asset.json, animation, channel) {
+        let (_, _, pointer) = crate::asset::load::node_pointer(&asset.json, animation, channel)?;
+        Some(pointer)
+    } else {
+        None
+    };
     let anim = &asset.root.animations[animation];
     let ch = &anim.channels[channel];
     let Checked::Valid(property) = &ch.target.path else {
@@ -227,6 +233,7 @@ pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<
         node,
         node_name: asset.root.nodes[node].name.clone(),
         path,
+        pointer,
     })
 }
 

@@ -77,6 +77,9 @@ pub struct ChannelId {
     pub path: TargetPath,
     /// The sampler's interpolation in the input.
     pub source_interpolation: Interpolation,
+    /// The `KHR_animation_pointer` the channel names its target by, where it does.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pointer: Option<String>,
 }
 
 impl ChannelId {
@@ -90,6 +93,7 @@ impl ChannelId {
             node_name: location.node_name.clone(),
             path: location.path,
             source_interpolation: interpolation,
+            pointer: location.pointer.clone(),
         }
     }
 }
