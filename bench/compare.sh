@@ -9,9 +9,8 @@
 # renamed over the previous output), the least a run that leaves them durably on disk pays
 # on this machine's disk.
 # gltfpack does less than it is asked here: it clamps -af to 100 Hz and writes rotations as
-# 16-bit integers even with -noq (bench/RESULTS.md, the tenth session); the ratios compare
-# the commands as issue 5 sets them, and `ours-100` runs the issue's command at 100 fps,
-# the rate gltfpack really writes. `ours-nosync` runs it with `--no-sync`: leaving the
+# 16-bit integers even with -noq; the ratios compare the commands as written, and
+# `ours-100` runs ours at 100 fps, the rate gltfpack really writes. `ours-nosync` runs it with `--no-sync`: leaving the
 # output to the operating system to write back, as gltfpack leaves its own.
 # Needs gltfpack (Debian: apt-get install gltfpack).
 #
