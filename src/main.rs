@@ -49,6 +49,9 @@ enum Command {
     /// Reproduce the paper's experiments (Table 1, Figures 1-3) as docs/paper-notes.md reads
     /// them, printed beside the paper's own numbers.
     Paper(PaperArgs),
+    /// Measure what another tool did to an animation: B's channels against A's, played as
+    /// glTF plays them, over time (max and rms in each path's units).
+    Diff(DiffArgs),
     /// List the animations and channels of a glTF file.
     Inspect {
         /// A .gltf or .glb file.
@@ -157,6 +160,20 @@ struct CompareArgs {
     /// Write a self-contained HTML page (tables and plots) here.
     #[arg(long)]
     html: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct DiffArgs {
+    /// The original .gltf or .glb file.
+    a: PathBuf,
+    /// The file to measure against it.
+    b: PathBuf,
+    /// Animated properties to compare, comma-separated, or `all`.
+    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = parse_paths)]
+    paths: Vec<Vec<TargetPath>>,
+    /// Write every channel's row as JSON here (`-` for standard output).
+    #[arg(long)]
+    json: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -272,6 +289,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Curve(args) => curve(args),
         Command::Paper(args) => paper(args),
         Command::Compare(args) => compare(args),
+        Command::Diff(args) => diff(args),
         Command::Inspect { file } => {
             let asset = Asset::open(&file)?;
             print!(
@@ -552,4 +570,33 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
         .chain(read.iter().map(PathBuf::as_path))
         .collect();
     gltf_resample::write_all(&files, &inputs)
+}
+
+fn diff(args: DiffArgs) -> Result<(), Error> {
+    let mut paths: Vec<TargetPath> = args.paths.into_iter().flatten().collect();
+    paths.sort();
+    paths.dedup();
+    let (a, b) = (Asset::open(&args.a)?, Asset::open(&args.b)?);
+    let result = gltf_resample::diff(&a, &b, &paths)?;
+    match args.json.as_deref() {
+        Some(p) if p.as_os_str() == "-" => {
+            let stdout = std::io::stdout();
+            let mut lock = stdout.lock();
+            serde_json::to_writer_pretty(&mut lock, &result)
+                .map_err(std::io::Error::from)
+                .and_then(|()| writeln!(lock))
+                .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))?;
+        }
+        Some(p) => {
+            print!("{}", result.table());
+            let read: Vec<PathBuf> = [&a, &b].iter().flat_map(|x| x.external_files()).collect();
+            let inputs: Vec<&std::path::Path> = [args.a.as_path(), args.b.as_path()]
+                .into_iter()
+                .chain(read.iter().map(PathBuf::as_path))
+                .collect();
+            gltf_resample::write_all(&[OutputFile::json(p, &result)], &inputs)?;
+        }
+        None => print!("{}", result.table()),
+    }
+    Ok(())
 }

@@ -107,7 +107,7 @@ impl Error {
 
 impl fmt::Display for Error {
     /// `FILE: PLACE: WHAT` on one line: control characters from names and paths escaped,
-    /// and a message longer than [`MAX_PRINTED`] characters cut in the middle.
+    /// and a message longer than 600 characters cut in the middle.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut text = String::new();
         if let Some(file) = &self.file {
@@ -139,7 +139,7 @@ pub(crate) const MAX_PRINTED: usize = 600;
 
 /// `text` fit for one line of a terminal: control characters (newlines, escapes, carriage
 /// returns, ...) shown as escapes (`\n`, `\u{1b}`), so that nothing a file names can move
-/// the cursor, split a line or change colours; longer than [`MAX_PRINTED`] characters, cut
+/// the cursor, split a line or change colours; longer than 600 characters, cut
 /// in the middle, saying how much was left out.
 pub fn printable(text: &str) -> std::borrow::Cow<'_, str> {
     let long = text.len() > MAX_PRINTED && text.chars().count() > MAX_PRINTED;

@@ -61,6 +61,7 @@ pub use bake::{bake, sample_times, Rule, Samples};
 pub use curve::{Curve, Keys, Shape, Space};
 pub use error::{printable, Error, ErrorKind, Result};
 pub use measure::ErrorStats;
+pub use run::diff::{diff, Diff, DiffRow, DiffTotals};
 pub use run::files::{remove_temporary_files, write_all, Durability, OutputFile};
 pub use run::options::{Options, Steps};
 pub use run::plan::{container_for, plan, resample, resample_asset, resample_asset_into, Plan};

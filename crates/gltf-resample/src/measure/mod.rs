@@ -974,6 +974,50 @@ struct DensePiece<const D: usize> {
     playback: Playback<D>,
 }
 
+/// How far `curve` strays from `reference` between times `start` and `end`, in the units of
+/// `path`, where the two have keys of their own (another tool's output against its input,
+/// say). The interval is cut at every key of either, where each may bend; each piece is
+/// measured at [`SUBDIVISIONS`] + 1 points (Simpson's rule for the rms) and the largest
+/// refined by golden-section search, as [`deviation`] measures.
+pub(crate) fn between(
+    curve: &Curve<'_>,
+    reference: &Curve<'_>,
+    path: TargetPath,
+    start: f64,
+    end: f64,
+) -> ErrorStats {
+    let mut breaks: Vec<f64> = curve
+        .keys
+        .times
+        .iter()
+        .chain(reference.keys.times)
+        .copied()
+        .filter(|&t| t > start && t < end)
+        .chain([start, end])
+        .collect();
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    let dim = curve.dim();
+    let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
+    let mut err_sq = |t: f64| {
+        curve.eval(t, &mut a);
+        reference.eval(t, &mut b);
+        difference_squared(path, &a, &b)
+    };
+    let mut acc = Accumulator::default();
+    let mut candidates = Candidates::default();
+    for (i, piece) in breaks.windows(2).enumerate() {
+        let (t0, h) = (piece[0], piece[1] - piece[0]);
+        let (best, j) = acc.add_interval(h, SUBDIVISIONS, |u| err_sq(t0 + u * h));
+        candidates.offer(best, i, j);
+    }
+    refine_top(&mut acc, SUBDIVISIONS, candidates, |&i, u| {
+        let (t0, h) = (breaks[i], breaks[i + 1] - breaks[i]);
+        err_sq(t0 + u * h).sqrt()
+    });
+    acc.finish()
+}
+
 /// How far `curve` strays from `reference` (the source's own curve on the same keys), in
 /// the units of `path`.
 pub fn deviation(curve: &Curve<'_>, reference: &Curve<'_>, path: TargetPath) -> ErrorStats {

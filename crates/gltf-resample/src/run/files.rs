@@ -641,7 +641,7 @@ impl Drop for Staged {
 
 /// Writes every file, or none of them. None may be one of `inputs` (the files the command
 /// read), nor two the same file, nor an existing file that is not a regular one
-/// ([`check_outputs`]).
+/// (`check_outputs`).
 pub fn write_all(files: &[OutputFile], inputs: &[&Path]) -> Result<()> {
     let targets: Vec<&Path> = files.iter().map(|f| f.path.as_path()).collect();
     check_outputs(inputs, &targets)?;

@@ -2,6 +2,7 @@
 //! files committed atomically, the report, and batch mode over many files.
 
 pub(crate) mod batch;
+pub(crate) mod diff;
 pub(crate) mod files;
 pub(crate) mod options;
 pub(crate) mod plan;

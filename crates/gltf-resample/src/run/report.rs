@@ -182,7 +182,8 @@ pub struct Report {
     pub totals: Totals,
 }
 
-fn combine(parts: impl Iterator<Item = (ErrorStats, f64)>) -> ErrorStats {
+/// Errors of several channels combined: the largest max, the rms weighted by duration.
+pub(crate) fn combine(parts: impl Iterator<Item = (ErrorStats, f64)>) -> ErrorStats {
     let (mut max, mut sum_sq, mut duration) = (0.0f64, 0.0, 0.0);
     for (e, d) in parts {
         max = max.max(e.max);

@@ -1,0 +1,264 @@
+//! `diff A B`: what another tool (or a run of this one) did to an animation. Each node
+//! channel of A is matched with the channel of B that animates the same property of the
+//! same node in the same animation, both are played as the glTF specification plays them,
+//! and B is measured against A over the time both span: max and rms, in each path's units.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::asset::load::Asset;
+use crate::asset::track::{self, Interpolation, Location, TargetPath, Track};
+use crate::bake::SampleView;
+use crate::curve::methods::{Ends, Input, Method, SourceInterpolation};
+use crate::error::{printable_lines, Result};
+use crate::measure::{self, ErrorStats};
+use crate::run::report::{combine, units};
+
+/// One channel of A and its match in B.
+#[derive(Clone, Debug, Serialize)]
+pub struct DiffRow {
+    /// Index of the animation in A.
+    pub animation: usize,
+    /// Its name, if it has one.
+    pub animation_name: Option<String>,
+    /// Index of the channel in A's animation.
+    pub channel: usize,
+    /// Index of the target node in A.
+    pub node: usize,
+    /// Its name, if it has one.
+    pub node_name: Option<String>,
+    /// The animated property.
+    pub path: TargetPath,
+    /// Keys in A.
+    pub keys_a: usize,
+    /// Keys in B.
+    pub keys_b: usize,
+    /// A's sampler interpolation.
+    pub interpolation_a: Interpolation,
+    /// B's sampler interpolation.
+    pub interpolation_b: Interpolation,
+    /// The time both span, seconds: where they were compared.
+    pub start: f64,
+    /// The end of the time both span.
+    pub end: f64,
+    /// How much longer (positive) or shorter B's time range is than A's, seconds.
+    pub duration_difference: f64,
+    /// Units of the error.
+    pub units: &'static str,
+    /// B against A over `start..end`.
+    pub error: ErrorStats,
+    /// Whether the error is exact (both LINEAR over the same span) or sampled densely and
+    /// refined.
+    pub exact: bool,
+}
+
+/// Errors of all channels of one path: the largest max, and the rms weighted by duration.
+#[derive(Clone, Debug, Serialize)]
+pub struct DiffTotals {
+    /// Channels compared.
+    pub channels: usize,
+    /// Units of the error.
+    pub units: &'static str,
+    /// Combined.
+    pub error: ErrorStats,
+}
+
+/// What `diff` found.
+#[derive(Clone, Debug, Serialize)]
+pub struct Diff {
+    /// The two files.
+    pub a: String,
+    /// The file compared against A.
+    pub b: String,
+    /// One row per matched channel, in A's document order.
+    pub channels: Vec<DiffRow>,
+    /// A's channels with no match in B (and why), and B's left over.
+    pub unmatched: Vec<String>,
+    /// The errors combined per path.
+    pub by_path: BTreeMap<TargetPath, DiffTotals>,
+}
+
+/// Compares the node channels of `b` with those of `a` whose path is in `paths`.
+///
+/// Animations match by name where both have one, else by index; nodes the same way, so
+/// that a tool that renumbers nodes (gltfpack prunes them) is still followed.
+pub fn diff(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Diff> {
+    let b_channels: Vec<Location> = track::channels(b).collect();
+    let mut used = vec![false; b_channels.len()];
+    let mut rows = Vec::new();
+    let mut unmatched = Vec::new();
+    for location in track::channels(a).filter(|l| paths.contains(&l.path)) {
+        let found = b_channels
+            .iter()
+            .enumerate()
+            .find(|(i, other)| !used[*i] && same_target(a, &location, b, other));
+        let Some((i, other)) = found else {
+            unmatched.push(format!("{location}: no channel of B animates it"));
+            continue;
+        };
+        used[i] = true;
+        let ta = track::read(a, location.clone()).map_err(|e| e.in_file(&a.path))?;
+        let tb = track::read(b, other.clone()).map_err(|e| e.in_file(&b.path))?;
+        rows.push(compare(&ta, &tb)?);
+    }
+    for (other, _) in b_channels
+        .iter()
+        .zip(&used)
+        .filter(|(l, u)| !**u && paths.contains(&l.path))
+    {
+        unmatched.push(format!("B's {other}: no channel of A animates it"));
+    }
+    let mut by_path = BTreeMap::new();
+    for path in TargetPath::ALL {
+        let of_path: Vec<&DiffRow> = rows.iter().filter(|r| r.path == path).collect();
+        if of_path.is_empty() {
+            continue;
+        }
+        let error = combine(of_path.iter().map(|r| (r.error, r.end - r.start)));
+        by_path.insert(
+            path,
+            DiffTotals {
+                channels: of_path.len(),
+                units: units(path),
+                error,
+            },
+        );
+    }
+    Ok(Diff {
+        a: a.path.display().to_string(),
+        b: b.path.display().to_string(),
+        channels: rows,
+        unmatched,
+        by_path,
+    })
+}
+
+/// Whether `lb` in `b` animates what `la` animates in `a`.
+fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
+    let named_alike = |x: &Option<String>, y: &Option<String>, i: usize, j: usize| match (x, y) {
+        (Some(x), Some(y)) => x == y,
+        _ => i == j,
+    };
+    let (aa, ab) = (
+        &a.root.animations[la.animation],
+        &b.root.animations[lb.animation],
+    );
+    la.path == lb.path
+        && named_alike(&aa.name, &ab.name, la.animation, lb.animation)
+        && named_alike(&la.node_name, &lb.node_name, la.node, lb.node)
+}
+
+/// B's track against A's, over the time both span.
+fn compare(ta: &Track, tb: &Track) -> Result<DiffRow> {
+    let path = ta.location.path;
+    let input = |t| Input::from_track(t, Ends::Paper);
+    let (ia, ib) = (input(ta), input(tb));
+    let (ca, cb) = (SourceInterpolation.fit(&ia)?, SourceInterpolation.fit(&ib)?);
+    let (sa, ea) = (ta.times[0], ta.times[ta.len() - 1]);
+    let (sb, eb) = (tb.times[0], tb.times[tb.len() - 1]);
+    let (start, end) = (sa.max(sb), ea.min(eb));
+    let same_span = (sa as f32, ea as f32) == (sb as f32, eb as f32);
+    // B played as LINEAR over the same span: the exact measure of a bake, with B's keys as
+    // the samples.
+    let exact = same_span && tb.interpolation == Interpolation::Linear;
+    let error = if end <= start {
+        ErrorStats::default()
+    } else if exact {
+        let times: Vec<f32> = tb.times.iter().map(|&t| t as f32).collect();
+        let values: Vec<f32> = tb.values.iter().map(|&v| v as f32).collect();
+        let samples = SampleView {
+            times: &times,
+            values: &values,
+            dim: tb.dim,
+        };
+        measure::baking_error(&ca, samples, path, None)
+    } else {
+        measure::between(&cb, &ca, path, start, end)
+    };
+    let l = &ta.location;
+    Ok(DiffRow {
+        animation: l.animation,
+        animation_name: l.animation_name.clone(),
+        channel: l.channel,
+        node: l.node,
+        node_name: l.node_name.clone(),
+        path,
+        keys_a: ta.len(),
+        keys_b: tb.len(),
+        interpolation_a: ta.interpolation,
+        interpolation_b: tb.interpolation,
+        start,
+        end,
+        duration_difference: (eb - sb) - (ea - sa),
+        units: units(path),
+        error,
+        exact,
+    })
+}
+
+impl Diff {
+    /// A table for people: the channels B changes most, and the totals per path.
+    pub fn table(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{} -> {}: {} channels compared",
+            self.a,
+            self.b,
+            self.channels.len()
+        );
+        let mut rows: Vec<&DiffRow> = self.channels.iter().collect();
+        rows.sort_by(|x, y| y.error.max.total_cmp(&x.error.max));
+        let shown = rows.len().min(20);
+        if shown < rows.len() {
+            let _ = writeln!(s, "the {shown} that differ most:");
+        }
+        if shown > 0 {
+            let _ = writeln!(
+                s,
+                "  {:<24} {:<11} {:>11} {:>10} {:>10}  units",
+                "node", "path", "keys a>b", "max", "rms"
+            );
+        }
+        for r in &rows[..shown] {
+            let node = match &r.node_name {
+                Some(n) => format!("{} {n}", r.node),
+                None => r.node.to_string(),
+            };
+            let node: String = node.chars().take(24).collect();
+            let _ = writeln!(
+                s,
+                "  {node:<24} {:<11} {:>11} {:>10.3e} {:>10.3e}  {}",
+                r.path.name(),
+                format!("{}>{}", r.keys_a, r.keys_b),
+                r.error.max,
+                r.error.rms,
+                r.units
+            );
+        }
+        for (path, t) in &self.by_path {
+            let _ = writeln!(
+                s,
+                "{path}: {} channels, max {:.3e} rms {:.3e} ({})",
+                t.channels, t.error.max, t.error.rms, t.units
+            );
+        }
+        let longer = self
+            .channels
+            .iter()
+            .filter(|r| r.duration_difference.abs() > 1e-6)
+            .count();
+        if longer > 0 {
+            let _ = writeln!(
+                s,
+                "{longer} channels span another time range in B: compared over the time both span"
+            );
+        }
+        for u in &self.unmatched {
+            let _ = writeln!(s, "unmatched: {u}");
+        }
+        printable_lines(&s)
+    }
+}
