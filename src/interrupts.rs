@@ -74,9 +74,18 @@ fn take_ending_signals() {
 }
 
 /// SIGBUS: a mapped input lost pages the run then read. Only async-signal-safe calls: the
-/// library's lookup (atomic loads), `write` and `_exit`.
+/// library's lookup (atomic loads), `write`, `pause` and `_exit`.
 #[cfg(target_os = "linux")]
 extern "C" fn on_bus_error(_: libc::c_int, info: *mut libc::siginfo_t, _: *mut libc::c_void) {
+    // Several threads may read the lost pages at once: the first says so and ends the
+    // process, the others wait for that.
+    static REPORTING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    if REPORTING.swap(true, std::sync::atomic::Ordering::AcqRel) {
+        loop {
+            // SAFETY: pause only waits for a signal; async-signal-safe.
+            unsafe { libc::pause() };
+        }
+    }
     let mut line = [0u8; 512];
     // SAFETY: the kernel hands a valid siginfo_t to an SA_SIGINFO handler.
     let address = unsafe { (*info).si_addr() } as usize;

@@ -11,7 +11,9 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
 use gltf_resample::lab::series;
 use gltf_resample::methods::{self, Ends, Method};
-use gltf_resample::{Asset, Durability, Error, ErrorKind, OutputFile, Rule, Steps, TargetPath};
+use gltf_resample::{
+    Asset, Durability, Error, ErrorKind, OutputFile, Rule, Steps, TargetPath, Tolerance,
+};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -91,9 +93,16 @@ struct ResampleArgs {
     #[arg(long, value_parser = parse_fps, conflicts_with = "du")]
     fps: Option<f64>,
     /// With --fps: keep every original key besides the frame grid, so that no key is lost
-    /// and the bake is faithful (under --du every key is kept anyway).
+    /// and the bake is faithful (under --du every key is kept anyway, and with
+    /// --tolerance every original key stays among the keys written).
     #[arg(long)]
     keep_keys: bool,
+    /// Write only the fewest LINEAR keys (of those --du or --fps would take; anywhere when
+    /// neither is given) whose playback stays within these errors of the method's curve:
+    /// translation=X,rotation=DEG,scale=R,weights=W in the report's units; paths not named
+    /// take the defaults (1e-4, 0.1°, 1e-3, 1e-3).
+    #[arg(long, value_name = "SPEC", num_args = 0..=1, default_missing_value = "")]
+    tolerance: Option<String>,
     /// Animated properties to resample, comma-separated (translation, rotation, scale,
     /// weights) or `all`; other channels are carried over unchanged.
     #[arg(long, default_value = "translation", value_delimiter = ',', value_parser = parse_paths)]
@@ -326,9 +335,15 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
     let mut paths: Vec<TargetPath> = args.paths.into_iter().flatten().collect();
     paths.sort();
     paths.dedup();
+    let tolerance = args.tolerance.as_deref().map(|spec| {
+        Tolerance::parse(spec).unwrap_or_else(|e| usage_error(format!("--tolerance {e}")))
+    });
     let rule = match args.fps {
         Some(fps) if args.keep_keys => Rule::FpsAndKeys(fps),
         Some(fps) => Rule::Fps(fps),
+        // With a tolerance and no grid, keys may go anywhere: candidates every 1/16 of
+        // each segment.
+        None if tolerance.is_some() && args.du.is_none() => Rule::Du(1.0 / 16.0),
         None => Rule::Du(args.du.unwrap_or(0.1)),
     };
     let options = gltf_resample::Options {
@@ -340,12 +355,16 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         skip_invalid: args.skip_invalid,
         // The errors are only measured to be seen: in the table (not with --quiet, and
         // batch mode shows totals only) or in the report.
-        measure: args.report.is_some() || !(args.quiet || batch),
+        // With a tolerance, always: the measure proves it met.
+        measure: args.report.is_some() || !(args.quiet || batch) || args.tolerance.is_some(),
         durability: if args.no_sync {
             Durability::Unsynced
         } else {
             Durability::Synced
         },
+        keys_anywhere: tolerance.is_some() && args.du.is_none() && args.fps.is_none(),
+        tolerance,
+        keep_keys: args.keep_keys,
     };
     if batch {
         if args.report.as_deref() == Some(std::path::Path::new("-")) {
@@ -385,10 +404,35 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             skip.id.animation, skip.id.channel, skip.reason
         );
     }
+    warn_over_tolerance(&report);
     if !args.quiet {
         eprint!("{}", report.table());
     }
     Ok(())
+}
+
+/// One `warning:` line (even with --quiet) where the rule's grid kept a channel from
+/// meeting its tolerance: the keys could only lie on the grid.
+fn warn_over_tolerance(report: &gltf_resample::Report) {
+    let over: Vec<&gltf_resample::ChannelReport> = report
+        .channels
+        .iter()
+        .filter(|c| c.tolerance.is_some_and(|t| c.baking_error.max > t))
+        .collect();
+    if let Some(worst) = over
+        .iter()
+        .max_by(|a, b| a.baking_error.max.total_cmp(&b.baking_error.max))
+    {
+        eprintln!(
+            "warning: {} channels exceed --tolerance where the keys must lie on the grid \
+             (the largest error {:.3e} {} against {:.3e}); --keep-keys, or no --du or --fps, \
+             lets keys fall where they must",
+            over.len(),
+            worst.baking_error.max,
+            worst.units,
+            worst.tolerance.unwrap_or(0.0)
+        );
+    }
 }
 
 /// Batch mode: every file in parallel, a progress bar on a terminal, failures listed at the

@@ -23,6 +23,9 @@ fuzz_target!(|data: &[u8]| {
         skip_invalid: selector & 32 != 0,
         measure: selector & 64 == 0,
         durability: Durability::Synced,
+        tolerance: None,
+        keep_keys: false,
+        keys_anywhere: false,
     };
     // Streamed into sinks, not held: an input may ask for an output of gigabytes within
     // the tool's bounds on samples, which the CLI streams to disk in a few batches.

@@ -66,6 +66,7 @@ pub use run::files::{remove_temporary_files, write_all, Durability, OutputFile};
 pub use run::options::{Options, Steps};
 pub use run::plan::{container_for, plan, resample, resample_asset, resample_asset_into, Plan};
 pub use run::report::{ChannelId, ChannelReport, Report, SkippedChannel, Totals};
+pub use run::tolerance::Tolerance;
 
 /// The interpolation methods: each fits a [`Curve`] through a channel's keys.
 pub mod methods {

@@ -7,3 +7,4 @@ pub(crate) mod files;
 pub(crate) mod options;
 pub(crate) mod plan;
 pub(crate) mod report;
+pub(crate) mod tolerance;

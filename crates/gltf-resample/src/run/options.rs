@@ -4,6 +4,7 @@ use crate::asset::track::TargetPath;
 use crate::bake::Rule;
 use crate::curve::methods::{by_name, Ends, Method};
 use crate::run::files::Durability;
+use crate::run::tolerance::Tolerance;
 
 /// What to do with STEP channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -39,6 +40,14 @@ pub struct Options {
     /// Whether the outputs are on the disk before the run returns (`--no-sync`: left to
     /// the operating system).
     pub durability: Durability,
+    /// `--tolerance`: of the samples `rule` takes, only the fewest LINEAR keys whose
+    /// playback stays within these errors of the method's curve are written.
+    pub tolerance: Option<Tolerance>,
+    /// With a tolerance, keep every original key among those written (`--keep-keys`).
+    pub keep_keys: bool,
+    /// With a tolerance and no grid asked for: the keys may fall anywhere, so the rule's
+    /// candidates are halved wherever two neighbours are too far apart for the tolerance.
+    pub keys_anywhere: bool,
 }
 
 impl Default for Options {
@@ -54,6 +63,9 @@ impl Default for Options {
             skip_invalid: false,
             measure: true,
             durability: Durability::Synced,
+            tolerance: None,
+            keep_keys: false,
+            keys_anywhere: false,
         }
     }
 }

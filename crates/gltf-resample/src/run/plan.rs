@@ -28,6 +28,7 @@ use crate::run::options::{Options, Steps};
 use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
+use crate::run::tolerance::{choose_keys, piece_fits};
 
 /// A run laid out and checked, nothing sampled or written yet.
 pub struct Plan {
@@ -266,6 +267,8 @@ impl Schedule {
         // same key-time accessor. (STEP's baked times depend on its values: its own.)
         let key_of = |i: usize, p: &Outcome| match p {
             Outcome::Ready(c) if c.interpolation == Interpolation::Step => TimesKey::Own(i),
+            // Keys chosen by tolerance depend on the channel's values.
+            Outcome::Ready(_) if options.tolerance.is_some() => TimesKey::Own(i),
             Outcome::Ready(c) => match options.rule {
                 Rule::Fps(_) => TimesKey::Span(c.first.to_bits(), c.last.to_bits()),
                 Rule::Du(_) | Rule::FpsAndKeys(_) => {
@@ -285,11 +288,17 @@ impl Schedule {
             .enumerate()
             .map(|(i, p)| *first_of.entry(key_of(i, p)).or_insert(i))
             .collect();
-        let computed: Vec<Option<Vec<f32>>> = prepared
-            .par_iter()
-            .enumerate()
-            .map(|(i, p)| (source_of[i] == i).then(|| p.sample_times(options.rule)))
-            .collect();
+        let computed: Vec<Option<Vec<f32>>> = in_order(
+            prepared
+                .par_iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    (source_of[i] == i)
+                        .then(|| p.sample_times(asset, options))
+                        .transpose()
+                })
+                .collect(),
+        )?;
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
         let mut times: Vec<Vec<f32>> = Vec::new();
         let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
@@ -365,10 +374,14 @@ impl Schedule {
                     Rule::Fps(_) | Rule::FpsAndKeys(_) => None,
                 },
                 fps: options.rule.frame_rate(),
-                keep_keys: options.rule.keeps_keys(),
+                keep_keys: options.rule.keeps_keys()
+                    && (options.tolerance.is_none()
+                        || options.keep_keys
+                        || matches!(options.rule, Rule::FpsAndKeys(_))),
                 paths: options.paths.clone(),
                 ends: options.ends,
                 steps: options.steps,
+                tolerance: options.tolerance,
             },
             channels,
             skipped: self.skipped.clone(),
@@ -589,11 +602,17 @@ impl Outcome {
     }
 
     /// The times baking this channel will write.
-    fn sample_times(&self, rule: Rule) -> Vec<f32> {
+    fn sample_times(&self, asset: &Asset, options: &Options) -> Result<Vec<f32>> {
+        let rule = options.rule;
         let Outcome::Ready(channel) = self else {
-            return Vec::new();
+            return Ok(Vec::new());
         };
-        match (&channel.track, rule) {
+        if let Some(tolerance) = options.tolerance {
+            if channel.interpolation != Interpolation::Step {
+                return chosen_times(asset, channel, options, tolerance.of(channel.location.path));
+            }
+        }
+        Ok(match (&channel.track, rule) {
             (Some(track), _) if track.interpolation == Interpolation::Step => {
                 bake::bake_step(&Input::from_track(track, Ends::Paper).keys).times
             }
@@ -604,8 +623,84 @@ impl Outcome {
                     .expect("planning keeps the key times under ΔU");
                 bake::sample_times(&track.times, rule)
             }
-        }
+        })
     }
+}
+
+/// The times of the keys `--tolerance` keeps of `channel`: of the samples the rule takes,
+/// those [`choose_keys`] chooses against the method's curve (every original key among them
+/// with `--keep-keys`).
+fn chosen_times(
+    asset: &Asset,
+    channel: &CheckedChannel,
+    options: &Options,
+    tolerance: f64,
+) -> Result<Vec<f32>> {
+    let track = track::read_checked(asset, channel.location.clone())?;
+    let path = track.location.path;
+    with_curve(&track, options, |curve, _| {
+        let mut candidates = bake::sample_times(&track.times, options.rule);
+        let mut values = vec![0.0; candidates.len() * track.dim];
+        bake::bake_values(curve, options.rule, &track.values, &candidates, &mut values);
+        if options.keys_anywhere {
+            // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
+            for _ in 0..12 {
+                let mut finer = Vec::with_capacity(candidates.len());
+                for k in 0..candidates.len() - 1 {
+                    finer.push(candidates[k]);
+                    if !piece_fits(curve, path, &candidates, &values, k, k + 1, tolerance) {
+                        let mid = (f64::from(candidates[k]) + f64::from(candidates[k + 1])) / 2.0;
+                        let mid = mid as f32;
+                        if mid > candidates[k] && mid < candidates[k + 1] {
+                            finer.push(mid);
+                        }
+                    }
+                }
+                finer.push(candidates[candidates.len() - 1]);
+                if finer.len() == candidates.len() {
+                    break;
+                }
+                candidates = finer;
+                values = vec![0.0; candidates.len() * track.dim];
+                // At times of their own: walked as given.
+                let given = Rule::FpsAndKeys(1.0);
+                bake::bake_values(curve, given, &track.values, &candidates, &mut values);
+            }
+        }
+        let keep_keys = options.keep_keys || matches!(options.rule, Rule::FpsAndKeys(_));
+        let mut required = vec![false; candidates.len()];
+        if keep_keys {
+            let mut next = 0;
+            for (k, &t) in candidates.iter().enumerate() {
+                while next < track.len() && (track.times[next] as f32) < t {
+                    next += 1;
+                }
+                required[k] = next < track.len() && track.times[next] as f32 == t;
+            }
+        }
+        let kept = choose_keys(curve, path, &candidates, &values, &required, tolerance);
+        Ok(kept.into_iter().map(|k| candidates[k]).collect())
+    })
+}
+
+/// Fits `options`' method to `track` and hands `body` the curve and the end condition it
+/// was fitted with (`auto` resolved).
+fn with_curve<R>(
+    track: &Track,
+    options: &Options,
+    body: impl FnOnce(&Curve<'_>, Ends) -> Result<R>,
+) -> Result<R> {
+    let method = options.method;
+    let fitted = fitted_track(method, track);
+    // `auto` is decided by looking at every key: not for methods that have no ends to set.
+    let ends = if method.uses_ends() {
+        options.ends
+    } else {
+        Ends::Paper
+    };
+    let input = Input::from_track(&fitted, ends);
+    let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
+    body(&curve, input.ends)
 }
 
 /// How many samples baking `channel` by `rule` will write, at most.
@@ -729,6 +824,7 @@ fn bake_channel(
             ErrorStats::default()
         };
         let row = report_row(
+            options,
             &track,
             name,
             None,
@@ -739,59 +835,59 @@ fn bake_channel(
         return Ok((row, samples.values));
     }
     let method = options.method;
-    let fitted = fitted_track(method, &track);
-    // `auto` is decided by looking at every key: not for methods that have no ends to set.
-    let ends = if method.uses_ends() {
-        options.ends
+    // With a tolerance, the samples are the chosen keys, at times of their own.
+    let rule = if options.tolerance.is_some() {
+        Rule::FpsAndKeys(options.rule.frame_rate().unwrap_or(1.0))
     } else {
-        Ends::Paper
+        options.rule
     };
-    let input = Input::from_track(&fitted, ends);
-    let curve = method.fit(&input).map_err(|e| e.at(&track.location))?;
-    let mut values = recycled.take(times.len() * track.dim);
-    let path = track.location.path;
-    let baking_error = if options.measure {
-        bake_and_measure(&curve, options.rule, &track, times, &mut values)
-    } else {
-        crate::bake::bake_values(&curve, options.rule, &track.values, times, &mut values);
-        ErrorStats::default()
-    };
-    // A cubic may overshoot its keys past the largest f32 (keys near ±3.4e38); lines and
-    // slerp stay within their keys, so only Hermite curves are checked.
-    if matches!(curve.shape, Shape::Hermite { .. }) {
-        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-            let sample = k / track.dim;
-            return Err(Error::invalid(format!(
-                "method {}'s curve leaves the range of f32 at t = {} s (sample {sample}): \
-                 its values are too large to write",
-                method.name(),
-                times[sample]
-            ))
-            .at(&track.location));
+    with_curve(&track, options, |curve, ends| {
+        let mut values = recycled.take(times.len() * track.dim);
+        let path = track.location.path;
+        let baking_error = if options.measure {
+            bake_and_measure(curve, rule, &track, times, &mut values)
+        } else {
+            crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
+            ErrorStats::default()
+        };
+        // A cubic may overshoot its keys past the largest f32 (keys near ±3.4e38); lines and
+        // slerp stay within their keys, so only Hermite curves are checked.
+        if matches!(curve.shape, Shape::Hermite { .. }) {
+            if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+                let sample = k / track.dim;
+                return Err(Error::invalid(format!(
+                    "method {}'s curve leaves the range of f32 at t = {} s (sample {sample}): \
+                     its values are too large to write",
+                    method.name(),
+                    times[sample]
+                ))
+                .at(&track.location));
+            }
         }
-    }
-    let samples = SampleView {
-        times,
-        values: &values,
-        dim: track.dim,
-    };
-    // `source` is the reference itself.
-    let deviation = if method.name() == SourceInterpolation.name() || !options.measure {
-        ErrorStats::default()
-    } else {
-        let source = SourceInterpolation.fit(&Input::from_track(&track, Ends::Paper))?;
-        measure::deviation(&curve, &source, path)
-    };
-    let ends = method.uses_ends().then_some(input.ends);
-    let row = report_row(
-        &track,
-        method.name(),
-        ends,
-        samples.len(),
-        baking_error,
-        deviation,
-    );
-    Ok((row, values))
+        let samples = SampleView {
+            times,
+            values: &values,
+            dim: track.dim,
+        };
+        // `source` is the reference itself.
+        let deviation = if method.name() == SourceInterpolation.name() || !options.measure {
+            ErrorStats::default()
+        } else {
+            let source = SourceInterpolation.fit(&Input::from_track(&track, Ends::Paper))?;
+            measure::deviation(curve, &source, path)
+        };
+        let ends = method.uses_ends().then_some(ends);
+        let row = report_row(
+            options,
+            &track,
+            method.name(),
+            ends,
+            samples.len(),
+            baking_error,
+            deviation,
+        );
+        Ok((row, values))
+    })
 }
 
 /// Bakes `curve` into `values` at `times` and measures its baking error, reading the
@@ -849,6 +945,7 @@ const EXACT_KEPT: usize = 1 << 20;
 
 /// The report's row for a channel baked into `keys_out` samples, with its two errors.
 fn report_row(
+    options: &Options,
     track: &Track,
     method: &str,
     ends: Option<Ends>,
@@ -857,6 +954,7 @@ fn report_row(
     deviation: ErrorStats,
 ) -> ChannelReport {
     let path = track.location.path;
+    let tolerance = options.tolerance.map(|t| t.of(path));
     ChannelReport {
         id: ChannelId::new(&track.location, track.interpolation),
         method: method.to_string(),
@@ -868,6 +966,7 @@ fn report_row(
         units: report::units(path),
         baking_error,
         deviation_from_source: deviation,
+        tolerance,
     }
 }
 
@@ -943,6 +1042,9 @@ mod tests {
             skip_invalid: false,
             measure: true,
             durability: Durability::Synced,
+            tolerance: None,
+            keep_keys: false,
+            keys_anywhere: false,
         }
     }
 
@@ -989,7 +1091,11 @@ mod tests {
                 } else {
                     bake::sample_times(&whole.times, rule)
                 };
-                assert_eq!(outcome.sample_times(rule), expected, "{file}");
+                assert_eq!(
+                    outcome.sample_times(&asset, &options).unwrap(),
+                    expected,
+                    "{file}"
+                );
                 seen[if step {
                     0
                 } else if kept.is_some() {

@@ -58,6 +58,9 @@ pub struct Settings {
     pub paths: Vec<TargetPath>,
     pub ends: Ends,
     pub steps: Steps,
+    /// The `--tolerance` asked per path, where one was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<crate::run::tolerance::Tolerance>,
 }
 
 /// Which channel a row is about.
@@ -122,6 +125,9 @@ pub struct ChannelReport {
     pub baking_error: ErrorStats,
     /// The method's curve against the source's own playback, over time.
     pub deviation_from_source: ErrorStats,
+    /// The `--tolerance` asked of the channel's path, where one was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
 }
 
 /// A channel within `--paths` that was carried over unchanged, and why.

@@ -1,0 +1,226 @@
+//! `--tolerance`: the fewest LINEAR keys whose playback stays within a tolerance of the
+//! method's curve everywhere between them. Checked against playback written out here
+//! independently (lerp, and slerp by glTF's Appendix C with angles between quaternions),
+//! on a real asset and on curves built to be hard.
+
+mod common;
+
+use std::path::Path;
+
+use common::*;
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The value of LINEAR keys at `t` (slerp for 4 components), written out independently.
+fn play(times: &[f64], values: &[f64], dim: usize, t: f64) -> Vec<f64> {
+    let n = times.len();
+    let k = match times.iter().position(|&x| x > t) {
+        Some(0) => return values[..dim].to_vec(),
+        Some(k) => k - 1,
+        None => return values[(n - 1) * dim..].to_vec(),
+    };
+    let u = (t - times[k]) / (times[k + 1] - times[k]);
+    let (a, b) = (
+        &values[k * dim..(k + 1) * dim],
+        &values[(k + 1) * dim..(k + 2) * dim],
+    );
+    if dim != 4 {
+        return a.iter().zip(b).map(|(x, y)| x + (y - x) * u).collect();
+    }
+    let mut d: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+    let sign = if d < 0.0 { -1.0 } else { 1.0 };
+    d = d.abs().min(1.0);
+    let angle = d.acos();
+    let (w0, w1) = if angle < 1e-9 {
+        (1.0 - u, u)
+    } else {
+        (
+            ((1.0 - u) * angle).sin() / angle.sin(),
+            (u * angle).sin() / angle.sin(),
+        )
+    };
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| w0 * x + sign * w1 * y)
+        .collect()
+}
+
+/// The error between two values of a path, in the report's units.
+fn error(dim: usize, a: &[f64], b: &[f64]) -> f64 {
+    if dim == 4 {
+        let norm = |q: &[f64]| q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let d: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() / (norm(a) * norm(b));
+        2.0 * d.abs().min(1.0).acos().to_degrees()
+    } else {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+/// The largest error, over 40 points between every two keys of either, of `output`'s
+/// channels against `input`'s (LINEAR both), channel by channel.
+fn largest_errors(input: &Path, output: &Path) -> Vec<(usize, f64)> {
+    let (a, b) = (tracks(input), tracks(output));
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(&b)
+        .map(|(ta, tb)| {
+            let mut breaks: Vec<f64> = ta.times.iter().chain(&tb.times).copied().collect();
+            breaks.sort_by(f64::total_cmp);
+            let mut worst: f64 = 0.0;
+            for w in breaks.windows(2) {
+                for s in 0..=40 {
+                    let t = w[0] + (w[1] - w[0]) * f64::from(s) / 40.0;
+                    let (x, y) = (
+                        play(&ta.times, &ta.values, ta.dim, t),
+                        play(&tb.times, &tb.values, tb.dim, t),
+                    );
+                    worst = worst.max(error(ta.dim, &x, &y));
+                }
+            }
+            (ta.dim, worst)
+        })
+        .collect()
+}
+
+#[test]
+fn fox_baked_by_its_own_playback_stays_within_the_tolerance_in_fewer_keys() {
+    let dir = out_dir("tolerance_fox");
+    let out = dir.join("fox.glb");
+    let (_, report) = resample_reported(
+        &testdata("Fox.glb"),
+        &out,
+        &[
+            "--paths",
+            "all",
+            "--method",
+            "source",
+            "--tolerance",
+            "translation=0.01,rotation=0.1",
+            "-q",
+        ],
+    );
+    validate(&[&out]);
+    let totals = &report["totals"];
+    assert!(
+        totals["keys_out"].as_u64().unwrap() * 2 < totals["keys_in"].as_u64().unwrap(),
+        "{totals}"
+    );
+    for c in report["channels"].as_array().unwrap() {
+        let (e, t) = (
+            c["baking_error"]["max"].as_f64().unwrap(),
+            c["tolerance"].as_f64().unwrap(),
+        );
+        assert!(e <= t, "{c}");
+    }
+    // Independently: Fox's LINEAR keys against the written ones.
+    for (dim, worst) in largest_errors(&testdata("Fox.glb"), &out) {
+        let tolerance = if dim == 4 { 0.1 } else { 0.01 };
+        assert!(worst <= tolerance * 1.001, "{worst} over {tolerance}");
+    }
+}
+
+#[test]
+fn hard_curves_keep_their_keys_where_they_need_them() {
+    let dir = out_dir("tolerance_hard");
+    let input = dir.join("hard.gltf");
+    let n = 400;
+    let times: Vec<f32> = (0..n).map(|k| k as f32 / 30.0).collect();
+    let channel =
+        |f: &dyn Fn(f32) -> [f32; 3]| -> Vec<f32> { times.iter().flat_map(|&t| f(t)).collect() };
+    // A straight run, near-constant noise under the tolerance, and fast turns.
+    let straight = channel(&|t| [t, 2.0 * t, -t]);
+    let noise = channel(&|t| [1.0 + 1e-5 * (t * 977.0).sin(), 2.0, 3.0]);
+    let turns = channel(&|t| {
+        [
+            (t * 9.0).sin() * 5.0,
+            (t * 7.0).cos() * 5.0,
+            if (t * 3.0) as i32 % 2 == 0 { 0.0 } else { 4.0 },
+        ]
+    });
+    synthetic_gltf(
+        &input,
+        &[
+            (times.clone(), straight, "LINEAR"),
+            (times.clone(), noise, "LINEAR"),
+            (times.clone(), turns, "LINEAR"),
+        ],
+    );
+    let out = dir.join("hard-out.gltf");
+    let tolerance = "0.001";
+    let (_, report) = resample_reported(
+        &input,
+        &out,
+        &[
+            "--method",
+            "source",
+            "--tolerance",
+            &format!("translation={tolerance}"),
+            "-q",
+        ],
+    );
+    validate(&[&out]);
+    let keys: Vec<u64> = report["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["keys_out"].as_u64().unwrap())
+        .collect();
+    // A straight line and noise below the tolerance: their two ends; the turns: most keys.
+    assert_eq!(&keys[..2], &[2, 2], "{keys:?}");
+    assert!(keys[2] > 100, "{keys:?}");
+    for (_, worst) in largest_errors(&input, &out) {
+        assert!(worst <= 0.001 * 1.001, "{worst}");
+    }
+    // A smooth method's curve, keys anywhere: within the tolerance of that curve, as the
+    // report measures it, in fewer keys than a dense bake that strays further from it.
+    let (_, smooth) = resample_reported(
+        &input,
+        &dir.join("cm.glb"),
+        &["--method", "cm", "--tolerance", "translation=0.01", "-q"],
+    );
+    let (_, dense) =
+        resample_reported(&input, &dir.join("cm-dense.glb"), &["--method", "cm", "-q"]);
+    for c in smooth["channels"].as_array().unwrap() {
+        assert!(
+            c["baking_error"]["max"].as_f64().unwrap() <= c["tolerance"].as_f64().unwrap(),
+            "{c}"
+        );
+    }
+    let max = |r: &serde_json::Value| {
+        r["totals"]["by_path"]["translation"]["baking_error"]["max"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        max(&dense) > max(&smooth),
+        "{} {}",
+        max(&dense),
+        max(&smooth)
+    );
+    assert!(smooth["totals"]["keys_out"].as_u64() < dense["totals"]["keys_out"].as_u64());
+    // On a grid too coarse for the tolerance: a warning, with --quiet too.
+    let o = run(&[
+        "resample",
+        s(&input),
+        "-o",
+        s(&dir.join("grid.glb")),
+        "--method",
+        "cm",
+        "--fps",
+        "5",
+        "--tolerance",
+        "-q",
+    ]);
+    assert!(o.status.success());
+    assert!(
+        stderr(&o).starts_with("warning: ") && stderr(&o).contains("exceed --tolerance"),
+        "{}",
+        stderr(&o)
+    );
+}
