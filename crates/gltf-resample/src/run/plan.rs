@@ -354,9 +354,16 @@ impl Schedule {
         asset: &Asset,
         output: &FsPath,
         options: &Options,
-        channels: Vec<ChannelReport>,
+        mut channels: Vec<ChannelReport>,
     ) -> Report {
-        let totals = Totals::new(&channels, self.skipped.len(), self.untouched);
+        use crate::asset::sizes::{animation_bytes, channel_bytes};
+        for c in &mut channels {
+            c.bytes_in = channel_bytes(&asset.json, c.id.animation, c.id.channel);
+            c.bytes_out = channel_bytes(&self.layout.json, c.id.animation, c.id.channel);
+        }
+        let mut totals = Totals::new(&channels, self.skipped.len(), self.untouched);
+        totals.animation_bytes_in = animation_bytes(&asset.json);
+        totals.animation_bytes_out = animation_bytes(&self.layout.json);
         Report {
             tool: report::Tool::this(),
             input: FileSize {
@@ -967,6 +974,9 @@ fn report_row(
         baking_error,
         deviation_from_source: deviation,
         tolerance,
+        // Filled in by the report, which has the output's layout.
+        bytes_in: 0,
+        bytes_out: 0,
     }
 }
 

@@ -128,6 +128,11 @@ pub struct ChannelReport {
     /// The `--tolerance` asked of the channel's path, where one was.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
+    /// Bytes of the accessors the channel reads in the input (key times and values).
+    pub bytes_in: u64,
+    /// Bytes of those it reads in the output (a time accessor shared with other channels
+    /// counted with each).
+    pub bytes_out: u64,
 }
 
 /// A channel within `--paths` that was carried over unchanged, and why.
@@ -167,6 +172,10 @@ pub struct Totals {
     pub keys_out: usize,
     /// Errors by path.
     pub by_path: BTreeMap<TargetPath, PathTotals>,
+    /// Bytes of every accessor the input's animations read, each once.
+    pub animation_bytes_in: u64,
+    /// The same in the output.
+    pub animation_bytes_out: u64,
 }
 
 /// What a run did and what it cost: the JSON of `--report` (docs/report.md).
@@ -234,6 +243,8 @@ impl Totals {
             keys_in: channels.iter().map(|c| c.keys_in).sum(),
             keys_out: channels.iter().map(|c| c.keys_out).sum(),
             by_path,
+            animation_bytes_in: 0,
+            animation_bytes_out: 0,
         }
     }
 }
@@ -355,9 +366,11 @@ impl Report {
         }
         let _ = writeln!(
             s,
-            "size {} -> {}",
+            "size {} -> {}, animation data {} -> {}",
             human_bytes(self.input.bytes),
-            human_bytes(self.output.bytes)
+            human_bytes(self.output.bytes),
+            human_bytes(self.totals.animation_bytes_in),
+            human_bytes(self.totals.animation_bytes_out)
         );
         printable_lines(&s)
     }
