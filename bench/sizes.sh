@@ -3,8 +3,9 @@
 # default command (`gltfpack -i IN -o OUT`: 30 Hz, 16-bit rotations, constant tracks
 # dropped), measures what it did with `gltf-resample diff` (max per path against the
 # source's own playback), then bakes the source with `--method source --tolerance` at those
-# errors and prints both tools' animation bytes (the accessors the animations read) and
-# errors. Needs gltfpack (Debian: apt-get install gltfpack).
+# errors, rotations in 16 bits as gltfpack writes them (`--quantize`), and prints both
+# tools' animation bytes (the accessors the animations read) and errors.
+# Needs gltfpack (Debian: apt-get install gltfpack).
 #
 #   bash bench/sizes.sh
 set -euo pipefail
@@ -40,7 +41,7 @@ for input in testdata/Fox.glb testdata/SimpleSkin.gltf "$tmp/linear.glb" "$tmp/c
     printf '%-18s %s\n' "$name" "diff matched no channel of gltfpack's output (it renumbers unnamed nodes)"
     continue
   fi
-  "$bin" resample "$input" -o "$tmp/ours.glb" --paths all --method source --tolerance "$spec" \
+  "$bin" resample "$input" -o "$tmp/ours.glb" --paths all --method source --tolerance "$spec" --quantize \
     --report "$tmp/ours.json" -q --no-sync
   theirs=$(animation_bytes "$tmp/packed.glb")
   ours=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['totals']['animation_bytes_out'])" "$tmp/ours.json")

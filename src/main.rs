@@ -103,6 +103,11 @@ struct ResampleArgs {
     /// take the defaults (1e-4, 0.1°, 1e-3, 1e-3).
     #[arg(long, value_name = "SPEC", num_args = 0..=1, default_missing_value = "")]
     tolerance: Option<String>,
+    /// Write rotations as normalized 16-bit integers, as core glTF allows: half their bytes,
+    /// the rounding (under 0.004°) measured in the baking error and counted against
+    /// --tolerance.
+    #[arg(long)]
+    quantize: bool,
     /// Animated properties to resample, comma-separated (translation, rotation, scale,
     /// weights) or `all`; other channels are carried over unchanged.
     #[arg(long, default_value = "translation", value_delimiter = ',', value_parser = parse_paths)]
@@ -363,6 +368,7 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             Durability::Synced
         },
         keys_anywhere: tolerance.is_some() && args.du.is_none() && args.fps.is_none(),
+        quantize: args.quantize,
         tolerance,
         keep_keys: args.keep_keys,
     };

@@ -80,6 +80,30 @@ fn every_asset_plays_in_three_js_like_the_original_within_the_baking_error() {
 }
 
 #[test]
+fn compact_and_quantized_bakes_play_in_three_js_within_their_tolerance() {
+    // `--tolerance` keys, rotations as normalized 16-bit integers: three.js decodes them
+    // and plays the output within the reported baking error, which the tolerance bounds.
+    let dir = out_dir("playback_compact");
+    for asset in ["Fox.glb", "cubic_jitter.glb", "linear_jitter.glb"] {
+        let stem = asset.split('.').next().unwrap();
+        let output = dir.join(format!("{stem}-compact.glb"));
+        assert_plays_within_baking_error(&testdata(asset), &output, &["--tolerance", "--quantize"]);
+        let report = report(&std::path::PathBuf::from(format!(
+            "{}.report.json",
+            output.display()
+        )));
+        for c in report["channels"].as_array().unwrap() {
+            let (e, t) = (
+                c["baking_error"]["max"].as_f64().unwrap(),
+                c["tolerance"].as_f64().unwrap(),
+            );
+            assert!(e <= t, "{asset}: {c}");
+        }
+        assert_eq!(report["options"]["quantize"], true);
+    }
+}
+
+#[test]
 fn the_playback_check_fails_when_the_output_moves_differently() {
     // cm deviates from the LINEAR source by its deviation_from_source, which the baking
     // error does not cover: the check must notice.

@@ -26,6 +26,7 @@ fuzz_target!(|data: &[u8]| {
         tolerance: None,
         keep_keys: false,
         keys_anywhere: false,
+        quantize: selector & 128 != 0,
     };
     // Streamed into sinks, not held: an input may ask for an output of gigabytes within
     // the tool's bounds on samples, which the CLI streams to disk in a few batches.

@@ -33,6 +33,8 @@ pub(crate) struct BakedChannel {
     pub times: usize,
     /// Components per sample.
     pub dim: usize,
+    /// Written as normalized 16-bit integers (`--quantize`), not floats.
+    pub quantized: bool,
 }
 
 /// The container to write.
@@ -124,6 +126,31 @@ impl Layout {
 }
 
 const ZEROS: [u8; 16] = [0; 16];
+
+/// `v` as a normalized signed short: round(v · 32767), within [-32767, 32767].
+pub(crate) fn to_i16(v: f32) -> i16 {
+    (f64::from(v) * 32767.0).round().clamp(-32767.0, 32767.0) as i16
+}
+
+/// What a player reads back from [`to_i16`]: c / 32767, at least -1 (core glTF 3.11).
+pub(crate) fn from_i16(c: i16) -> f32 {
+    (f32::from(c) / 32767.0).max(-1.0)
+}
+
+/// Writes `values` as normalized signed shorts, little-endian, padded with zeros to a
+/// multiple of 4 bytes; returns the bytes written.
+pub(crate) fn write_i16s(out: &mut dyn Write, values: &[f32]) -> std::io::Result<usize> {
+    let mut block = [0u8; 4096];
+    for chunk in values.chunks(2048) {
+        for (b, &v) in block.chunks_exact_mut(2).zip(chunk) {
+            b.copy_from_slice(&to_i16(v).to_le_bytes());
+        }
+        out.write_all(&block[..2 * chunk.len()])?;
+    }
+    let padding = (2 * values.len()).next_multiple_of(4) - 2 * values.len();
+    out.write_all(&ZEROS[..padding])?;
+    Ok(2 * values.len() + padding)
+}
 
 /// Writes f32s little-endian; returns the bytes written.
 pub(crate) fn write_f32s(out: &mut dyn Write, values: &[f32]) -> std::io::Result<usize> {
@@ -491,12 +518,20 @@ pub(crate) fn build(
             TargetPath::Rotation => ("VEC4", t.len()),
             TargetPath::Weights => ("SCALAR", t.len() * b.dim),
         };
-        new_accessors.push(json!({
-            "bufferView": null, "byteOffset": new_len, "componentType": 5126,
+        // A normalized signed short is what core glTF allows for rotations besides floats.
+        let (component, size) = if b.quantized { (5122, 2) } else { (5126, 4) };
+        let mut accessor = json!({
+            "bufferView": null, "byteOffset": new_len, "componentType": component,
             "count": count, "type": ty,
-        }));
-        new_data.push((4 * t.len() * b.dim, Piece::Values(i)));
-        new_len += 4 * t.len() * b.dim;
+        });
+        if b.quantized {
+            accessor["normalized"] = json!(true);
+        }
+        new_accessors.push(accessor);
+        let bytes = size * t.len() * b.dim;
+        new_data.push((bytes, Piece::Values(i)));
+        // (Kept a multiple of 4, so that the float accessors after it stay aligned.)
+        new_len += bytes.next_multiple_of(4);
         let output = first_new + new_accessors.len() - 1;
         let sampler = &mut root["animations"][b.animation]["samplers"][sampler];
         sampler["input"] = json!(input);

@@ -45,6 +45,9 @@ pub struct Options {
     pub tolerance: Option<Tolerance>,
     /// With a tolerance, keep every original key among those written (`--keep-keys`).
     pub keep_keys: bool,
+    /// Rotations written as normalized 16-bit integers (`--quantize`), their rounding
+    /// measured in the baking error and, with a tolerance, counted against it.
+    pub quantize: bool,
     /// With a tolerance and no grid asked for: the keys may fall anywhere, so the rule's
     /// candidates are halved wherever two neighbours are too far apart for the tolerance.
     pub keys_anywhere: bool,
@@ -66,6 +69,7 @@ impl Default for Options {
             tolerance: None,
             keep_keys: false,
             keys_anywhere: false,
+            quantize: false,
         }
     }
 }

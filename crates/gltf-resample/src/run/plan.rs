@@ -331,6 +331,7 @@ impl Schedule {
                 path: p.location.path,
                 times: p.times,
                 dim: p.dim,
+                quantized: quantizes(options, p.location.path),
             })
             .collect();
         let layout = write::build(asset, &channels, &times, container)?;
@@ -389,6 +390,7 @@ impl Schedule {
                 ends: options.ends,
                 steps: options.steps,
                 tolerance: options.tolerance,
+                quantize: options.quantize,
             },
             channels,
             skipped: self.skipped.clone(),
@@ -569,7 +571,7 @@ fn stream(
         };
         let mut rows = Vec::with_capacity(plan.baked.len());
         let mut pending = std::collections::VecDeque::new();
-        let mut values = |_: usize, out: &mut dyn Write| -> Result<usize> {
+        let mut values = |i: usize, out: &mut dyn Write| -> Result<usize> {
             if pending.is_empty() {
                 let batch = next_batch()?;
                 for (row, v) in batch {
@@ -578,7 +580,12 @@ fn stream(
                 }
             }
             let v = pending.pop_front().expect("a batch holds a channel");
-            let written = write::write_f32s(out, &v).map_err(|e| Error::io(&asset.path, e));
+            let written = if quantizes(options, plan.baked[i].location.path) {
+                write::write_i16s(out, &v)
+            } else {
+                write::write_f32s(out, &v)
+            };
+            let written = written.map_err(|e| Error::io(&asset.path, e));
             recycled.give(v);
             written
         };
@@ -634,6 +641,19 @@ impl Outcome {
     }
 }
 
+/// Whether the values of a channel of `path` are written as normalized 16-bit integers:
+/// rotations under `--quantize` (their components lie in [-1, 1]).
+fn quantizes(options: &Options, path: track::TargetPath) -> bool {
+    options.quantize && path == track::TargetPath::Rotation
+}
+
+/// `values` rounded as [`write::write_i16s`] writes them: what a player reads back.
+fn quantize(values: &mut [f32]) {
+    for v in values {
+        *v = write::from_i16(write::to_i16(*v));
+    }
+}
+
 /// The times of the keys `--tolerance` keeps of `channel`: of the samples the rule takes,
 /// those [`choose_keys`] chooses against the method's curve (every original key among them
 /// with `--keep-keys`).
@@ -649,6 +669,10 @@ fn chosen_times(
         let mut candidates = bake::sample_times(&track.times, options.rule);
         let mut values = vec![0.0; candidates.len() * track.dim];
         bake::bake_values(curve, options.rule, &track.values, &candidates, &mut values);
+        let quantized = quantizes(options, path);
+        if quantized {
+            quantize(&mut values);
+        }
         if options.keys_anywhere {
             // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
             for _ in 0..12 {
@@ -672,6 +696,9 @@ fn chosen_times(
                 // At times of their own: walked as given.
                 let given = Rule::FpsAndKeys(1.0);
                 bake::bake_values(curve, given, &track.values, &candidates, &mut values);
+                if quantized {
+                    quantize(&mut values);
+                }
             }
         }
         let keep_keys = options.keep_keys || matches!(options.rule, Rule::FpsAndKeys(_));
@@ -851,7 +878,21 @@ fn bake_channel(
     with_curve(&track, options, |curve, ends| {
         let mut values = recycled.take(times.len() * track.dim);
         let path = track.location.path;
-        let baking_error = if options.measure {
+        let baking_error = if quantizes(options, track.location.path) {
+            // Measured against the values as a player reads them back.
+            crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
+            quantize(&mut values);
+            let samples = SampleView {
+                times,
+                values: &values,
+                dim: track.dim,
+            };
+            if options.measure {
+                measure::baking_error(curve, samples, track.location.path, None)
+            } else {
+                ErrorStats::default()
+            }
+        } else if options.measure {
             bake_and_measure(curve, rule, &track, times, &mut values)
         } else {
             crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
@@ -1055,6 +1096,7 @@ mod tests {
             tolerance: None,
             keep_keys: false,
             keys_anywhere: false,
+            quantize: false,
         }
     }
 

@@ -61,6 +61,9 @@ pub struct Settings {
     /// The `--tolerance` asked per path, where one was.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<crate::run::tolerance::Tolerance>,
+    /// Whether rotations were written as normalized 16-bit integers (`--quantize`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub quantize: bool,
 }
 
 /// Which channel a row is about.
