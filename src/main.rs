@@ -430,9 +430,9 @@ fn warn_over_tolerance(report: &gltf_resample::Report) {
         .max_by(|a, b| a.baking_error.max.total_cmp(&b.baking_error.max))
     {
         eprintln!(
-            "warning: {} channels exceed --tolerance where the keys must lie on the grid \
-             (the largest error {:.3e} {} against {:.3e}); --keep-keys, or no --du or --fps, \
-             lets keys fall where they must",
+            "warning: {} channels exceed --tolerance (the largest error {:.3e} {} against \
+             {:.3e}): on a grid too coarse for it, --keep-keys, or no --du or --fps, lets \
+             keys fall where they must",
             over.len(),
             worst.baking_error.max,
             worst.units,

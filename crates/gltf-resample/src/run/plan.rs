@@ -28,7 +28,7 @@ use crate::run::options::{Options, Steps};
 use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
-use crate::run::tolerance::{choose_keys, piece_fits};
+use crate::run::tolerance::{choose_keys, probes, Candidates};
 
 /// A run laid out and checked, nothing sampled or written yet.
 pub struct Plan {
@@ -665,21 +665,38 @@ fn chosen_times(
 ) -> Result<Vec<f32>> {
     let track = track::read_checked(asset, channel.location.clone())?;
     let path = track.location.path;
+    let quantized = quantizes(options, path);
     with_curve(&track, options, |curve, _| {
+        // The values at `times` as they will be written: baked, and rounded as written.
+        let values_at = |times: &[f32], rule: Rule| {
+            let mut values = vec![0.0; times.len() * track.dim];
+            bake::bake_values(curve, rule, &track.values, times, &mut values);
+            if quantized {
+                quantize(&mut values);
+            }
+            values
+        };
         let mut candidates = bake::sample_times(&track.times, options.rule);
-        let mut values = vec![0.0; candidates.len() * track.dim];
-        bake::bake_values(curve, options.rule, &track.values, &candidates, &mut values);
-        let quantized = quantizes(options, path);
-        if quantized {
-            quantize(&mut values);
-        }
+        // (By the frame-rate walk over the times as given, as the keys will be baked: the
+        // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
+        let given = Rule::FpsAndKeys(1.0);
+        let mut values = values_at(&candidates, given);
+        let (mut probe_times, mut probe_values) = probes(curve, &candidates);
         if options.keys_anywhere {
             // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
             for _ in 0..12 {
+                let checked = Candidates {
+                    path,
+                    dim: track.dim,
+                    times: &candidates,
+                    values: &values,
+                    probe_times: &probe_times,
+                    probe_values: &probe_values,
+                };
                 let mut finer = Vec::with_capacity(candidates.len());
                 for k in 0..candidates.len() - 1 {
                     finer.push(candidates[k]);
-                    if !piece_fits(curve, path, &candidates, &values, k, k + 1, tolerance) {
+                    if !checked.piece_fits(k, k + 1, tolerance) {
                         let mid = (f64::from(candidates[k]) + f64::from(candidates[k + 1])) / 2.0;
                         let mid = mid as f32;
                         if mid > candidates[k] && mid < candidates[k + 1] {
@@ -692,13 +709,8 @@ fn chosen_times(
                     break;
                 }
                 candidates = finer;
-                values = vec![0.0; candidates.len() * track.dim];
-                // At times of their own: walked as given.
-                let given = Rule::FpsAndKeys(1.0);
-                bake::bake_values(curve, given, &track.values, &candidates, &mut values);
-                if quantized {
-                    quantize(&mut values);
-                }
+                values = values_at(&candidates, given);
+                (probe_times, probe_values) = probes(curve, &candidates);
             }
         }
         let keep_keys = options.keep_keys || matches!(options.rule, Rule::FpsAndKeys(_));
@@ -712,7 +724,15 @@ fn chosen_times(
                 required[k] = next < track.len() && track.times[next] as f32 == t;
             }
         }
-        let kept = choose_keys(curve, path, &candidates, &values, &required, tolerance);
+        let checked = Candidates {
+            path,
+            dim: track.dim,
+            times: &candidates,
+            values: &values,
+            probe_times: &probe_times,
+            probe_values: &probe_values,
+        };
+        let kept = choose_keys(&checked, &required, tolerance);
         Ok(kept.into_iter().map(|k| candidates[k]).collect())
     })
 }

@@ -5,16 +5,17 @@
 //! The keys are chosen greedily: from each key, the farthest candidate whose lerp (slerp for
 //! rotations) from it stays within the tolerance, found by doubling the reach and then
 //! halving the gap to the first that does not, so that a channel of m candidates costs
-//! O(m log m) checks of pieces whose lengths sum to O(m log m) candidates. Each check is the
-//! dense measure of [`crate::measure::between`] (every key of the curve a break, 17 points a
-//! piece, the largest refined), held to [`MARGIN`] of the tolerance so that the values the
-//! bake then writes, within a few f32 ulps of those checked, stay within it; the report's
-//! `baking_error` then measures the written keys as it measures any bake.
+//! O(m log m) checks of pieces whose lengths sum to O(m log m) candidates. Each check compares
+//! the playback with the curve at every candidate inside the piece and at [`PROBES`] points
+//! of the curve inside every gap between candidates (computed once), held to [`MARGIN`] of
+//! the tolerance so that the values the bake then writes, within a few f32 ulps of those
+//! checked, stay within it; the report's `baking_error` then measures the written keys as
+//! it measures any bake, exactly where the curve is LINEAR.
 
 use serde::Serialize;
 
 use crate::asset::track::TargetPath;
-use crate::curve::{Curve, Keys, Shape};
+use crate::curve::Curve;
 
 /// The share of the tolerance a piece may use when keys are chosen.
 pub(crate) const MARGIN: f64 = 0.95;
@@ -89,54 +90,110 @@ impl Tolerance {
     }
 }
 
-/// Whether the playback (lerp, slerp for rotations) from candidate `i` to candidate `j` of
-/// `times` and `values` (`dim` a candidate) stays within [`MARGIN`] of `tolerance` of
-/// `curve` between them.
-pub(crate) fn piece_fits(
-    curve: &Curve<'_>,
-    path: TargetPath,
-    times: &[f32],
-    values: &[f32],
-    i: usize,
-    j: usize,
-    tolerance: f64,
-) -> bool {
+/// Points of `curve` inside each gap between two candidates, where the playback between
+/// chosen keys is checked besides the candidates themselves: [`PROBES`] a gap, at equal
+/// steps of its time.
+pub(crate) const PROBES: usize = 3;
+
+/// The curve at [`PROBES`] points inside every gap of `times`: their times and values
+/// (`dim` each), gap after gap.
+pub(crate) fn probes(curve: &Curve<'_>, times: &[f32]) -> (Vec<f64>, Vec<f64>) {
     let dim = curve.dim();
-    let (ti, tj) = (f64::from(times[i]), f64::from(times[j]));
-    let piece_times = [ti, tj];
-    let piece_values: Vec<f64> = values[i * dim..(i + 1) * dim]
-        .iter()
-        .chain(&values[j * dim..(j + 1) * dim])
-        .map(|&v| f64::from(v))
-        .collect();
-    let keys = Keys {
-        times: &piece_times,
-        values: &piece_values,
-        dim,
-        space: curve.keys.space,
-    };
-    let playback = Curve::new(keys, Shape::Linear);
-    crate::measure::between(curve, &playback, path, ti, tj).max <= MARGIN * tolerance
+    let gaps = times.len().saturating_sub(1);
+    let (mut at, mut values) = (
+        Vec::with_capacity(gaps * PROBES),
+        vec![0.0; gaps * PROBES * dim],
+    );
+    let mut seg = 0;
+    for (g, gap) in times.windows(2).enumerate() {
+        let (t0, t1) = (f64::from(gap[0]), f64::from(gap[1]));
+        for p in 0..PROBES {
+            let t = t0 + (t1 - t0) * (p + 1) as f64 / (PROBES + 1) as f64;
+            let k = g * PROBES + p;
+            let keys = curve.keys.times;
+            while seg + 2 < keys.len() && keys[seg + 1] <= t {
+                seg += 1;
+            }
+            curve.eval_near(seg, t, &mut values[k * dim..(k + 1) * dim]);
+            at.push(t);
+        }
+    }
+    (at, values)
 }
 
-/// The candidates to keep, as indices into `times` (increasing, the first and the last
-/// always among them): the fewest the greedy choice finds such that the playback between
-/// each two stays within `tolerance` of `curve`, measured in the units of `path`.
-/// `values` holds `dim` values a candidate (the curve's, as baked); `required[k]` marks a
-/// candidate that must be kept (an original key, with `--keep-keys`).
+/// The candidates of a channel and the curve between them, as the key choice reads them.
+pub(crate) struct Candidates<'a> {
+    /// The curve's path (the units of the tolerance) and its space (slerp for rotations).
+    pub path: TargetPath,
+    pub dim: usize,
+    pub times: &'a [f32],
+    /// `dim` values a candidate: the curve's, as they will be written.
+    pub values: &'a [f32],
+    /// [`probes`] of the curve.
+    pub probe_times: &'a [f64],
+    pub probe_values: &'a [f64],
+}
+
+impl Candidates<'_> {
+    /// Whether the playback (lerp, slerp for rotations) from candidate `i` to candidate `j`
+    /// stays within [`MARGIN`] of `tolerance` of the curve at every candidate and probe
+    /// between them.
+    pub(crate) fn piece_fits(&self, i: usize, j: usize, tolerance: f64) -> bool {
+        let dim = self.dim;
+        let value = |k: usize| -> Vec<f64> {
+            self.values[k * dim..(k + 1) * dim]
+                .iter()
+                .map(|&v| f64::from(v))
+                .collect()
+        };
+        let (a, b) = (value(i), value(j));
+        let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
+        let mut played = vec![0.0; dim];
+        let play = |t: f64, played: &mut Vec<f64>| {
+            let u = ((t - ti) / (tj - ti)).clamp(0.0, 1.0);
+            if self.path == TargetPath::Rotation {
+                crate::curve::slerp(&a, &b, u, played);
+            } else {
+                for c in 0..dim {
+                    played[c] = a[c] + (b[c] - a[c]) * u;
+                }
+            }
+        };
+        let limit = MARGIN * tolerance;
+        for k in i..j {
+            if k > i {
+                play(f64::from(self.times[k]), &mut played);
+                if crate::measure::difference(self.path, &played, &value(k)) > limit {
+                    return false;
+                }
+            }
+            for p in 0..PROBES {
+                let q = k * PROBES + p;
+                play(self.probe_times[q], &mut played);
+                let on = &self.probe_values[q * dim..(q + 1) * dim];
+                if crate::measure::difference(self.path, &played, on) > limit {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+/// The candidates to keep, as indices (increasing, the first and the last always among
+/// them): the fewest the greedy choice finds such that the playback between each two
+/// stays within `tolerance` of the curve. `required[k]` marks a candidate that must be
+/// kept (an original key, with `--keep-keys`).
 pub(crate) fn choose_keys(
-    curve: &Curve<'_>,
-    path: TargetPath,
-    times: &[f32],
-    values: &[f32],
+    candidates: &Candidates<'_>,
     required: &[bool],
     tolerance: f64,
 ) -> Vec<usize> {
-    let m = times.len();
+    let m = candidates.times.len();
     if m <= 2 {
         return (0..m).collect();
     }
-    let fits = |i: usize, j: usize| piece_fits(curve, path, times, values, i, j, tolerance);
+    let fits = |i: usize, j: usize| candidates.piece_fits(i, j, tolerance);
     // The first required candidate after each one (or the last).
     let mut next_required = vec![m - 1; m];
     for k in (0..m - 1).rev() {
@@ -183,7 +240,7 @@ pub(crate) fn choose_keys(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::curve::Space;
+    use crate::curve::{Keys, Shape, Space};
 
     #[test]
     fn specs_set_the_paths_they_name() {
@@ -222,14 +279,16 @@ mod tests {
         );
         let values: Vec<f32> = key_values.iter().map(|&v| v as f32).collect();
         let tolerance = 1e-3;
-        let kept = choose_keys(
-            &curve,
-            TargetPath::Weights,
-            &times,
-            &values,
-            &vec![false; n],
-            tolerance,
-        );
+        let (probe_times, probe_values) = probes(&curve, &times);
+        let candidates = Candidates {
+            path: TargetPath::Weights,
+            dim: 1,
+            times: &times,
+            values: &values,
+            probe_times: &probe_times,
+            probe_values: &probe_values,
+        };
+        let kept = choose_keys(&candidates, &vec![false; n], tolerance);
         assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
         // sin'' <= 1: a chord of length h strays h²/8 at most, so about 20 / sqrt(8e-3)
         // ≈ 224 keys at the least; greedy on a grid of 0.01 s needs a few more.
@@ -259,14 +318,7 @@ mod tests {
         // Required candidates are kept.
         let mut required = vec![false; n];
         required[777] = true;
-        let kept = choose_keys(
-            &curve,
-            TargetPath::Weights,
-            &times,
-            &values,
-            &required,
-            tolerance,
-        );
+        let kept = choose_keys(&candidates, &required, tolerance);
         assert!(kept.contains(&777));
     }
 }
