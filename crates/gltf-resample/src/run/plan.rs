@@ -681,18 +681,11 @@ fn chosen_times(
         // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
         let given = Rule::FpsAndKeys(1.0);
         let mut values = values_at(&candidates, given);
-        let (mut probe_times, mut probe_values) = probes(curve, &candidates);
+        let mut probed = probes(curve, &candidates);
         if options.keys_anywhere {
             // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
             for _ in 0..12 {
-                let checked = Candidates {
-                    path,
-                    dim: track.dim,
-                    times: &candidates,
-                    values: &values,
-                    probe_times: &probe_times,
-                    probe_values: &probe_values,
-                };
+                let checked = Candidates::new(path, track.dim, &candidates, &values, &probed);
                 let mut finer = Vec::with_capacity(candidates.len());
                 for k in 0..candidates.len() - 1 {
                     finer.push(candidates[k]);
@@ -710,7 +703,7 @@ fn chosen_times(
                 }
                 candidates = finer;
                 values = values_at(&candidates, given);
-                (probe_times, probe_values) = probes(curve, &candidates);
+                probed = probes(curve, &candidates);
             }
         }
         let keep_keys = options.keep_keys || matches!(options.rule, Rule::FpsAndKeys(_));
@@ -724,14 +717,7 @@ fn chosen_times(
                 required[k] = next < track.len() && track.times[next] as f32 == t;
             }
         }
-        let checked = Candidates {
-            path,
-            dim: track.dim,
-            times: &candidates,
-            values: &values,
-            probe_times: &probe_times,
-            probe_values: &probe_values,
-        };
+        let checked = Candidates::new(path, track.dim, &candidates, &values, &probed);
         let kept = choose_keys(&checked, &required, tolerance);
         Ok(kept.into_iter().map(|k| candidates[k]).collect())
     })

@@ -134,7 +134,25 @@ pub(crate) struct Candidates<'a> {
     pub probe_values: &'a [f64],
 }
 
-impl Candidates<'_> {
+impl<'a> Candidates<'a> {
+    /// The candidates of a channel of `path`, `dim` values each, with the curve's `probes`.
+    pub(crate) fn new(
+        path: TargetPath,
+        dim: usize,
+        times: &'a [f32],
+        values: &'a [f32],
+        probes: &'a (Vec<f64>, Vec<f64>),
+    ) -> Self {
+        Candidates {
+            path,
+            dim,
+            times,
+            values,
+            probe_times: &probes.0,
+            probe_values: &probes.1,
+        }
+    }
+
     /// Whether the playback (lerp, slerp for rotations) from candidate `i` to candidate `j`
     /// stays within [`MARGIN`] of `tolerance` of the curve at every candidate and probe
     /// between them.
