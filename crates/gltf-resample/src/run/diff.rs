@@ -13,29 +13,18 @@ use crate::bake::SampleView;
 use crate::curve::methods::{Ends, Input, Method, SourceInterpolation};
 use crate::error::{printable_lines, Result};
 use crate::measure::{self, ErrorStats};
-use crate::run::report::{combine, units};
+use crate::run::report::{combine, units, ChannelId};
 
 /// One channel of A and its match in B.
 #[derive(Clone, Debug, Serialize)]
 pub struct DiffRow {
-    /// Index of the animation in A.
-    pub animation: usize,
-    /// Its name, if it has one.
-    pub animation_name: Option<String>,
-    /// Index of the channel in A's animation.
-    pub channel: usize,
-    /// Index of the target node in A.
-    pub node: usize,
-    /// Its name, if it has one.
-    pub node_name: Option<String>,
-    /// The animated property.
-    pub path: TargetPath,
+    /// Which channel of A (its interpolation is A's).
+    #[serde(flatten)]
+    pub id: ChannelId,
     /// Keys in A.
     pub keys_a: usize,
     /// Keys in B.
     pub keys_b: usize,
-    /// A's sampler interpolation.
-    pub interpolation_a: Interpolation,
     /// B's sampler interpolation.
     pub interpolation_b: Interpolation,
     /// The time both span, seconds: where they were compared.
@@ -111,7 +100,7 @@ pub fn diff(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Diff> {
     }
     let mut by_path = BTreeMap::new();
     for path in TargetPath::ALL {
-        let of_path: Vec<&DiffRow> = rows.iter().filter(|r| r.path == path).collect();
+        let of_path: Vec<&DiffRow> = rows.iter().filter(|r| r.id.path == path).collect();
         if of_path.is_empty() {
             continue;
         }
@@ -176,17 +165,10 @@ fn compare(ta: &Track, tb: &Track) -> Result<DiffRow> {
     } else {
         measure::between(&cb, &ca, path, start, end)
     };
-    let l = &ta.location;
     Ok(DiffRow {
-        animation: l.animation,
-        animation_name: l.animation_name.clone(),
-        channel: l.channel,
-        node: l.node,
-        node_name: l.node_name.clone(),
-        path,
+        id: ChannelId::new(&ta.location, ta.interpolation),
         keys_a: ta.len(),
         keys_b: tb.len(),
-        interpolation_a: ta.interpolation,
         interpolation_b: tb.interpolation,
         start,
         end,
@@ -223,15 +205,15 @@ impl Diff {
             );
         }
         for r in &rows[..shown] {
-            let node = match &r.node_name {
-                Some(n) => format!("{} {n}", r.node),
-                None => r.node.to_string(),
+            let node = match &r.id.node_name {
+                Some(n) => format!("{} {n}", r.id.node),
+                None => r.id.node.to_string(),
             };
             let node: String = node.chars().take(24).collect();
             let _ = writeln!(
                 s,
                 "  {node:<24} {:<11} {:>11} {:>10.3e} {:>10.3e}  {}",
-                r.path.name(),
+                r.id.path.name(),
                 format!("{}>{}", r.keys_a, r.keys_b),
                 r.error.max,
                 r.error.rms,

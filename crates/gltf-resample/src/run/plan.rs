@@ -1031,7 +1031,6 @@ fn report_row(
 mod tests {
     use super::*;
     use crate::asset::track::TargetPath;
-    use crate::run::files::Durability;
 
     #[test]
     fn containers_by_extension() {
@@ -1094,15 +1093,8 @@ mod tests {
             method: crate::curve::methods::by_name(method).unwrap(),
             rule,
             paths: TargetPath::ALL.to_vec(),
-            ends: Ends::Auto,
             steps: Steps::Bake,
-            skip_invalid: false,
-            measure: true,
-            durability: Durability::Synced,
-            tolerance: None,
-            keep_keys: false,
-            keys_anywhere: false,
-            quantize: false,
+            ..Options::default()
         }
     }
 
