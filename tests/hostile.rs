@@ -150,40 +150,23 @@ fn every_output_is_checked_before_any_is_written() {
     let out = dir.join("o.glb");
     let folder = dir.join("a-folder");
     std::fs::create_dir(&folder).unwrap();
-    fails_with(
-        &[
-            "resample",
-            s(&testdata("Fox.glb")),
-            "-o",
-            s(&out),
-            "--report",
-            s(&folder),
-        ],
-        "is not a regular file",
-    );
-    assert!(
-        !out.exists(),
-        "the output was renamed into place before the report failed"
-    );
-    // A symlink to a device is not replaced: neither written through nor swapped for a file.
+    // A symlink to a device is not replaced either: neither written through nor swapped for
+    // a file.
     let device_link = dir.join("to-null");
     symlink("/dev/null", &device_link).unwrap();
-    fails_with(
-        &[
-            "resample",
-            s(&testdata("Fox.glb")),
-            "-o",
-            s(&out),
-            "--report",
-            s(&device_link),
-        ],
-        "is not a regular file",
-    );
+    let fox = testdata("Fox.glb");
+    for report in [&folder, &device_link] {
+        let args = ["resample", s(&fox), "-o", s(&out), "--report", s(report)];
+        fails_with(&args, "is not a regular file");
+        assert!(
+            !out.exists(),
+            "the output was renamed into place before the report failed"
+        );
+    }
     assert!(std::fs::symlink_metadata(&device_link)
         .unwrap()
         .file_type()
         .is_symlink());
-    assert!(!out.exists());
     assert_eq!(listing(&dir), ["a-folder", "to-null"]);
 }
 

@@ -524,47 +524,36 @@ fn typed_view(json: &Value) -> Value {
     let mut view = json.clone();
     drop_extras(&mut view);
     // (`get_mut`, not indexing, which would add the member as `null` where it is absent.)
-    let list = |view: &mut Value, key: &str| -> Vec<Value> {
-        view.get_mut(key)
-            .and_then(Value::as_array_mut)
-            .map(std::mem::take)
-            .unwrap_or_default()
-    };
-    let mut scenes = list(&mut view, "scenes");
-    for scene in &mut scenes {
-        if let Some(scene) = scene.as_object_mut() {
-            scene
-                .entry("nodes")
-                .or_insert_with(|| Value::Array(Vec::new()));
-        }
+    let scenes = view.get_mut("scenes").and_then(Value::as_array_mut);
+    for scene in scenes
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_object_mut)
+    {
+        scene
+            .entry("nodes")
+            .or_insert_with(|| Value::Array(Vec::new()));
     }
-    let mut animations = list(&mut view, "animations");
     let mut pointers = false;
-    for (a, animation) in animations.iter_mut().enumerate() {
+    let animations = view.get_mut("animations").and_then(Value::as_array_mut);
+    for (a, animation) in animations.into_iter().flatten().enumerate() {
         let channels = animation.get_mut("channels").and_then(Value::as_array_mut);
         for (c, channel) in channels.into_iter().flatten().enumerate() {
             let target = channel.get_mut("target").and_then(Value::as_object_mut);
-            if let Some(target) = target {
-                if !target.contains_key("node") {
-                    // A node's property by pointer: that node and property.
-                    let (node, path) = match node_pointer(json, a, c) {
-                        Some((node, path, _)) => (node, Value::from(path)),
-                        None => (0, target.get("path").cloned().unwrap_or(Value::Null)),
-                    };
+            let Some(target) = target.filter(|t| !t.contains_key("node")) else {
+                continue;
+            };
+            // A node's property by pointer: that node and property; any other, node 0.
+            match node_pointer(json, a, c) {
+                Some((node, path, _)) => {
                     target.insert("node".into(), Value::from(node));
-                    target.insert("path".into(), path);
-                    pointers = true;
+                    target.insert("path".into(), Value::from(path));
+                }
+                None => {
+                    target.insert("node".into(), Value::from(0));
                 }
             }
-        }
-    }
-    for (key, items) in [("scenes", scenes), ("animations", animations)] {
-        // Put back where one was taken (a member that is not a list was left as it was).
-        if let Some(member) = view
-            .get_mut(key)
-            .filter(|m| m.as_array().is_some_and(Vec::is_empty))
-        {
-            *member = Value::Array(items);
+            pointers = true;
         }
     }
     if pointers {

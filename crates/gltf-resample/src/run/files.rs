@@ -316,62 +316,47 @@ impl Staged {
     pub fn commit(mut self) -> Result<()> {
         let mut synced = Vec::new();
         for (target, file) in std::mem::take(&mut self.finished) {
-            synced.push((
-                target.clone(),
-                file.finish().map_err(|e| Error::io(&target, e))?,
-            ));
+            let file = file.finish().map_err(|e| Error::io(&target, e))?;
+            synced.push((target, file));
         }
-        let files = std::mem::take(&mut self.files);
-        let _locks = lock_folders(files.iter().map(|(target, _)| target.as_path()))?;
-        // Every file named first, so that no rename waits on a failure to name another.
-        let mut named: Vec<(&Path, PathBuf)> = Vec::with_capacity(files.len());
-        let remove_named = |named: &[(&Path, PathBuf)]| {
-            temporaries::while_held(|names| {
-                for (_, name) in named {
-                    let _ = std::fs::remove_file(name);
-                    temporaries::forget_in(names, name);
-                }
-            })
-        };
-        for (target, temp) in &files {
-            let name = match temp {
-                TempName::Named(name) => Ok(name.clone()),
-                TempName::Anonymous => match synced.iter().find(|(t, _)| t == target) {
-                    Some((_, file)) => link_anonymous(file, target),
-                    None => Err(std::io::Error::other("written but never finished")),
-                },
+        let _locks = lock_folders(self.files.iter().map(|(target, _)| target.as_path()))?;
+        // Every nameless file named first, so that no rename waits on a failure to name
+        // another. Named, it is a temporary like the others: removed on drop.
+        for (target, temp) in &mut self.files {
+            if let TempName::Anonymous = temp {
+                let file = synced
+                    .iter()
+                    .find(|(t, _)| t == target)
+                    .map(|(_, file)| file)
+                    .ok_or_else(|| std::io::Error::other("written but never finished"));
+                let name = file.and_then(|file| link_anonymous(file, target));
+                *temp = TempName::Named(name.map_err(|e| Error::io(target, e))?);
+            }
+        }
+        let mut renamed = Vec::with_capacity(self.files.len());
+        let mut pending = std::mem::take(&mut self.files).into_iter();
+        while let Some((target, temp)) = pending.next() {
+            let TempName::Named(name) = &temp else {
+                unreachable!("every file was named above")
             };
-            match name {
-                Ok(name) => named.push((target, name)),
-                Err(e) => {
-                    remove_named(&named);
-                    let unnamed = files.iter().filter_map(|(t, temp)| match temp {
-                        TempName::Named(name) if !named.iter().any(|(n, _)| n == t) => {
-                            Some((t.as_path(), name.clone()))
-                        }
-                        _ => None,
-                    });
-                    remove_named(&unnamed.collect::<Vec<_>>());
-                    return Err(Error::io(target, e));
-                }
-            }
-        }
-        for (i, (target, name)) in named.iter().enumerate() {
-            let renamed = temporaries::while_held(|names| {
-                let renamed = std::fs::rename(name, target);
-                if renamed.is_ok() {
+            let moved = temporaries::while_held(|names| {
+                let moved = std::fs::rename(name, &target);
+                if moved.is_ok() {
                     temporaries::forget_in(names, name);
                 }
-                renamed
+                moved
             });
-            if let Err(e) = renamed {
-                remove_named(&named[i..]);
-                return Err(Error::io(target, e));
+            if let Err(e) = moved {
+                // This one and those after it stay temporaries, removed on drop.
+                let error = Error::io(&target, e);
+                self.files = std::iter::once((target, temp)).chain(pending).collect();
+                return Err(error);
             }
+            renamed.push(target);
         }
         if self.durability == Durability::Synced {
             let mut syncs = FolderSyncs::default();
-            for (target, _) in &files {
+            for target in &renamed {
                 syncs.sync(target, false)?;
             }
         }

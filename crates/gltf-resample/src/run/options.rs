@@ -53,6 +53,17 @@ pub struct Options {
     pub keys_anywhere: bool,
 }
 
+impl Options {
+    /// Whether every original key is among the keys written: always where the rule takes
+    /// every key and no tolerance chooses among them, else where `--keep-keys` asks.
+    pub fn keeps_every_key(&self) -> bool {
+        match self.tolerance {
+            None => self.rule.keeps_keys(),
+            Some(_) => self.keep_keys || matches!(self.rule, Rule::FpsAndKeys(_)),
+        }
+    }
+}
+
 impl Default for Options {
     /// The command line's defaults: `cm` at ΔU 0.1 on translation channels, `--ends auto`,
     /// STEP channels kept, both errors measured, the outputs synced.

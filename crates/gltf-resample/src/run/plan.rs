@@ -382,10 +382,7 @@ impl Schedule {
                     Rule::Fps(_) | Rule::FpsAndKeys(_) => None,
                 },
                 fps: options.rule.frame_rate(),
-                keep_keys: options.rule.keeps_keys()
-                    && (options.tolerance.is_none()
-                        || options.keep_keys
-                        || matches!(options.rule, Rule::FpsAndKeys(_))),
+                keep_keys: options.keeps_every_key(),
                 paths: options.paths.clone(),
                 ends: options.ends,
                 steps: options.steps,
@@ -706,9 +703,8 @@ fn chosen_times(
                 probed = probes(curve, &candidates);
             }
         }
-        let keep_keys = options.keep_keys || matches!(options.rule, Rule::FpsAndKeys(_));
         let mut required = vec![false; candidates.len()];
-        if keep_keys {
+        if options.keeps_every_key() {
             let mut next = 0;
             for (k, &t) in candidates.iter().enumerate() {
                 while next < track.len() && (track.times[next] as f32) < t {
