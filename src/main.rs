@@ -54,6 +54,10 @@ enum Command {
     /// Measure what another tool did to an animation: B's channels against A's, played as
     /// glTF plays them, over time (max and rms in each path's units).
     Diff(DiffArgs),
+    /// Write one self-contained HTML page that plays A and B side by side in three.js, with
+    /// B's error against A over time, the channels ranked by error and the run's figures.
+    #[command(after_help = EXAMPLES)]
+    View(ViewArgs),
     /// List the animations and channels of a glTF file.
     Inspect {
         /// A .gltf or .glb file.
@@ -188,6 +192,28 @@ struct DiffArgs {
     /// Write every channel's row as JSON here (`-` for standard output).
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Write the page of `view` for A and B here.
+    #[arg(long)]
+    html: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    /// The original .gltf or .glb file.
+    a: PathBuf,
+    /// The file to play beside it and measure against it (a resampled output, another
+    /// tool's result).
+    b: Option<PathBuf>,
+    /// The page to write.
+    #[arg(long, short)]
+    output: PathBuf,
+    /// Animated properties whose error is shown, comma-separated, or `all`.
+    #[arg(long, default_value = "all", value_delimiter = ',', value_parser = parse_paths)]
+    paths: Vec<Vec<TargetPath>>,
+    /// The JSON report of the run that made B (`resample --report`), for the header's
+    /// method, step, tolerance, keys and bytes.
+    #[arg(long)]
+    report: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -304,6 +330,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Paper(args) => paper(args),
         Command::Compare(args) => compare(args),
         Command::Diff(args) => diff(args),
+        Command::View(args) => view(args),
         Command::Inspect { file } => {
             let asset = Asset::open(&file)?;
             print!(
@@ -337,9 +364,7 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             args.output
         ));
     }
-    let mut paths: Vec<TargetPath> = args.paths.into_iter().flatten().collect();
-    paths.sort();
-    paths.dedup();
+    let paths = flat_paths(args.paths);
     let tolerance = args.tolerance.as_deref().map(|spec| {
         Tolerance::parse(spec).unwrap_or_else(|e| usage_error(format!("--tolerance {e}")))
     });
@@ -587,9 +612,7 @@ fn paper(args: PaperArgs) -> Result<(), Error> {
 
 fn compare(args: CompareArgs) -> Result<(), Error> {
     use gltf_resample::lab::compare;
-    let mut paths: Vec<TargetPath> = args.paths.into_iter().flatten().collect();
-    paths.sort();
-    paths.dedup();
+    let paths = flat_paths(args.paths);
     let methods: Vec<&'static dyn Method> = if args.methods.is_empty() {
         methods::REGISTRY.to_vec()
     } else {
@@ -615,38 +638,111 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
             bytes: result.html().into_bytes(),
         });
     }
-    let read = asset.external_files();
-    let inputs: Vec<&std::path::Path> = std::iter::once(args.file.as_path())
-        .chain(read.iter().map(PathBuf::as_path))
-        .collect();
-    gltf_resample::write_all(&files, &inputs)
+    write_beside(&files, &[&asset], &[])
 }
 
 fn diff(args: DiffArgs) -> Result<(), Error> {
-    let mut paths: Vec<TargetPath> = args.paths.into_iter().flatten().collect();
-    paths.sort();
-    paths.dedup();
+    let paths = flat_paths(args.paths);
     let (a, b) = (Asset::open(&args.a)?, Asset::open(&args.b)?);
     let result = gltf_resample::diff(&a, &b, &paths)?;
-    match args.json.as_deref() {
-        Some(p) if p.as_os_str() == "-" => {
-            let stdout = std::io::stdout();
-            let mut lock = stdout.lock();
-            serde_json::to_writer_pretty(&mut lock, &result)
-                .map_err(std::io::Error::from)
-                .and_then(|()| writeln!(lock))
-                .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))?;
-        }
-        Some(p) => {
-            print!("{}", result.table());
-            let read: Vec<PathBuf> = [&a, &b].iter().flat_map(|x| x.external_files()).collect();
-            let inputs: Vec<&std::path::Path> = [args.a.as_path(), args.b.as_path()]
-                .into_iter()
-                .chain(read.iter().map(PathBuf::as_path))
-                .collect();
-            gltf_resample::write_all(&[OutputFile::json(p, &result)], &inputs)?;
-        }
-        None => print!("{}", result.table()),
+    let to_stdout = args.json.as_deref().is_some_and(|p| p.as_os_str() == "-");
+    if to_stdout {
+        let stdout = std::io::stdout();
+        let mut lock = stdout.lock();
+        serde_json::to_writer_pretty(&mut lock, &result)
+            .map_err(std::io::Error::from)
+            .and_then(|()| writeln!(lock))
+            .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))?;
+    } else {
+        print!("{}", result.table());
     }
+    let mut files = Vec::new();
+    if let Some(p) = args.json.as_deref().filter(|_| !to_stdout) {
+        files.push(OutputFile::json(p, &result));
+    }
+    if let Some(p) = &args.html {
+        files.push(view_page(&a, Some(&b), &paths, None, p)?);
+    }
+    write_beside(&files, &[&a, &b], &[])
+}
+
+fn view(args: ViewArgs) -> Result<(), Error> {
+    let a = Asset::open(&args.a)?;
+    let b = args.b.as_deref().map(Asset::open).transpose()?;
+    let report = match &args.report {
+        Some(path) => {
+            let text = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+            let value: serde_json::Value = serde_json::from_slice(&text).map_err(|e| {
+                Error::new(ErrorKind::Invalid(format!("not a JSON report: {e}"))).in_file(path)
+            })?;
+            Some(value)
+        }
+        None => None,
+    };
+    let paths = flat_paths(args.paths);
+    let page = view_page(&a, b.as_ref(), &paths, report.as_ref(), &args.output)?;
+    let assets: Vec<&Asset> = std::iter::once(&a).chain(b.as_ref()).collect();
+    let report: Vec<&std::path::Path> = args.report.iter().map(PathBuf::as_path).collect();
+    let files = [page];
+    write_beside(&files, &assets, &report)?;
+    eprintln!(
+        "{}: {} ({:.1} MB)",
+        gltf_resample::printable(&args.output.display().to_string()),
+        if b.is_some() {
+            "A and B side by side"
+        } else {
+            "A"
+        },
+        files[0].bytes.len() as f64 / 1e6
+    );
     Ok(())
+}
+
+/// The `view` page for `a` (and `b`) as a file to write to `path`, with a warning on
+/// standard error where it is large enough to be slow in a browser.
+fn view_page(
+    a: &Asset,
+    b: Option<&Asset>,
+    paths: &[TargetPath],
+    report: Option<&serde_json::Value>,
+    path: &std::path::Path,
+) -> Result<OutputFile, Error> {
+    let page = gltf_resample::Page::new(a, b, paths, report)?;
+    if page.is_large() {
+        eprintln!(
+            "warning: {}: the page is {} MiB; browsers take a while to open a page above {} MiB",
+            gltf_resample::printable(&path.display().to_string()),
+            page.html.len() >> 20,
+            gltf_resample::Page::WARN_BYTES >> 20
+        );
+    }
+    Ok(OutputFile {
+        path: path.to_path_buf(),
+        bytes: page.html.into_bytes(),
+    })
+}
+
+/// `--paths` as given (a list of lists), sorted and each once.
+fn flat_paths(paths: Vec<Vec<TargetPath>>) -> Vec<TargetPath> {
+    let mut paths: Vec<TargetPath> = paths.into_iter().flatten().collect();
+    paths.sort();
+    paths.dedup();
+    paths
+}
+
+/// Writes `files`, none of which may be one of the files `assets` were read from, nor one
+/// of `also_read`.
+fn write_beside(
+    files: &[OutputFile],
+    assets: &[&Asset],
+    also_read: &[&std::path::Path],
+) -> Result<(), Error> {
+    let read: Vec<PathBuf> = assets.iter().flat_map(|x| x.external_files()).collect();
+    let inputs: Vec<&std::path::Path> = assets
+        .iter()
+        .map(|x| x.path.as_path())
+        .chain(read.iter().map(PathBuf::as_path))
+        .chain(also_read.iter().copied())
+        .collect();
+    gltf_resample::write_all(files, &inputs)
 }

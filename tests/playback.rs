@@ -16,7 +16,7 @@ fn playback(original: &Path, output: &Path, report: &Path) -> Output {
         Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("tests/interop/node_modules/three")
             .is_dir(),
-        "three.js is not installed: run `npm ci --prefix tests/interop` (see README)"
+        "three.js is not installed: run `bash tools/setup.sh` (see README)"
     );
     std::process::Command::new("node")
         .arg(script)

@@ -117,7 +117,7 @@ pub(crate) fn validator(files: &[&Path]) -> Output {
     let interop = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/interop");
     assert!(
         interop.join("node_modules/gltf-validator").is_dir(),
-        "the validator is not installed: run `npm ci --prefix tests/interop` (see README)"
+        "the validator is not installed: run `bash tools/setup.sh` (see README)"
     );
     Command::new("node")
         .arg(interop.join("validate.mjs"))

@@ -46,6 +46,8 @@ mod lanes;
 mod measure;
 mod rng;
 mod run;
+#[cfg(feature = "view")]
+mod view;
 
 /// The repository's `testdata/` folder, two levels above this crate, for the unit tests.
 #[cfg(test)]
@@ -67,6 +69,8 @@ pub use run::options::{Options, Steps};
 pub use run::plan::{container_for, plan, resample, resample_asset, resample_asset_into, Plan};
 pub use run::report::{ChannelId, ChannelReport, Report, SkippedChannel, Totals};
 pub use run::tolerance::Tolerance;
+#[cfg(feature = "view")]
+pub use view::Page;
 
 /// The interpolation methods: each fits a [`Curve`] through a channel's keys.
 pub mod methods {

@@ -174,7 +174,12 @@ fn larger(a: f64, b: f64) -> f64 {
 }
 
 /// The maximum of a unimodal `f` on [lo, hi], by golden-section search.
-fn golden_section_max(f: &mut impl FnMut(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+fn golden_section_max(f: &mut impl FnMut(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    golden_section_argmax(f, lo, hi).1
+}
+
+/// Where on [lo, hi] a unimodal `f` is largest, and its value there.
+fn golden_section_argmax(f: &mut impl FnMut(f64) -> f64, mut lo: f64, mut hi: f64) -> (f64, f64) {
     const INV_PHI: f64 = 0.618_033_988_749_894_8;
     let mut a = hi - INV_PHI * (hi - lo);
     let mut b = lo + INV_PHI * (hi - lo);
@@ -194,7 +199,11 @@ fn golden_section_max(f: &mut impl FnMut(f64) -> f64, mut lo: f64, mut hi: f64) 
             fa = f(a);
         }
     }
-    fa.max(fb)
+    if fa >= fb {
+        (a, fa)
+    } else {
+        (b, fb)
+    }
 }
 
 /// How far `value` is from `reference`, in the units of `path`:
@@ -986,17 +995,7 @@ pub(crate) fn between(
     start: f64,
     end: f64,
 ) -> ErrorStats {
-    let mut breaks: Vec<f64> = curve
-        .keys
-        .times
-        .iter()
-        .chain(reference.keys.times)
-        .copied()
-        .filter(|&t| t > start && t < end)
-        .chain([start, end])
-        .collect();
-    breaks.sort_by(f64::total_cmp);
-    breaks.dedup();
+    let breaks = breaks_between(curve, reference, start, end);
     let dim = curve.dim();
     let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
     let mut err_sq = |t: f64| {
@@ -1016,6 +1015,73 @@ pub(crate) fn between(
         err_sq(t0 + u * h).sqrt()
     });
     acc.finish()
+}
+
+/// The times from `start` to `end` where `curve` or `reference` has a key: the pieces on
+/// which both are single pieces.
+fn breaks_between(curve: &Curve<'_>, reference: &Curve<'_>, start: f64, end: f64) -> Vec<f64> {
+    let mut breaks: Vec<f64> = curve
+        .keys
+        .times
+        .iter()
+        .chain(reference.keys.times)
+        .copied()
+        .filter(|&t| t > start && t < end)
+        .chain([start, end])
+        .collect();
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    breaks
+}
+
+/// [`between`]'s error as a function of time: `(t, error)` at the points it measures
+/// ([`SUBDIVISIONS`] + 1 on each piece between keys, in time order), with the points its
+/// refinement finds inserted where they rise above their neighbours, so that the largest
+/// error of the series is the maximum [`between`] reports.
+#[cfg(feature = "view")]
+pub(crate) fn error_over_time(
+    curve: &Curve<'_>,
+    reference: &Curve<'_>,
+    path: TargetPath,
+    start: f64,
+    end: f64,
+) -> Vec<(f64, f64)> {
+    let breaks = breaks_between(curve, reference, start, end);
+    let dim = curve.dim();
+    let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
+    let mut err = |t: f64| {
+        curve.eval(t, &mut a);
+        reference.eval(t, &mut b);
+        difference(path, &a, &b)
+    };
+    let mut points = Vec::with_capacity(breaks.len() * SUBDIVISIONS + 1);
+    for (i, piece) in breaks.windows(2).enumerate() {
+        let (t0, h) = (piece[0], piece[1] - piece[0]);
+        let first = if i == 0 { 0 } else { 1 };
+        for j in first..=SUBDIVISIONS {
+            let t = t0 + h * j as f64 / SUBDIVISIONS as f64;
+            points.push((t, err(t)));
+        }
+    }
+    // Refine, as `between` does, every local peak near the largest.
+    let top = points.iter().map(|p| p.1).fold(0.0, f64::max);
+    let mut found = Vec::new();
+    for k in 0..points.len() {
+        let e = points[k].1;
+        let left = if k > 0 { points[k - 1].1 } else { f64::MIN };
+        let right = points.get(k + 1).map_or(f64::MIN, |p| p.1);
+        if top > 0.0 && e >= REFINE_WITHIN * top && e >= left && e >= right {
+            let lo = points[k.saturating_sub(1)].0;
+            let hi = points[(k + 1).min(points.len() - 1)].0;
+            let (t, e_best) = golden_section_argmax(&mut err, lo, hi);
+            if e_best > e {
+                found.push((t, e_best));
+            }
+        }
+    }
+    points.extend(found);
+    points.sort_by(|x, y| x.0.total_cmp(&y.0));
+    points
 }
 
 /// How far `curve` strays from `reference` (the source's own curve on the same keys), in

@@ -11,6 +11,7 @@ use crate::asset::load::Asset;
 use crate::asset::track::{self, Interpolation, Location, TargetPath, Track};
 use crate::bake::SampleView;
 use crate::curve::methods::{Ends, Input, Method, SourceInterpolation};
+use crate::curve::Curve;
 use crate::error::{printable_lines, Result};
 use crate::measure::{self, ErrorStats};
 use crate::run::report::{combine, units, ChannelId};
@@ -73,31 +74,8 @@ pub struct Diff {
 /// Animations match by name where both have one, else by index; nodes the same way, so
 /// that a tool that renumbers nodes (gltfpack prunes them) is still followed.
 pub fn diff(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Diff> {
-    let b_channels: Vec<Location> = track::channels(b).collect();
-    let mut used = vec![false; b_channels.len()];
-    let mut rows = Vec::new();
-    let mut unmatched = Vec::new();
-    for location in track::channels(a).filter(|l| paths.contains(&l.path)) {
-        let found = b_channels
-            .iter()
-            .enumerate()
-            .find(|(i, other)| !used[*i] && same_target(a, &location, b, other));
-        let Some((i, other)) = found else {
-            unmatched.push(format!("{location}: no channel of B animates it"));
-            continue;
-        };
-        used[i] = true;
-        let ta = track::read(a, location.clone()).map_err(|e| e.in_file(&a.path))?;
-        let tb = track::read(b, other.clone()).map_err(|e| e.in_file(&b.path))?;
-        rows.push(compare(&ta, &tb)?);
-    }
-    for (other, _) in b_channels
-        .iter()
-        .zip(&used)
-        .filter(|(l, u)| !**u && paths.contains(&l.path))
-    {
-        unmatched.push(format!("B's {other}: no channel of A animates it"));
-    }
+    let Matched { pairs, unmatched } = matched_tracks(a, b, paths)?;
+    let rows = rows(&pairs)?;
     let mut by_path = BTreeMap::new();
     for path in TargetPath::ALL {
         let of_path: Vec<&DiffRow> = rows.iter().filter(|r| r.id.path == path).collect();
@@ -123,6 +101,49 @@ pub fn diff(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Diff> {
     })
 }
 
+/// A's channels read with their matches in B.
+pub(crate) struct Matched {
+    /// A's track and B's, in A's document order.
+    pub(crate) pairs: Vec<(Track, Track)>,
+    /// What matched nothing, with the reason.
+    pub(crate) unmatched: Vec<String>,
+}
+
+/// The channels of `a` whose path is in `paths`, each read with its match in `b`.
+pub(crate) fn matched_tracks(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Matched> {
+    let b_channels: Vec<Location> = track::channels(b).collect();
+    let mut used = vec![false; b_channels.len()];
+    let mut pairs = Vec::new();
+    let mut unmatched = Vec::new();
+    for location in track::channels(a).filter(|l| paths.contains(&l.path)) {
+        let found = b_channels
+            .iter()
+            .enumerate()
+            .find(|(i, other)| !used[*i] && same_target(a, &location, b, other));
+        let Some((i, other)) = found else {
+            unmatched.push(format!("{location}: no channel of B animates it"));
+            continue;
+        };
+        used[i] = true;
+        let ta = track::read(a, location.clone()).map_err(|e| e.in_file(&a.path))?;
+        let tb = track::read(b, other.clone()).map_err(|e| e.in_file(&b.path))?;
+        pairs.push((ta, tb));
+    }
+    for (other, _) in b_channels
+        .iter()
+        .zip(&used)
+        .filter(|(l, u)| !**u && paths.contains(&l.path))
+    {
+        unmatched.push(format!("B's {other}: no channel of A animates it"));
+    }
+    Ok(Matched { pairs, unmatched })
+}
+
+/// One row per matched pair: B's track against A's.
+pub(crate) fn rows(pairs: &[(Track, Track)]) -> Result<Vec<DiffRow>> {
+    pairs.iter().map(|(ta, tb)| compare(ta, tb)).collect()
+}
+
 /// Whether `lb` in `b` animates what `la` animates in `a`.
 fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
     let named_alike = |x: &Option<String>, y: &Option<String>, i: usize, j: usize| match (x, y) {
@@ -138,33 +159,59 @@ fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
         && named_alike(&la.node_name, &lb.node_name, la.node, lb.node)
 }
 
-/// B's track against A's, over the time both span.
-fn compare(ta: &Track, tb: &Track) -> Result<DiffRow> {
-    let path = ta.location.path;
+/// Calls `f` with A's and B's tracks played as glTF plays them, and the time both span.
+fn played<R>(
+    ta: &Track,
+    tb: &Track,
+    f: impl FnOnce(&Curve<'_>, &Curve<'_>, f64, f64) -> R,
+) -> Result<R> {
     let input = |t| Input::from_track(t, Ends::Paper);
     let (ia, ib) = (input(ta), input(tb));
     let (ca, cb) = (SourceInterpolation.fit(&ia)?, SourceInterpolation.fit(&ib)?);
+    let start = ta.times[0].max(tb.times[0]);
+    let end = ta.times[ta.len() - 1].min(tb.times[tb.len() - 1]);
+    Ok(f(&ca, &cb, start, end))
+}
+
+/// B's error against A over the time both span, as `(time, error)` points in time order:
+/// the points [`compare`]'s measure looks at, whose largest is the row's maximum.
+#[cfg(feature = "view")]
+pub(crate) fn error_over_time(ta: &Track, tb: &Track) -> Result<Vec<(f64, f64)>> {
+    played(ta, tb, |ca, cb, start, end| {
+        if end <= start {
+            Vec::new()
+        } else {
+            measure::error_over_time(cb, ca, ta.location.path, start, end)
+        }
+    })
+}
+
+/// B's track against A's, over the time both span.
+fn compare(ta: &Track, tb: &Track) -> Result<DiffRow> {
+    let path = ta.location.path;
     let (sa, ea) = (ta.times[0], ta.times[ta.len() - 1]);
     let (sb, eb) = (tb.times[0], tb.times[tb.len() - 1]);
-    let (start, end) = (sa.max(sb), ea.min(eb));
     let same_span = (sa as f32, ea as f32) == (sb as f32, eb as f32);
     // B played as LINEAR over the same span: the exact measure of a bake, with B's keys as
     // the samples.
     let exact = same_span && tb.interpolation == Interpolation::Linear;
-    let error = if end <= start {
-        ErrorStats::default()
-    } else if exact {
-        let times: Vec<f32> = tb.times.iter().map(|&t| t as f32).collect();
-        let values: Vec<f32> = tb.values.iter().map(|&v| v as f32).collect();
-        let samples = SampleView {
-            times: &times,
-            values: &values,
-            dim: tb.dim,
+    let (start, end, error) = played(ta, tb, |ca, cb, start, end| {
+        let error = if end <= start {
+            ErrorStats::default()
+        } else if exact {
+            let times: Vec<f32> = tb.times.iter().map(|&t| t as f32).collect();
+            let values: Vec<f32> = tb.values.iter().map(|&v| v as f32).collect();
+            let samples = SampleView {
+                times: &times,
+                values: &values,
+                dim: tb.dim,
+            };
+            measure::baking_error(ca, samples, path, None)
+        } else {
+            measure::between(cb, ca, path, start, end)
         };
-        measure::baking_error(&ca, samples, path, None)
-    } else {
-        measure::between(&cb, &ca, path, start, end)
-    };
+        (start, end, error)
+    })?;
     Ok(DiffRow {
         id: ChannelId::new(&ta.location, ta.interpolation),
         keys_a: ta.len(),
