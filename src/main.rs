@@ -107,9 +107,9 @@ struct ResampleArgs {
     /// take the defaults (1e-4, 0.1°, 1e-3, 1e-3).
     #[arg(long, value_name = "SPEC", num_args = 0..=1, default_missing_value = "")]
     tolerance: Option<String>,
-    /// Write rotations as normalized 16-bit integers, as core glTF allows: half their bytes,
-    /// the rounding (under 0.004°) measured in the baking error and counted against
-    /// --tolerance.
+    /// Write rotations, and morph weights whose keys lie in [-1, 1], as normalized 16-bit
+    /// integers, as core glTF allows: half their bytes, the rounding (under 0.004°, 1.5e-5)
+    /// measured in the baking error and counted against --tolerance.
     #[arg(long)]
     quantize: bool,
     /// Animated properties to resample, comma-separated (translation, rotation, scale,
@@ -424,27 +424,37 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
             .and_then(|()| lock.flush())
             .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))?;
     }
-    for skip in report
-        .skipped
-        .iter()
-        .filter(|s| s.reason.starts_with("invalid"))
-    {
-        // Always shown, even with --quiet: data was not resampled.
-        eprintln!(
-            "warning: animation {} channel {}: {}",
-            skip.id.animation, skip.id.channel, skip.reason
-        );
-    }
-    warn_over_tolerance(&report);
+    warn(&report, None);
     if !args.quiet {
         eprint!("{}", report.table());
     }
     Ok(())
 }
 
-/// One `warning:` line (even with --quiet) where the rule's grid kept a channel from
-/// meeting its tolerance: the keys could only lie on the grid.
-fn warn_over_tolerance(report: &gltf_resample::Report) {
+/// The `warning:` lines of a run, shown even with --quiet (in a batch, each names its
+/// `file`): channels carried over because their data is invalid, and channels that the
+/// rule's grid kept from meeting their tolerance.
+fn warn(report: &gltf_resample::Report, file: Option<&std::path::Path>) {
+    let file = file
+        .map(|f| format!("{}: ", gltf_resample::printable(&f.display().to_string())))
+        .unwrap_or_default();
+    for skip in report
+        .skipped
+        .iter()
+        .filter(|s| s.reason.starts_with("invalid"))
+    {
+        // Data was not resampled.
+        eprintln!(
+            "warning: {file}animation {} channel {}: {}",
+            skip.id.animation, skip.id.channel, skip.reason
+        );
+    }
+    warn_over_tolerance(report, &file);
+}
+
+/// One `warning:` line where the rule's grid kept a channel from meeting its tolerance:
+/// the keys could only lie on the grid.
+fn warn_over_tolerance(report: &gltf_resample::Report, file: &str) {
     let over: Vec<&gltf_resample::ChannelReport> = report
         .channels
         .iter()
@@ -455,7 +465,7 @@ fn warn_over_tolerance(report: &gltf_resample::Report) {
         .max_by(|a, b| a.baking_error.max.total_cmp(&b.baking_error.max))
     {
         eprintln!(
-            "warning: {} channels exceed --tolerance (the largest error {:.3e} {} against \
+            "warning: {file}{} channels exceed --tolerance (the largest error {:.3e} {} against \
              {:.3e}): on a grid too coarse for it, --keep-keys, or no --du or --fps, lets \
              keys fall where they must",
             over.len(),
@@ -501,6 +511,11 @@ fn resample_batch(
         bar.finish_and_clear();
     }
     let failed: Vec<&Error> = results.iter().filter_map(|r| r.as_ref().err()).collect();
+    for (job, report) in jobs.iter().zip(&results) {
+        if let Ok(report) = report {
+            warn(report, Some(&job.input));
+        }
+    }
     if !quiet {
         let keys: usize = results.iter().flatten().map(|r| r.totals.keys_out).sum();
         eprintln!(

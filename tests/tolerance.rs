@@ -223,4 +223,32 @@ fn hard_curves_keep_their_keys_where_they_need_them() {
         "{}",
         stderr(&o)
     );
+    // In a batch too, one line per file, naming it.
+    let folder = dir.join("batch-in");
+    std::fs::create_dir_all(&folder).unwrap();
+    for name in ["a.gltf", "b.gltf"] {
+        std::fs::copy(&input, folder.join(name)).unwrap();
+    }
+    let o = run(&[
+        "resample",
+        s(&folder),
+        "-o",
+        s(&dir.join("batch-out")),
+        "--method",
+        "cm",
+        "--fps",
+        "5",
+        "--tolerance",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    for name in ["a.gltf", "b.gltf"] {
+        assert!(
+            err.lines().any(|l| l.starts_with("warning: ")
+                && l.contains(&format!("{name}: "))
+                && l.contains("exceed --tolerance")),
+            "{err}"
+        );
+    }
 }

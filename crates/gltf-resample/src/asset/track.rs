@@ -274,6 +274,9 @@ pub(crate) struct CheckedChannel {
     /// The first and last key times, in seconds.
     pub first: f64,
     pub last: f64,
+    /// Whether every number of the sampler's output lies in [-1, 1], as a normalized
+    /// signed integer can hold it.
+    pub within_unit: bool,
     /// The track, where planning needs more of it than the above: its key times if
     /// [`check`] was asked to keep them, and a STEP channel's times and values (its baked
     /// times depend on both).
@@ -296,6 +299,7 @@ pub(crate) fn check(asset: &Asset, location: Location, keep_times: bool) -> Resu
     let (interpolation, dim, keys) = (raw.interpolation, raw.dim, raw.times.len());
     let (first, last) = (raw.times[0] as f64, raw.times[keys - 1] as f64);
     let keep = keep_times || interpolation == Interpolation::Step;
+    let within_unit = raw.output.iter().all(|v| (-1.0..=1.0).contains(v));
     let track = keep.then(|| raw.into_track(&location, false));
     Ok(CheckedChannel {
         location,
@@ -304,6 +308,7 @@ pub(crate) fn check(asset: &Asset, location: Location, keep_times: bool) -> Resu
         keys,
         first,
         last,
+        within_unit,
         track,
     })
 }

@@ -528,10 +528,11 @@ pub(crate) fn build(
             accessor["normalized"] = json!(true);
         }
         new_accessors.push(accessor);
-        let bytes = size * t.len() * b.dim;
+        // Kept a multiple of 4, so that the float accessors after it stay aligned: 16-bit
+        // values are written with their padding.
+        let bytes = (size * t.len() * b.dim).next_multiple_of(4);
         new_data.push((bytes, Piece::Values(i)));
-        // (Kept a multiple of 4, so that the float accessors after it stay aligned.)
-        new_len += bytes.next_multiple_of(4);
+        new_len += bytes;
         let output = first_new + new_accessors.len() - 1;
         let sampler = &mut root["animations"][b.animation]["samplers"][sampler];
         sampler["input"] = json!(input);

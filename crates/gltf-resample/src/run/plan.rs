@@ -226,6 +226,8 @@ struct Planned {
     dim: usize,
     /// Index into [`Schedule::times`].
     times: usize,
+    /// Whether its values are written as normalized 16-bit integers ([`quantizes`]).
+    quantized: bool,
 }
 
 /// Everything decided before a sample value is computed.
@@ -317,6 +319,7 @@ impl Schedule {
                     baked.push(Planned {
                         keys: channel.keys,
                         dim: channel.dim,
+                        quantized: quantizes(options, &channel),
                         location: channel.location,
                         times: index,
                     });
@@ -331,7 +334,7 @@ impl Schedule {
                 path: p.location.path,
                 times: p.times,
                 dim: p.dim,
-                quantized: quantizes(options, p.location.path),
+                quantized: p.quantized,
             })
             .collect();
         let layout = write::build(asset, &channels, &times, container)?;
@@ -577,7 +580,7 @@ fn stream(
                 }
             }
             let v = pending.pop_front().expect("a batch holds a channel");
-            let written = if quantizes(options, plan.baked[i].location.path) {
+            let written = if plan.baked[i].quantized {
                 write::write_i16s(out, &v)
             } else {
                 write::write_f32s(out, &v)
@@ -638,10 +641,18 @@ impl Outcome {
     }
 }
 
-/// Whether the values of a channel of `path` are written as normalized 16-bit integers:
-/// rotations under `--quantize` (their components lie in [-1, 1]).
-fn quantizes(options: &Options, path: track::TargetPath) -> bool {
-    options.quantize && path == track::TargetPath::Rotation
+/// Whether the values of `channel` are written as normalized 16-bit integers, under
+/// `--quantize`: rotations (their components lie in [-1, 1]), and morph weights whose keys
+/// all lie in [-1, 1] (a curve that overshoots between them is clamped there, which the
+/// baking error measures).
+fn quantizes(options: &Options, channel: &CheckedChannel) -> bool {
+    use track::TargetPath::{Rotation, Weights};
+    options.quantize
+        && match channel.location.path {
+            Rotation => true,
+            Weights => channel.within_unit,
+            _ => false,
+        }
 }
 
 /// `values` rounded as [`write::write_i16s`] writes them: what a player reads back.
@@ -662,7 +673,7 @@ fn chosen_times(
 ) -> Result<Vec<f32>> {
     let track = track::read_checked(asset, channel.location.clone())?;
     let path = track.location.path;
-    let quantized = quantizes(options, path);
+    let quantized = quantizes(options, channel);
     with_curve(&track, options, |curve, _| {
         // The values at `times` as they will be written: baked, and rounded as written.
         let values_at = |times: &[f32], rule: Rule| {
@@ -850,8 +861,12 @@ fn bake_channel(
         // Whatever `--method` says, the curve is the source's own, so the report names
         // `source`.
         let input = Input::from_track(&track, Ends::Paper);
-        let samples = bake::bake_step(&input.keys);
+        let mut samples = bake::bake_step(&input.keys);
         debug_assert_eq!(samples.times, times);
+        if planned.quantized {
+            // Measured against the values as a player reads them back.
+            quantize(&mut samples.values);
+        }
         let curve = Curve::new(input.keys, Shape::Step);
         let name = SourceInterpolation.name();
         let baking_error = if options.measure {
@@ -880,7 +895,7 @@ fn bake_channel(
     with_curve(&track, options, |curve, ends| {
         let mut values = recycled.take(times.len() * track.dim);
         let path = track.location.path;
-        let baking_error = if quantizes(options, track.location.path) {
+        let baking_error = if planned.quantized {
             // Measured against the values as a player reads them back.
             crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
             quantize(&mut values);
