@@ -112,3 +112,39 @@ fn against_a_known_change_it_is_that_change() {
     assert_eq!(row["duration_difference"].as_f64(), Some(-1.0));
     assert_eq!(row["exact"], false);
 }
+
+#[test]
+fn unnamed_nodes_renumbered_are_followed_by_their_place_in_the_skin() {
+    // SimpleSkin's nodes are unnamed; write them in the reverse order (as a tool that
+    // prunes and renumbers nodes does) and diff still finds the animated joint.
+    let dir = out_dir("diff_renumbered");
+    let input = testdata("SimpleSkin.gltf");
+    let mut doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
+    let n = doc["nodes"].as_array().unwrap().len() as u64;
+    let moved = |v: &serde_json::Value| serde_json::json!(n - 1 - v.as_u64().unwrap());
+    let mut nodes: Vec<serde_json::Value> = doc["nodes"].as_array().unwrap().clone();
+    nodes.reverse();
+    for node in &mut nodes {
+        if let Some(children) = node.get_mut("children") {
+            *children = children.as_array().unwrap().iter().map(moved).collect();
+        }
+    }
+    doc["nodes"] = serde_json::json!(nodes);
+    for (a, b) in [("scenes", "nodes"), ("skins", "joints")] {
+        let list = &mut doc[a][0][b];
+        *list = list.as_array().unwrap().iter().map(moved).collect();
+    }
+    for channel in doc["animations"][0]["channels"].as_array_mut().unwrap() {
+        channel["target"]["node"] = moved(&channel["target"]["node"]);
+    }
+    let renumbered = dir.join("renumbered.gltf");
+    std::fs::write(&renumbered, serde_json::to_vec(&doc).unwrap()).unwrap();
+    validate(&[&renumbered]);
+    let d = diff_json(&input, &renumbered);
+    let rows = d["channels"].as_array().unwrap();
+    assert_eq!(rows.len(), 1, "{d}");
+    assert_eq!(rows[0]["node"], 2);
+    assert!(rows[0]["error"]["max"].as_f64().unwrap() < 1e-9);
+    assert!(d["unmatched"].as_array().unwrap().is_empty(), "{d}");
+}

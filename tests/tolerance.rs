@@ -126,6 +126,54 @@ fn fox_baked_by_its_own_playback_stays_within_the_tolerance_in_fewer_keys() {
 }
 
 #[test]
+fn channels_of_one_key_accessor_share_their_times_where_that_weighs_less() {
+    // At a tight tolerance nearly every key of Fox stays: the channels that read one
+    // key-time accessor then weigh less keyed alike, sharing one time accessor, and each
+    // still stays within its tolerance, checked independently.
+    let dir = out_dir("tolerance_shared");
+    let out = dir.join("fox.glb");
+    let (_, report) = resample_reported(
+        &testdata("Fox.glb"),
+        &out,
+        &[
+            "--paths",
+            "all",
+            "--method",
+            "source",
+            "--tolerance",
+            "translation=1e-5,rotation=0.01",
+            "-q",
+        ],
+    );
+    validate(&[&out]);
+    let doc = gltf_json(&out);
+    let inputs: std::collections::BTreeSet<u64> = doc["animations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|a| a["samplers"].as_array().unwrap())
+        .map(|s| s["input"].as_u64().unwrap())
+        .collect();
+    let channels = report["channels"].as_array().unwrap().len();
+    assert!(
+        inputs.len() * 2 < channels,
+        "{} time accessors for {channels} channels",
+        inputs.len()
+    );
+    for (dim, worst) in largest_errors(&testdata("Fox.glb"), &out) {
+        let tolerance = if dim == 4 { 0.01 } else { 1e-5 };
+        assert!(worst <= tolerance * 1.001, "{worst} over {tolerance}");
+    }
+}
+
+/// The JSON of a `.glb`.
+fn gltf_json(path: &Path) -> serde_json::Value {
+    let bytes = std::fs::read(path).unwrap();
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    serde_json::from_slice(&bytes[20..20 + len]).unwrap()
+}
+
+#[test]
 fn hard_curves_keep_their_keys_where_they_need_them() {
     let dir = out_dir("tolerance_hard");
     let input = dir.join("hard.gltf");

@@ -71,8 +71,9 @@ pub struct Diff {
 
 /// Compares the node channels of `b` with those of `a` whose path is in `paths`.
 ///
-/// Animations match by name where both have one, else by index; nodes the same way, so
-/// that a tool that renumbers nodes (gltfpack prunes them) is still followed.
+/// Animations match by name where both have one, else by index; nodes by name, else as the
+/// same joint of the same skin, else by index, so that a tool that renumbers nodes
+/// (gltfpack prunes them) is still followed.
 pub fn diff(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Diff> {
     let Matched { pairs, unmatched } = matched_tracks(a, b, paths)?;
     let rows = rows(&pairs)?;
@@ -144,7 +145,10 @@ pub(crate) fn rows(pairs: &[(Track, Track)]) -> Result<Vec<DiffRow>> {
     pairs.iter().map(|(ta, tb)| compare(ta, tb)).collect()
 }
 
-/// Whether `lb` in `b` animates what `la` animates in `a`.
+/// Whether `lb` in `b` animates what `la` animates in `a`: the same path, of animations
+/// named alike (else at the same index), of nodes named alike, else the same joint of the
+/// same skin (a tool that renumbers unnamed nodes keeps a skeleton's joint order), else at
+/// the same index.
 fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
     let named_alike = |x: &Option<String>, y: &Option<String>, i: usize, j: usize| match (x, y) {
         (Some(x), Some(y)) => x == y,
@@ -154,9 +158,22 @@ fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
         &a.root.animations[la.animation],
         &b.root.animations[lb.animation],
     );
-    la.path == lb.path
-        && named_alike(&aa.name, &ab.name, la.animation, lb.animation)
-        && named_alike(&la.node_name, &lb.node_name, la.node, lb.node)
+    let same_node = match (&la.node_name, &lb.node_name) {
+        (Some(x), Some(y)) => x == y,
+        _ => match (joint_of(a, la.node), joint_of(b, lb.node)) {
+            (Some(x), Some(y)) => x == y,
+            _ => la.node == lb.node,
+        },
+    };
+    la.path == lb.path && named_alike(&aa.name, &ab.name, la.animation, lb.animation) && same_node
+}
+
+/// The first skin that has `node` among its joints, and where.
+fn joint_of(asset: &Asset, node: usize) -> Option<(usize, usize)> {
+    asset.root.skins.iter().enumerate().find_map(|(s, skin)| {
+        let k = skin.joints.iter().position(|j| j.value() == node)?;
+        Some((s, k))
+    })
 }
 
 /// Calls `f` with A's and B's tracks played as glTF plays them, and the time both span.

@@ -28,7 +28,9 @@ use crate::run::options::{Options, Steps};
 use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
-use crate::run::tolerance::{choose_keys, probes, Candidates};
+use crate::run::tolerance::{
+    choose_keys, margin, probes, saving, shared_times, Candidates, Chosen, Tolerance,
+};
 
 /// A run laid out and checked, nothing sampled or written yet.
 pub struct Plan {
@@ -301,6 +303,10 @@ impl Schedule {
                 })
                 .collect(),
         )?;
+        let mut computed = computed;
+        if let Some(tolerance) = options.tolerance {
+            share_chosen_times(asset, &prepared, &mut computed, options, tolerance)?;
+        }
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
         let mut times: Vec<Vec<f32>> = Vec::new();
         let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
@@ -675,15 +681,8 @@ fn chosen_times(
     let path = track.location.path;
     let quantized = quantizes(options, channel);
     with_curve(&track, options, |curve, _| {
-        // The values at `times` as they will be written: baked, and rounded as written.
-        let values_at = |times: &[f32], rule: Rule| {
-            let mut values = vec![0.0; times.len() * track.dim];
-            bake::bake_values(curve, rule, &track.values, times, &mut values);
-            if quantized {
-                quantize(&mut values);
-            }
-            values
-        };
+        let values_at =
+            |times: &[f32], rule: Rule| written_values(curve, &track, times, rule, quantized);
         let mut candidates = bake::sample_times(&track.times, options.rule);
         // (By the frame-rate walk over the times as given, as the keys will be baked: the
         // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
@@ -693,7 +692,14 @@ fn chosen_times(
         if options.keys_anywhere {
             // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
             for _ in 0..12 {
-                let checked = Candidates::new(path, track.dim, &candidates, &values, &probed);
+                let checked = Candidates::new(
+                    path,
+                    track.dim,
+                    &candidates,
+                    &values,
+                    &probed,
+                    margin(curve, path),
+                );
                 let mut finer = Vec::with_capacity(candidates.len());
                 for k in 0..candidates.len() - 1 {
                     finer.push(candidates[k]);
@@ -724,9 +730,131 @@ fn chosen_times(
                 required[k] = next < track.len() && track.times[next] as f32 == t;
             }
         }
-        let checked = Candidates::new(path, track.dim, &candidates, &values, &probed);
+        let checked = Candidates::new(
+            path,
+            track.dim,
+            &candidates,
+            &values,
+            &probed,
+            margin(curve, path),
+        );
         let kept = choose_keys(&checked, &required, tolerance);
         Ok(kept.into_iter().map(|k| candidates[k]).collect())
+    })
+}
+
+/// The values of `curve` at `times` as they will be written: baked by `rule`, and rounded
+/// as written where `quantized`.
+fn written_values(
+    curve: &Curve<'_>,
+    track: &Track,
+    times: &[f32],
+    rule: Rule,
+    quantized: bool,
+) -> Vec<f32> {
+    let mut values = vec![0.0; times.len() * track.dim];
+    bake::bake_values(curve, rule, &track.values, times, &mut values);
+    if quantized {
+        quantize(&mut values);
+    }
+    values
+}
+
+/// Under `--tolerance`: where channels reading one key-time accessor weigh less keyed at
+/// the union of their chosen times, sharing one time accessor ([`shared_times`]), and each
+/// still stays within its tolerance there (checked as the keys were chosen), they take it.
+fn share_chosen_times(
+    asset: &Asset,
+    prepared: &[Outcome],
+    computed: &mut [Option<Vec<f32>>],
+    options: &Options,
+    tolerance: Tolerance,
+) -> Result<()> {
+    let mut groups: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+    for (i, p) in prepared.iter().enumerate() {
+        if let (Outcome::Ready(c), Some(_)) = (p, &computed[i]) {
+            if c.interpolation != Interpolation::Step {
+                let l = &c.location;
+                let input = asset.root.animations[l.animation].samplers[l.sampler]
+                    .input
+                    .value();
+                groups.entry((l.animation, input)).or_default().push(i);
+            }
+        }
+    }
+    let mut groups: Vec<Vec<usize>> = groups.into_values().filter(|g| g.len() > 1).collect();
+    groups.sort_unstable();
+    let channel = |i: usize| match &prepared[i] {
+        Outcome::Ready(c) => c,
+        _ => unreachable!("groups hold ready channels"),
+    };
+    let decided: Vec<Option<(Vec<f32>, Vec<usize>)>> = in_order(
+        groups
+            .par_iter()
+            .map(|group| {
+                let chosen: Vec<Chosen<'_>> = group
+                    .iter()
+                    .map(|&i| Chosen {
+                        times: computed[i].as_deref().unwrap_or_default(),
+                        value_bytes: channel(i).dim
+                            * if quantizes(options, channel(i)) { 2 } else { 4 },
+                    })
+                    .collect();
+                // The accessor's own times, where the rule lets keys lie there.
+                let keys = match options.rule {
+                    Rule::Fps(_) => None,
+                    Rule::Du(_) | Rule::FpsAndKeys(_) => {
+                        let track = track::read_checked(asset, channel(group[0]).location.clone())?;
+                        Some(track.times.iter().map(|&t| t as f32).collect::<Vec<f32>>())
+                    }
+                };
+                let Some((union, takers)) = shared_times(&chosen, keys.as_deref()) else {
+                    return Ok(None);
+                };
+                let mut fitting = Vec::new();
+                for k in takers {
+                    let c = channel(group[k]);
+                    if fits_at(asset, c, options, tolerance.of(c.location.path), &union)? {
+                        fitting.push(k);
+                    }
+                }
+                // Checked again with the takers that fit: still lighter?
+                let lighter = saving(&chosen, &union, &fitting).is_some();
+                Ok(lighter.then(|| (union, fitting.iter().map(|&k| group[k]).collect())))
+            })
+            .collect(),
+    )?;
+    for (union, members) in decided.into_iter().flatten() {
+        for i in members {
+            computed[i] = Some(union.clone());
+        }
+    }
+    Ok(())
+}
+
+/// Whether `channel`'s playback keyed at `times` stays within `tolerance` of its curve
+/// between every two of them, checked as [`choose_keys`] checks a piece.
+fn fits_at(
+    asset: &Asset,
+    channel: &CheckedChannel,
+    options: &Options,
+    tolerance: f64,
+    times: &[f32],
+) -> Result<bool> {
+    let track = track::read_checked(asset, channel.location.clone())?;
+    let quantized = quantizes(options, channel);
+    with_curve(&track, options, |curve, _| {
+        let values = written_values(curve, &track, times, Rule::FpsAndKeys(1.0), quantized);
+        let probed = probes(curve, times);
+        let checked = Candidates::new(
+            track.location.path,
+            track.dim,
+            times,
+            &values,
+            &probed,
+            margin(curve, track.location.path),
+        );
+        Ok((0..times.len().saturating_sub(1)).all(|k| checked.piece_fits(k, k + 1, tolerance)))
     })
 }
 

@@ -17,8 +17,26 @@ use serde::Serialize;
 use crate::asset::track::TargetPath;
 use crate::curve::Curve;
 
-/// The share of the tolerance a piece may use when keys are chosen.
+/// The share of the tolerance a piece may use when keys are chosen, where the curve bends
+/// between candidates: the probes see it at [`PROBES`] points a gap, and its largest
+/// error may fall between them.
 pub(crate) const MARGIN: f64 = 0.95;
+
+/// The same share where the curve is LINEAR and the playback a lerp (every path but
+/// rotation): between two candidates playback and curve are then single straight pieces,
+/// whose distance is largest at their ends, which the check sees. (A slerp's is not: a
+/// rotation keeps [`MARGIN`].)
+pub(crate) const LERP_MARGIN: f64 = 0.999;
+
+/// The share of the tolerance that pieces of `curve`, a channel of `path`, may use.
+pub(crate) fn margin(curve: &Curve<'_>, path: TargetPath) -> f64 {
+    let lerp = path != TargetPath::Rotation;
+    if lerp && matches!(curve.shape, crate::curve::Shape::Linear) {
+        LERP_MARGIN
+    } else {
+        MARGIN
+    }
+}
 
 /// The largest error allowed per path, in each path's report units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -132,16 +150,20 @@ pub(crate) struct Candidates<'a> {
     /// [`probes`] of the curve.
     pub probe_times: &'a [f64],
     pub probe_values: &'a [f64],
+    /// The share of the tolerance a piece may use ([`margin`]).
+    pub margin: f64,
 }
 
 impl<'a> Candidates<'a> {
-    /// The candidates of a channel of `path`, `dim` values each, with the curve's `probes`.
+    /// The candidates of a channel of `path`, `dim` values each, with the curve's `probes`
+    /// and [`margin`].
     pub(crate) fn new(
         path: TargetPath,
         dim: usize,
         times: &'a [f32],
         values: &'a [f32],
         probes: &'a (Vec<f64>, Vec<f64>),
+        margin: f64,
     ) -> Self {
         Candidates {
             path,
@@ -150,11 +172,12 @@ impl<'a> Candidates<'a> {
             values,
             probe_times: &probes.0,
             probe_values: &probes.1,
+            margin,
         }
     }
 
     /// Whether the playback (lerp, slerp for rotations) from candidate `i` to candidate `j`
-    /// stays within [`MARGIN`] of `tolerance` of the curve at every candidate and probe
+    /// stays within its margin of `tolerance` of the curve at every candidate and probe
     /// between them.
     pub(crate) fn piece_fits(&self, i: usize, j: usize, tolerance: f64) -> bool {
         let dim = self.dim;
@@ -177,7 +200,7 @@ impl<'a> Candidates<'a> {
                 }
             }
         };
-        let limit = MARGIN * tolerance;
+        let limit = self.margin * tolerance;
         for k in i..j {
             if k > i {
                 play(f64::from(self.times[k]), &mut played);
@@ -255,9 +278,143 @@ pub(crate) fn choose_keys(
     kept
 }
 
+/// A channel whose keys were chosen on their own, among those that read one key-time
+/// accessor: its key times and the bytes of one key's value.
+pub(crate) struct Chosen<'a> {
+    /// The times its keys were chosen at.
+    pub times: &'a [f32],
+    /// Bytes of one key's value (4 a float component, 2 a quantized one).
+    pub value_bytes: usize,
+}
+
+/// Whether some of `channels` (which read one key-time accessor) cost fewer bytes keyed at
+/// one series of times, sharing one time accessor, than each keyed at its own: the series
+/// and the channels that take it, or `None`. Two series are tried: the union of the
+/// channels' own times, and `keys` (the accessor's own times, where the rule allows keys
+/// there). A channel takes a series where its values there weigh less than its own keys
+/// with their times; a union is then that of the channels that take it, until they no
+/// longer change. Each taker must still be checked against its tolerance at the series'
+/// times (more keys on the curve, but a curve's chord is not always closer on a shorter
+/// piece).
+pub(crate) fn shared_times(
+    channels: &[Chosen<'_>],
+    keys: Option<&[f32]>,
+) -> Option<(Vec<f32>, Vec<usize>)> {
+    let mut takers: Vec<usize> = (0..channels.len()).collect();
+    let mut union = Vec::new();
+    for _ in 0..8 {
+        union = union_of(takers.iter().map(|&i| channels[i].times));
+        let still = takers_of(channels, &union, &takers);
+        if still.len() == takers.len() {
+            break;
+        }
+        takers = still;
+    }
+    let all: Vec<usize> = (0..channels.len()).collect();
+    let from_keys = keys.map(|keys| (keys.to_vec(), takers_of(channels, keys, &all)));
+    [(union, takers)]
+        .into_iter()
+        .chain(from_keys)
+        .filter_map(|(series, takers)| {
+            let saved = saving(channels, &series, &takers)?;
+            Some((saved, series, takers))
+        })
+        .max_by_key(|(saved, _, _)| *saved)
+        .map(|(_, series, takers)| (series, takers))
+}
+
+/// Bytes a channel's own keys weigh: times and values.
+fn own_bytes(c: &Chosen<'_>) -> usize {
+    c.times.len() * (4 + c.value_bytes)
+}
+
+/// Those of `candidates` whose values at `series` weigh less than their own keys.
+fn takers_of(channels: &[Chosen<'_>], series: &[f32], candidates: &[usize]) -> Vec<usize> {
+    candidates
+        .iter()
+        .copied()
+        .filter(|&i| series.len() * channels[i].value_bytes < own_bytes(&channels[i]))
+        .collect()
+}
+
+/// The bytes `takers` save keyed at `series` (its times written once), if two or more
+/// save any.
+pub(crate) fn saving(channels: &[Chosen<'_>], series: &[f32], takers: &[usize]) -> Option<usize> {
+    let shared = 4 * series.len()
+        + takers
+            .iter()
+            .map(|&i| series.len() * channels[i].value_bytes)
+            .sum::<usize>();
+    let own: usize = takers.iter().map(|&i| own_bytes(&channels[i])).sum();
+    (takers.len() >= 2 && shared < own).then(|| own - shared)
+}
+
+/// The times of all `series`, increasing, each once.
+fn union_of<'a>(series: impl Iterator<Item = &'a [f32]>) -> Vec<f32> {
+    let mut all: Vec<f32> = series.flatten().copied().collect();
+    all.sort_by(f32::total_cmp);
+    all.dedup();
+    all
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn channels_share_a_union_only_where_it_weighs_less() {
+        // Translation and scale keep nearly every key: keyed at the union they drop their
+        // times (4 bytes a key) for a few more values; a rotation keeping a third of the
+        // keys would weigh more at the union and keeps its own.
+        let all: Vec<f32> = (0..30).map(|k| k as f32).collect();
+        let most: Vec<f32> = all.iter().copied().filter(|t| *t != 7.0).collect();
+        let third: Vec<f32> = all.iter().copied().step_by(3).collect();
+        let channels = [
+            Chosen {
+                times: &all,
+                value_bytes: 12,
+            },
+            Chosen {
+                times: &most,
+                value_bytes: 12,
+            },
+            Chosen {
+                times: &third,
+                value_bytes: 8,
+            },
+        ];
+        let (union, takers) = shared_times(&channels, None).unwrap();
+        assert_eq!((union, takers), (all.clone(), vec![0, 1]));
+        // Alone, or where nothing is gained, nothing is shared.
+        assert!(shared_times(&channels[..1], None).is_none());
+        let apart = [
+            Chosen {
+                times: &third,
+                value_bytes: 12,
+            },
+            Chosen {
+                times: &all[1..2],
+                value_bytes: 12,
+            },
+        ];
+        assert!(shared_times(&apart, None).is_none());
+        // Channels keyed off the accessor's times (between keys) share those instead where
+        // that weighs less.
+        let off: Vec<f32> = all.iter().map(|t| t + 0.5).collect();
+        let near = [
+            Chosen {
+                times: &off[..29],
+                value_bytes: 12,
+            },
+            Chosen {
+                times: &most,
+                value_bytes: 12,
+            },
+        ];
+        assert!(shared_times(&near, None).is_none());
+        let (series, takers) = shared_times(&near, Some(&all)).unwrap();
+        assert_eq!((series, takers), (all.clone(), vec![0, 1]));
+    }
     use crate::curve::{Keys, Shape, Space};
 
     #[test]
@@ -305,6 +462,7 @@ mod tests {
             values: &values,
             probe_times: &probe_times,
             probe_values: &probe_values,
+            margin: margin(&curve, TargetPath::Weights),
         };
         let kept = choose_keys(&candidates, &vec![false; n], tolerance);
         assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
