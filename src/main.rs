@@ -104,9 +104,16 @@ struct ResampleArgs {
     /// Write only the fewest LINEAR keys (of those --du or --fps would take; anywhere when
     /// neither is given) whose playback stays within these errors of the method's curve:
     /// translation=X,rotation=DEG,scale=R,weights=W in the report's units; paths not named
-    /// take the defaults (1e-4, 0.1°, 1e-3, 1e-3).
+    /// take the defaults (1e-4, 0.1°, 1e-3, 1e-3). world=D instead bounds every node's
+    /// world-space error (points at --shell from it, through the hierarchy) by D scene
+    /// units, each channel's tolerance found to meet it.
     #[arg(long, value_name = "SPEC", num_args = 0..=1, default_missing_value = "")]
     tolerance: Option<String>,
+    /// With --tolerance world=D: the shell distance of the world-space error, scene units
+    /// (the error of a node is that of points this far from its origin along its axes)
+    /// [default: 1 % of the skeleton's extent at rest].
+    #[arg(long, value_parser = parse_positive)]
+    shell: Option<f64>,
     /// Write rotations, and morph weights whose keys lie in [-1, 1], as normalized 16-bit
     /// integers, as core glTF allows: half their bytes, the rounding (under 0.004°, 1.5e-5)
     /// measured in the baking error and counted against --tolerance.
@@ -195,6 +202,11 @@ struct DiffArgs {
     /// Write the page of `view` for A and B here.
     #[arg(long)]
     html: Option<PathBuf>,
+    /// Also measure each node's world-space error: points this far from each node along
+    /// its axes, through the hierarchy, in scene units [default, with no value: 1 % of A's
+    /// skeleton's extent].
+    #[arg(long, value_name = "S", num_args = 0..=1, value_parser = parse_positive)]
+    shell: Option<Option<f64>>,
 }
 
 #[derive(Args)]
@@ -249,6 +261,15 @@ fn parse_du(s: &str) -> Result<f64, String> {
         Ok(du)
     } else {
         Err(format!("ΔU must be in (0, 1], got {s}"))
+    }
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("must be > 0, got {s}"))
     }
 }
 
@@ -366,8 +387,14 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
     }
     let paths = flat_paths(args.paths);
     let tolerance = args.tolerance.as_deref().map(|spec| {
-        Tolerance::parse(spec).unwrap_or_else(|e| usage_error(format!("--tolerance {e}")))
+        let mut t =
+            Tolerance::parse(spec).unwrap_or_else(|e| usage_error(format!("--tolerance {e}")));
+        t.shell = args.shell;
+        t
     });
+    if args.shell.is_some() && tolerance.is_none_or(|t| t.world.is_none()) {
+        usage_error("--shell is the shell of --tolerance world=D: give that too".into());
+    }
     let rule = match args.fps {
         Some(fps) if args.keep_keys => Rule::FpsAndKeys(fps),
         Some(fps) => Rule::Fps(fps),
@@ -396,6 +423,7 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         quantize: args.quantize,
         tolerance,
         keep_keys: args.keep_keys,
+        channel_tolerances: Default::default(),
     };
     if batch {
         if args.report.as_deref() == Some(std::path::Path::new("-")) {
@@ -659,7 +687,10 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
 fn diff(args: DiffArgs) -> Result<(), Error> {
     let paths = flat_paths(args.paths);
     let (a, b) = (Asset::open(&args.a)?, Asset::open(&args.b)?);
-    let result = gltf_resample::diff(&a, &b, &paths)?;
+    let mut result = gltf_resample::diff(&a, &b, &paths)?;
+    if let Some(shell) = args.shell {
+        result.measure_world(&a, &b, shell)?;
+    }
     let to_stdout = args.json.as_deref().is_some_and(|p| p.as_os_str() == "-");
     if to_stdout {
         let stdout = std::io::stdout();

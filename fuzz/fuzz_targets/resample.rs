@@ -27,6 +27,7 @@ fuzz_target!(|data: &[u8]| {
         keep_keys: false,
         keys_anywhere: false,
         quantize: selector & 128 != 0,
+        channel_tolerances: Default::default(),
     };
     // Streamed into sinks, not held: an input may ask for an output of gigabytes within
     // the tool's bounds on samples, which the CLI streams to disk in a few batches.

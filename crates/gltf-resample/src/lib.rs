@@ -69,6 +69,7 @@ pub use run::options::{Options, Steps};
 pub use run::plan::{container_for, plan, resample, resample_asset, resample_asset_into, Plan};
 pub use run::report::{ChannelId, ChannelReport, Report, SkippedChannel, Totals};
 pub use run::tolerance::Tolerance;
+pub use run::world::{NodeWorldError, WorldReport};
 #[cfg(feature = "view")]
 pub use view::Page;
 

@@ -26,6 +26,7 @@ use serde::Serialize;
 
 mod exact;
 mod metric;
+pub(crate) mod world;
 
 use crate::asset::track::TargetPath;
 use crate::bake::SampleView;

@@ -67,6 +67,9 @@ pub struct Diff {
     pub unmatched: Vec<String>,
     /// The errors combined per path.
     pub by_path: BTreeMap<TargetPath, DiffTotals>,
+    /// Each node's world-space error, where asked ([`Diff::measure_world`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub world: Option<crate::run::world::WorldReport>,
 }
 
 /// Compares the node channels of `b` with those of `a` whose path is in `paths`.
@@ -99,6 +102,7 @@ pub fn diff(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Diff> {
         channels: rows,
         unmatched,
         by_path,
+        world: None,
     })
 }
 
@@ -158,14 +162,38 @@ fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
         &a.root.animations[la.animation],
         &b.root.animations[lb.animation],
     );
-    let same_node = match (&la.node_name, &lb.node_name) {
+    la.path == lb.path
+        && named_alike(&aa.name, &ab.name, la.animation, lb.animation)
+        && same_node(a, la.node, b, lb.node)
+}
+
+/// Whether node `nb` of `b` is node `na` of `a`: named alike, else the same joint of the
+/// same skin, else at the same index.
+fn same_node(a: &Asset, na: usize, b: &Asset, nb: usize) -> bool {
+    match (&a.root.nodes[na].name, &b.root.nodes[nb].name) {
         (Some(x), Some(y)) => x == y,
-        _ => match (joint_of(a, la.node), joint_of(b, lb.node)) {
+        _ => match (joint_of(a, na), joint_of(b, nb)) {
             (Some(x), Some(y)) => x == y,
-            _ => la.node == lb.node,
+            _ => na == nb,
         },
-    };
-    la.path == lb.path && named_alike(&aa.name, &ab.name, la.animation, lb.animation) && same_node
+    }
+}
+
+impl Diff {
+    /// Adds B's world-space error against A ([`Diff::world`]) at shell distance `shell`
+    /// (default: 1 % of A's skeleton's extent): channels and nodes matched as the rows
+    /// match them.
+    pub fn measure_world(&mut self, a: &Asset, b: &Asset, shell: Option<f64>) -> Result<()> {
+        let b_channels: Vec<Location> = track::channels(b).collect();
+        let matching = |l: &Location| b_channels.iter().find(|o| same_target(a, l, b, o)).cloned();
+        let node_in_b: Vec<Option<usize>> = (0..a.root.nodes.len())
+            .map(|na| (0..b.root.nodes.len()).find(|&nb| same_node(a, na, b, nb)))
+            .collect();
+        self.world = Some(crate::run::world::diff_world(
+            a, b, &matching, &node_in_b, shell,
+        )?);
+        Ok(())
+    }
 }
 
 /// The first skin that has `node` among its joints, and where.
@@ -301,6 +329,29 @@ impl Diff {
                 s,
                 "{longer} channels span another time range in B: compared over the time both span"
             );
+        }
+        if let Some(w) = &self.world {
+            let worst = w
+                .nodes
+                .iter()
+                .max_by(|x, y| x.error.max.total_cmp(&y.error.max));
+            let _ = write!(
+                s,
+                "world (shell {:.4}): {} nodes, max {:.3e} rms {:.3e} (scene units)",
+                w.shell,
+                w.nodes.len(),
+                w.error.max,
+                w.error.rms
+            );
+            if let Some(n) = worst {
+                let name = n
+                    .node_name
+                    .as_deref()
+                    .map(|x| format!(" {x}"))
+                    .unwrap_or_default();
+                let _ = write!(s, ", the most at node {}{name}", n.node);
+            }
+            let _ = writeln!(s);
         }
         for u in &self.unmatched {
             let _ = writeln!(s, "unmatched: {u}");

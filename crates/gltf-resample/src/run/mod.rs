@@ -8,3 +8,4 @@ pub(crate) mod options;
 pub(crate) mod plan;
 pub(crate) mod report;
 pub(crate) mod tolerance;
+pub(crate) mod world;

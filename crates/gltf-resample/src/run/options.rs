@@ -51,9 +51,22 @@ pub struct Options {
     /// With a tolerance and no grid asked for: the keys may fall anywhere, so the rule's
     /// candidates are halved wherever two neighbours are too far apart for the tolerance.
     pub keys_anywhere: bool,
+    /// With a tolerance: the tolerance of single channels, by (animation, channel), in
+    /// their paths' units, where it is not the path's (`--tolerance world=D` sets them).
+    pub channel_tolerances: std::collections::BTreeMap<(usize, usize), f64>,
 }
 
 impl Options {
+    /// The tolerance of the channel at `location`: its own where
+    /// [`Options::channel_tolerances`] has one, else its path's; `None` without a tolerance.
+    pub(crate) fn tolerance_of(&self, location: &crate::asset::track::Location) -> Option<f64> {
+        let own = self
+            .channel_tolerances
+            .get(&(location.animation, location.channel));
+        self.tolerance
+            .map(|t| own.copied().unwrap_or_else(|| t.of(location.path)))
+    }
+
     /// Whether every original key is among the keys written: always where the rule takes
     /// every key and no tolerance chooses among them, else where `--keep-keys` asks.
     pub fn keeps_every_key(&self) -> bool {
@@ -81,6 +94,7 @@ impl Default for Options {
             keep_keys: false,
             keys_anywhere: false,
             quantize: false,
+            channel_tolerances: std::collections::BTreeMap::new(),
         }
     }
 }

@@ -31,6 +31,7 @@ use crate::run::report::{
 use crate::run::tolerance::{
     choose_keys, margin, probes, saving, shared_times, Candidates, Chosen, Tolerance,
 };
+use crate::run::world::{world_tolerances, WorldReport};
 
 /// A run laid out and checked, nothing sampled or written yet.
 pub struct Plan {
@@ -242,10 +243,33 @@ struct Schedule {
     layout: Layout,
     /// The main file's bytes before the buffer.
     prefix: Vec<u8>,
+    /// Under `--tolerance world=D`: the options the channels are baked by (each channel's
+    /// own tolerance found), and the world-space error measured under them.
+    world: Option<(Box<Options>, WorldReport)>,
 }
 
 impl Schedule {
     fn new(asset: &Asset, container: &Container, options: &Options) -> Result<Schedule> {
+        if let Some(tolerance) = options.tolerance.filter(|t| t.world.is_some()) {
+            // Each channel's tolerance found first; then the run is planned with them.
+            let mut inner = options.clone();
+            inner.tolerance = Some(Tolerance {
+                world: None,
+                ..tolerance
+            });
+            let distance = tolerance.world.unwrap_or_default();
+            let (tolerances, world) = world_tolerances(
+                asset,
+                FsPath::new("world.glb"),
+                &inner,
+                distance,
+                tolerance.shell,
+            )?;
+            inner.channel_tolerances = tolerances;
+            let mut schedule = Schedule::new(asset, container, &inner)?;
+            schedule.world = Some((Box::new(inner), world));
+            return Ok(schedule);
+        }
         // Channels are independent: read and check them in parallel, in document order.
         let locations: Vec<Location> = track::channels(asset).collect();
         let mut prepared: Vec<Outcome> = in_order(
@@ -304,8 +328,8 @@ impl Schedule {
                 .collect(),
         )?;
         let mut computed = computed;
-        if let Some(tolerance) = options.tolerance {
-            share_chosen_times(asset, &prepared, &mut computed, options, tolerance)?;
+        if options.tolerance.is_some() {
+            share_chosen_times(asset, &prepared, &mut computed, options)?;
         }
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
         let mut times: Vec<Vec<f32>> = Vec::new();
@@ -352,6 +376,7 @@ impl Schedule {
             times,
             layout,
             prefix,
+            world: None,
         })
     }
 
@@ -401,6 +426,7 @@ impl Schedule {
             channels,
             skipped: self.skipped.clone(),
             totals,
+            world: self.world.as_ref().map(|(_, w)| w.clone()),
         }
     }
 }
@@ -532,6 +558,8 @@ fn stream(
     main: &mut dyn Write,
     bin: Option<&mut dyn Write>,
 ) -> Result<Vec<ChannelReport>> {
+    // Under `world=D` the channels are baked by the options their tolerances were found by.
+    let options = plan.world.as_ref().map_or(options, |(inner, _)| inner);
     main.write_all(&plan.prefix)
         .map_err(|e| Error::io(&asset.path, e))?;
     let out: &mut dyn Write = match bin {
@@ -627,9 +655,9 @@ impl Outcome {
         let Outcome::Ready(channel) = self else {
             return Ok(Vec::new());
         };
-        if let Some(tolerance) = options.tolerance {
+        if let Some(tolerance) = options.tolerance_of(&channel.location) {
             if channel.interpolation != Interpolation::Step {
-                return chosen_times(asset, channel, options, tolerance.of(channel.location.path));
+                return chosen_times(asset, channel, options, tolerance);
             }
         }
         Ok(match (&channel.track, rule) {
@@ -768,7 +796,6 @@ fn share_chosen_times(
     prepared: &[Outcome],
     computed: &mut [Option<Vec<f32>>],
     options: &Options,
-    tolerance: Tolerance,
 ) -> Result<()> {
     let mut groups: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
     for (i, p) in prepared.iter().enumerate() {
@@ -814,7 +841,8 @@ fn share_chosen_times(
                 let mut fitting = Vec::new();
                 for k in takers {
                     let c = channel(group[k]);
-                    if fits_at(asset, c, options, tolerance.of(c.location.path), &union)? {
+                    let tolerance = options.tolerance_of(&c.location).unwrap_or(0.0);
+                    if fits_at(asset, c, options, tolerance, &union)? {
                         fitting.push(k);
                     }
                 }
@@ -1147,7 +1175,7 @@ fn report_row(
     deviation: ErrorStats,
 ) -> ChannelReport {
     let path = track.location.path;
-    let tolerance = options.tolerance.map(|t| t.of(path));
+    let tolerance = options.tolerance_of(&track.location);
     ChannelReport {
         id: ChannelId::new(&track.location, track.interpolation),
         method: method.to_string(),

@@ -198,6 +198,9 @@ pub struct Report {
     pub skipped: Vec<SkippedChannel>,
     /// Totals over the channels.
     pub totals: Totals,
+    /// Under `--tolerance world=D`: each node's world-space error.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub world: Option<crate::run::world::WorldReport>,
 }
 
 /// Errors of several channels combined: the largest max, the rms weighted by duration.

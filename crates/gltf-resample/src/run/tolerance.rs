@@ -49,6 +49,14 @@ pub struct Tolerance {
     pub scale: f64,
     /// Weight.
     pub weights: f64,
+    /// `world=D`: every node's world-space error within D scene units; the paths' values
+    /// are then found per channel (weights keep theirs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub world: Option<f64>,
+    /// The shell distance of the world-space error (`--shell`), scene units; `None`: 1 %
+    /// of the skeleton's extent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shell: Option<f64>,
 }
 
 impl Default for Tolerance {
@@ -59,6 +67,8 @@ impl Default for Tolerance {
             rotation: 0.1,
             scale: 1e-3,
             weights: 1e-3,
+            world: None,
+            shell: None,
         }
     }
 }
@@ -92,14 +102,10 @@ impl Tolerance {
                 "rotation" => tolerance.rotation = value,
                 "scale" => tolerance.scale = value,
                 "weights" => tolerance.weights = value,
-                "world" => {
-                    return Err("world-space tolerance (world=D) is not available yet: \
-                                give a tolerance per path"
-                        .into())
-                }
+                "world" => tolerance.world = Some(value),
                 _ => {
                     return Err(format!(
-                        "{name:?}: one of translation, rotation, scale, weights"
+                        "{name:?}: one of translation, rotation, scale, weights, world"
                     ))
                 }
             }
@@ -423,13 +429,8 @@ mod tests {
         assert_eq!((t.rotation, t.translation), (0.5, 1e-3));
         assert_eq!((t.scale, t.weights), (1e-3, 1e-3));
         assert_eq!(Tolerance::parse("").unwrap(), Tolerance::default());
-        for bad in [
-            "rotation",
-            "rotation=-1",
-            "speed=1",
-            "world=0.01",
-            "scale=nan",
-        ] {
+        assert_eq!(Tolerance::parse("world=0.01").unwrap().world, Some(0.01));
+        for bad in ["rotation", "rotation=-1", "speed=1", "world=0", "scale=nan"] {
             assert!(Tolerance::parse(bad).is_err(), "{bad}");
         }
     }
