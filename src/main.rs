@@ -676,10 +676,10 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
         files.push(OutputFile::json(path, &result));
     }
     if let Some(path) = &args.html {
-        files.push(OutputFile {
-            path: path.clone(),
-            bytes: result.html().into_bytes(),
-        });
+        // The page of `view` with the file playing, the ranking under it.
+        let page = view_page(&asset, None, &options.paths, None, path)?
+            .with_section(&result.html_section());
+        files.push(page_file(path, page));
     }
     write_beside(&files, &[&asset], &[])
 }
@@ -707,7 +707,7 @@ fn diff(args: DiffArgs) -> Result<(), Error> {
         files.push(OutputFile::json(p, &result));
     }
     if let Some(p) = &args.html {
-        files.push(view_page(&a, Some(&b), &paths, None, p)?);
+        files.push(page_file(p, view_page(&a, Some(&b), &paths, None, p)?));
     }
     write_beside(&files, &[&a, &b], &[])
 }
@@ -726,7 +726,10 @@ fn view(args: ViewArgs) -> Result<(), Error> {
         None => None,
     };
     let paths = flat_paths(args.paths);
-    let page = view_page(&a, b.as_ref(), &paths, report.as_ref(), &args.output)?;
+    let page = page_file(
+        &args.output,
+        view_page(&a, b.as_ref(), &paths, report.as_ref(), &args.output)?,
+    );
     let assets: Vec<&Asset> = std::iter::once(&a).chain(b.as_ref()).collect();
     let report: Vec<&std::path::Path> = args.report.iter().map(PathBuf::as_path).collect();
     let files = [page];
@@ -744,15 +747,15 @@ fn view(args: ViewArgs) -> Result<(), Error> {
     Ok(())
 }
 
-/// The `view` page for `a` (and `b`) as a file to write to `path`, with a warning on
-/// standard error where it is large enough to be slow in a browser.
+/// The `view` page for `a` (and `b`), to be written to `path`, with a warning on standard
+/// error where it is large enough to be slow in a browser.
 fn view_page(
     a: &Asset,
     b: Option<&Asset>,
     paths: &[TargetPath],
     report: Option<&serde_json::Value>,
     path: &std::path::Path,
-) -> Result<OutputFile, Error> {
+) -> Result<gltf_resample::Page, Error> {
     let page = gltf_resample::Page::new(a, b, paths, report)?;
     if page.is_large() {
         eprintln!(
@@ -762,10 +765,15 @@ fn view_page(
             gltf_resample::Page::WARN_BYTES >> 20
         );
     }
-    Ok(OutputFile {
+    Ok(page)
+}
+
+/// `page` as the file to write at `path`.
+fn page_file(path: &std::path::Path, page: gltf_resample::Page) -> OutputFile {
+    OutputFile {
         path: path.to_path_buf(),
         bytes: page.html.into_bytes(),
-    })
+    }
 }
 
 /// `--paths` as given (a list of lists), sorted and each once.

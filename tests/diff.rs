@@ -7,10 +7,6 @@ use std::path::Path;
 
 use common::*;
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
 fn diff_json(a: &Path, b: &Path) -> serde_json::Value {
     let o = run(&["diff", s(a), s(b), "--json", "-"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -153,7 +153,6 @@ fn weights_beyond_one_stay_float_under_quantize() {
 /// A `.gltf` of one triangle with one morph target, and one node a channel of `weights`
 /// keyed at 0, 1, 2, ... s.
 fn morph_gltf(path: &Path, channels: &[&[f32]]) {
-    use base64::Engine as _;
     let mut bin: Vec<u8> = Vec::new();
     let mut push = |data: &[f32]| {
         let at = bin.len();
@@ -187,20 +186,14 @@ fn morph_gltf(path: &Path, channels: &[&[f32]]) {
         chans.push(serde_json::json!({"sampler": i, "target": {"node": i, "path": "weights"}}));
         nodes.push(serde_json::json!({"name": format!("m{i}"), "mesh": 0}));
     }
-    let uri = format!(
-        "data:application/octet-stream;base64,{}",
-        base64::engine::general_purpose::STANDARD.encode(&bin)
-    );
     let doc = serde_json::json!({
-        "asset": {"version": "2.0", "generator": "gltf-resample tests"},
         "scene": 0, "scenes": [{"nodes": (0..nodes.len()).collect::<Vec<_>>()}],
         "nodes": nodes,
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}]}], "weights": [0.0]}],
         "animations": [{"name": "weights", "samplers": samplers, "channels": chans}],
         "accessors": accessors, "bufferViews": views,
-        "buffers": [{"byteLength": bin.len(), "uri": uri}],
     });
-    std::fs::write(path, serde_json::to_vec_pretty(&doc).unwrap()).unwrap();
+    write_gltf(path, doc, &bin);
 }
 
 #[test]

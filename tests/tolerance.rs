@@ -9,10 +9,6 @@ use std::path::Path;
 
 use common::*;
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
 /// The value of LINEAR keys at `t` (slerp for 4 components), written out independently.
 fn play(times: &[f64], values: &[f64], dim: usize, t: f64) -> Vec<f64> {
     let n = times.len();

@@ -13,16 +13,6 @@ use std::process::Command;
 use common::*;
 use serde_json::{json, Value};
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
 /// The JSON the page carries in its element `id`.
 fn page_json(page: &Path, id: &str) -> Value {
     let html = std::fs::read_to_string(page).unwrap();
@@ -170,6 +160,20 @@ fn the_page_plays_both_files_and_plots_the_measured_error_in_a_browser() {
         "-o",
         s(&alone.page),
     ]);
+    // compare's page: the same page, A playing, the methods ranked under it.
+    let compare = Case {
+        page: dir.join("compare.html"),
+        diff: None,
+        report: None,
+    };
+    ok(&[
+        "compare",
+        s(&testdata("Fox.glb")),
+        "--repetitions",
+        "1",
+        "--html",
+        s(&compare.page),
+    ]);
 
     let shot = |name: &str| Value::from(s(&dir.join(name)).to_string());
     let jobs = json!([
@@ -178,10 +182,14 @@ fn the_page_plays_both_files_and_plots_the_measured_error_in_a_browser() {
         {"page": bones.page, "waits": [800], "screenshot": shot("bones.png")},
         {"page": alone.page, "waits": [500]},
         {"page": fox.page, "waits": [500], "webgl": false},
+        {"page": compare.page, "waits": [500], "screenshot": shot("compare.png")},
     ]);
     let results = browse(&dir, jobs);
 
-    for (result, case) in results.iter().zip([&fox, &morph, &bones, &alone, &fox]) {
+    for (result, case) in results
+        .iter()
+        .zip([&fox, &morph, &bones, &alone, &fox, &compare])
+    {
         let name = case.page.display();
         assert_eq!(result["console"], json!([]), "{name}: console errors");
         assert_eq!(
@@ -287,6 +295,13 @@ fn the_page_plays_both_files_and_plots_the_measured_error_in_a_browser() {
     assert_eq!(flat["error_points"], long["error_points"]);
     // A alone: nothing compared.
     assert_eq!(results[3]["runs"][0]["error_points"], 0);
+    // compare's ranking under the file playing: a table per path and kept fraction.
+    assert!(
+        results[5]["extra_headings"].as_u64().unwrap() >= 3,
+        "{}",
+        results[5]
+    );
+    assert_eq!(results[0]["extra_headings"], 0);
 }
 
 #[test]

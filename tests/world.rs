@@ -12,16 +12,6 @@ use std::process::Command;
 use common::*;
 use serde_json::Value;
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
 /// `diff A B --shell S --json -`'s world part.
 fn world_diff(a: &Path, b: &Path, shell: f64) -> Value {
     let out = ok(&[

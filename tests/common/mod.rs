@@ -29,6 +29,18 @@ pub(crate) fn run(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// A path as an argument.
+pub(crate) fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Runs the binary with `args`, asserts success and returns its standard output.
+pub(crate) fn ok(args: &[&str]) -> String {
+    let o = run(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
 pub(crate) fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -142,7 +154,6 @@ pub(crate) fn report(path: &Path) -> serde_json::Value {
 /// a data URI. `channels`: (times, values, interpolation); CUBICSPLINE values hold
 /// in-tangent, value, out-tangent per key as the spec lays them out.
 pub(crate) fn synthetic_gltf(path: &Path, channels: &[(Vec<f32>, Vec<f32>, &str)]) {
-    use base64::Engine as _;
     let mut bin: Vec<u8> = Vec::new();
     let (mut views, mut accessors, mut samplers, mut chans, mut nodes) =
         (vec![], vec![], vec![], vec![], vec![]);
@@ -169,17 +180,23 @@ pub(crate) fn synthetic_gltf(path: &Path, channels: &[(Vec<f32>, Vec<f32>, &str)
         chans.push(serde_json::json!({"sampler": i, "target": {"node": i, "path": "translation"}}));
         nodes.push(serde_json::json!({"name": format!("n{i}")}));
     }
-    let uri = format!(
-        "data:application/octet-stream;base64,{}",
-        base64::engine::general_purpose::STANDARD.encode(&bin)
-    );
     let doc = serde_json::json!({
-        "asset": {"version": "2.0", "generator": "gltf-resample tests"},
         "scene": 0, "scenes": [{"nodes": (0..nodes.len()).collect::<Vec<_>>()}],
         "nodes": nodes,
         "animations": [{"name": "synthetic", "samplers": samplers, "channels": chans}],
         "accessors": accessors, "bufferViews": views,
-        "buffers": [{"byteLength": bin.len(), "uri": uri}],
     });
+    write_gltf(path, doc, &bin);
+}
+
+/// Writes `doc` as a `.gltf` with its `asset` and one buffer, `bin`, in a data URI.
+pub(crate) fn write_gltf(path: &Path, mut doc: serde_json::Value, bin: &[u8]) {
+    use base64::Engine as _;
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(bin)
+    );
+    doc["asset"] = serde_json::json!({"version": "2.0", "generator": "gltf-resample tests"});
+    doc["buffers"] = serde_json::json!([{"byteLength": bin.len(), "uri": uri}]);
     std::fs::write(path, serde_json::to_vec_pretty(&doc).unwrap()).unwrap();
 }

@@ -9,7 +9,7 @@
 // its `view-state` element read. With "click", the last run then clicks the first channel
 // row and a point of the first error plot and reads the state after each. Prints one
 // JSON array, one object per job: {"runs": [STATE, ...], "clicks": {...}, "console":
-// [errors], "requests": [URLs fetched from outside the page],
+// [errors], "requests": [URLs fetched from outside the page], "extra_headings": N,
 // "screenshot": {"halves": [PIXELS_NOT_BACKGROUND_LEFT, _RIGHT]}}.
 import { readFileSync } from "node:fs";
 import { inflateSync } from "node:zlib";
@@ -111,6 +111,8 @@ async function runJob(browser, job) {
     }, null, { timeout: 60000 });
     await page.waitForTimeout(wait);
     result.runs.push(await state(page));
+    // Headings of the section a command adds under the tables (compare's ranking).
+    result.extra_headings = await page.locator("#extra h2").count();
     if (last && job.screenshot) {
       const shot = await page.screenshot({ path: job.screenshot });
       const box = await page.locator("#stage").boundingBox();

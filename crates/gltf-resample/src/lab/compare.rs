@@ -449,18 +449,26 @@ impl Comparison {
 
     /// A self-contained HTML page: the tables and the plots.
     pub fn html(&self) -> String {
-        let esc = |t: &str| {
-            t.replace('&', "&amp;")
-                .replace('<', "&lt;")
-                .replace('>', "&gt;")
-        };
         let mut h = String::from(
             "<!doctype html><html><head><meta charset=\"utf-8\"><title>gltf-resample compare</title>\
              <style>body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}\
              table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}\
              th{background:#f4f4f4}td:nth-child(2){text-align:left}figure{margin:1em 0}</style></head><body>",
         );
-        h.push_str(&format!("<h1>Methods compared on {}</h1>", esc(&self.file)));
+        h.push_str(&self.html_section());
+        h.push_str("</body></html>\n");
+        h
+    }
+
+    /// The tables and the plots, as a part of a page (the `view` page holds them under the
+    /// file playing).
+    pub fn html_section(&self) -> String {
+        let esc = |t: &str| {
+            t.replace('&', "&amp;")
+                .replace('<', "&lt;")
+                .replace('>', "&gt;")
+        };
+        let mut h = format!("<h1>Methods compared on {}</h1>", esc(&self.file));
         h.push_str(&format!(
             "<p>Each method rebuilt each channel from every k-th key (and the last); errors against \
              the original animation: the mean at the dropped keys, and the rms and max over time, in \
@@ -505,7 +513,6 @@ impl Comparison {
             h.push_str(svg);
             h.push_str("</figure>");
         }
-        h.push_str("</body></html>\n");
         h
     }
 }

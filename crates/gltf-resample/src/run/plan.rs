@@ -717,17 +717,12 @@ fn chosen_times(
         let given = Rule::FpsAndKeys(1.0);
         let mut values = values_at(&candidates, given);
         let mut probed = probes(curve, &candidates);
+        let margin = margin(curve, path);
         if options.keys_anywhere {
             // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
             for _ in 0..12 {
-                let checked = Candidates::new(
-                    path,
-                    track.dim,
-                    &candidates,
-                    &values,
-                    &probed,
-                    margin(curve, path),
-                );
+                let checked =
+                    Candidates::new(path, track.dim, &candidates, &values, &probed, margin);
                 let mut finer = Vec::with_capacity(candidates.len());
                 for k in 0..candidates.len() - 1 {
                     finer.push(candidates[k]);
@@ -758,14 +753,7 @@ fn chosen_times(
                 required[k] = next < track.len() && track.times[next] as f32 == t;
             }
         }
-        let checked = Candidates::new(
-            path,
-            track.dim,
-            &candidates,
-            &values,
-            &probed,
-            margin(curve, path),
-        );
+        let checked = Candidates::new(path, track.dim, &candidates, &values, &probed, margin);
         let kept = choose_keys(&checked, &required, tolerance);
         Ok(kept.into_iter().map(|k| candidates[k]).collect())
     })

@@ -56,6 +56,17 @@ impl Page {
         page(a, b, paths, report)
     }
 
+    /// The page with `section` (HTML, trusted: the tool's own) under its tables: `compare
+    /// --html` puts its ranking of the methods there.
+    pub fn with_section(mut self, section: &str) -> Page {
+        const EMPTY: &str = "<section id=\"extra\"></section>";
+        if let Some(at) = self.html.find(EMPTY) {
+            let filled = format!("<section id=\"extra\">{section}</section>");
+            self.html.replace_range(at..at + EMPTY.len(), &filled);
+        }
+        self
+    }
+
     /// Whether the page is above [`Page::WARN_BYTES`].
     pub fn is_large(&self) -> bool {
         self.html.len() > Self::WARN_BYTES

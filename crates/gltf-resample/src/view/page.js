@@ -86,8 +86,12 @@ function figures() {
   }
   if (!h.from_report && b) add("", "(counted from the files; give --report for the run's settings)");
   $("label-a").textContent = "A: " + a.name;
-  if (b) $("label-b").textContent = "B: " + b.name;
-  else $("mode-label").style.display = "none";
+  if (b) {
+    $("label-b").textContent = "B: " + b.name;
+  } else {
+    $("label-b").style.display = "none";
+    $("mode-label").style.display = "none";
+  }
 }
 
 // ---- loading ---------------------------------------------------------------------------
