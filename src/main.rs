@@ -103,8 +103,8 @@ struct ResampleArgs {
     keep_keys: bool,
     /// Write only the fewest LINEAR keys (of those --du or --fps would take; anywhere when
     /// neither is given) whose playback stays within these errors of the method's curve:
-    /// translation=X,rotation=DEG,scale=R,weights=W in the report's units; paths not named
-    /// take the defaults (1e-4, 0.1°, 1e-3, 1e-3). world=D instead bounds every node's
+    /// translation=X,rotation=DEG,scale=R,weights=W,pointer=V in the report's units; paths
+    /// not named take the defaults (1e-4, 0.1°, 1e-3, 1e-3, 1e-3). world=D instead bounds every node's
     /// world-space error (points at --shell from it, through the hierarchy) by D scene
     /// units, each channel's tolerance found to meet it.
     #[arg(long, value_name = "SPEC", num_args = 0..=1, default_missing_value = "")]
@@ -120,7 +120,8 @@ struct ResampleArgs {
     #[arg(long)]
     quantize: bool,
     /// Animated properties to resample, comma-separated (translation, rotation, scale,
-    /// weights) or `all`; other channels are carried over unchanged.
+    /// weights, pointer: KHR_animation_pointer targets other than nodes) or `all`; other
+    /// channels are carried over unchanged.
     #[arg(long, default_value = "translation", value_delimiter = ',', value_parser = parse_paths)]
     paths: Vec<Vec<TargetPath>>,
     #[arg(long, default_value = "auto", value_parser = parse_ends, help = ENDS_HELP)]

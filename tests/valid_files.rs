@@ -183,7 +183,10 @@ fn pointer_channels_to_nodes_are_resampled_and_the_others_carried_over() {
         "{listing}"
     );
     assert!(
-        listing.contains("KHR_animation_pointer /materials/0/pbrMetallicRoughness/roughnessFactor (carried over unchanged)"),
+        listing.contains("pointer")
+            && listing.contains(
+                "(KHR_animation_pointer /materials/0/pbrMetallicRoughness/roughnessFactor)"
+            ),
         "{listing}"
     );
     // `--paths` applies to pointers to nodes as to node channels.
@@ -193,6 +196,133 @@ fn pointer_channels_to_nodes_are_resampled_and_the_others_carried_over() {
         &["--paths", "translation", "-q"],
     );
     assert_eq!(report["channels"].as_array().unwrap().len(), 0);
+}
+
+/// The floats of accessor `index` of the `.gltf` at `path` (its buffers files beside it or
+/// data URIs), read here from the bytes.
+fn floats(path: &Path, index: usize) -> Vec<f32> {
+    use base64::Engine as _;
+    let doc = json_of(path);
+    let accessor = &doc["accessors"][index];
+    let view = &doc["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
+    let buffer = &doc["buffers"][view["buffer"].as_u64().unwrap() as usize];
+    let uri = buffer["uri"].as_str().unwrap();
+    let bytes = match uri.split_once(";base64,") {
+        Some((_, data)) => base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .unwrap(),
+        None => std::fs::read(path.with_file_name(uri)).unwrap(),
+    };
+    let components = match accessor["type"].as_str().unwrap() {
+        "SCALAR" => 1,
+        "VEC2" => 2,
+        "VEC3" => 3,
+        _ => 4,
+    };
+    let start =
+        view["byteOffset"].as_u64().unwrap_or(0) + accessor["byteOffset"].as_u64().unwrap_or(0);
+    let count = accessor["count"].as_u64().unwrap() as usize * components;
+    (0..count)
+        .map(|k| {
+            let at = start as usize + 4 * k;
+            f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn pointers_to_other_properties_are_resampled_under_the_pointer_path() {
+    // A material's roughness (SCALAR) and base colour (VEC4) by KHR_animation_pointer:
+    // `--paths pointer` bakes them component by component; written LINEAR at the times the
+    // rule takes, each key the source's own playback there (checked here from the bytes).
+    let dir = out_dir("valid_pointer_other");
+    let colours: Vec<f32> = [0.1, 0.9, 0.3, 0.8, 0.2]
+        .iter()
+        .flat_map(|&c| [c, 1.0 - c, 0.5 * c, 1.0])
+        .collect();
+    let input = triangle(&dir, "material.gltf", |d| {
+        use base64::Engine as _;
+        let times = d["animations"][0]["samplers"][0]["input"].as_u64().unwrap();
+        let bytes: Vec<u8> = colours.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let uri = format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&bytes)
+        );
+        let buffers = d["buffers"].as_array_mut().unwrap();
+        buffers.push(serde_json::json!({"byteLength": bytes.len(), "uri": uri}));
+        let buffer = buffers.len() - 1;
+        let views = d["bufferViews"].as_array_mut().unwrap();
+        views.push(serde_json::json!({"buffer": buffer, "byteLength": bytes.len()}));
+        let view = views.len() - 1;
+        let copy = d["accessors"][times as usize].clone();
+        let accessors = d["accessors"].as_array_mut().unwrap();
+        accessors.push(copy);
+        accessors.push(serde_json::json!({"bufferView": view, "componentType": 5126, "count": 5, "type": "VEC4"}));
+        let (roughness, colour) = (accessors.len() - 2, accessors.len() - 1);
+        let samplers = d["animations"][0]["samplers"].as_array_mut().unwrap();
+        samplers.push(serde_json::json!({"input": times, "output": roughness}));
+        samplers.push(serde_json::json!({"input": times, "output": colour}));
+        let pointer = |sampler: usize, p: &str| {
+            serde_json::json!({"sampler": sampler, "target": {"path": "pointer",
+            "extensions": {"KHR_animation_pointer": {"pointer": p}}}})
+        };
+        d["animations"][0]["channels"]
+            .as_array_mut()
+            .unwrap()
+            .extend([
+                pointer(1, "/materials/0/pbrMetallicRoughness/roughnessFactor"),
+                pointer(2, "/materials/0/pbrMetallicRoughness/baseColorFactor"),
+            ]);
+        d["materials"] = serde_json::json!([{"pbrMetallicRoughness": {"roughnessFactor": 0.5}}]);
+        d["meshes"][0]["primitives"][0]["material"] = serde_json::json!(0);
+        d["extensionsUsed"] = serde_json::json!(["KHR_animation_pointer"]);
+    });
+    let (out, report) = resampled(
+        &input,
+        "material-out",
+        &[
+            "--paths", "pointer", "--method", "source", "--du", "0.25", "-q",
+        ],
+    );
+    let rows = report["channels"].as_array().unwrap();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    for (row, pointer) in rows.iter().zip(["roughnessFactor", "baseColorFactor"]) {
+        assert_eq!(row["path"], "pointer");
+        assert_eq!(row["units"], "value");
+        assert!(row.get("node").is_none(), "{row}");
+        assert!(row["pointer"].as_str().unwrap().ends_with(pointer));
+        assert!(row["baking_error"]["max"].as_f64().unwrap() < 1e-6, "{row}");
+    }
+    // The colour, by the bytes: LINEAR, VEC4, four keys a segment, each on the source's lerp.
+    let out_path = dir.join("material-out.gltf");
+    let channel = &out["animations"][0]["channels"][2];
+    assert_eq!(
+        channel["target"]["extensions"]["KHR_animation_pointer"]["pointer"],
+        "/materials/0/pbrMetallicRoughness/baseColorFactor"
+    );
+    let sampler = &out["animations"][0]["samplers"][channel["sampler"].as_u64().unwrap() as usize];
+    assert_eq!(sampler["interpolation"], "LINEAR");
+    let output = sampler["output"].as_u64().unwrap() as usize;
+    assert_eq!(out["accessors"][output]["type"], "VEC4");
+    let (times, values) = (
+        floats(&out_path, sampler["input"].as_u64().unwrap() as usize),
+        floats(&out_path, output),
+    );
+    let key_times = [0.0f32, 0.25, 0.5, 0.75, 1.0];
+    assert_eq!(times.len(), 17, "{times:?}");
+    for (k, &t) in times.iter().enumerate() {
+        let seg = ((t / 0.25) as usize).min(3);
+        let u = (t - key_times[seg]) / 0.25;
+        for c in 0..4 {
+            let (a, b) = (colours[seg * 4 + c], colours[(seg + 1) * 4 + c]);
+            let lerp = a + (b - a) * u;
+            assert!(
+                (values[k * 4 + c] - lerp).abs() < 1e-6,
+                "key {k} at {t}: {} against {lerp}",
+                values[k * 4 + c]
+            );
+        }
+    }
 }
 
 #[test]

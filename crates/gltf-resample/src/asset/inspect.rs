@@ -63,9 +63,10 @@ pub fn listing(asset: &Asset) -> Result<String> {
                 .as_deref()
                 .map(|p| format!("  (KHR_animation_pointer {p})"))
                 .unwrap_or_default();
-            let node = match &l.node_name {
-                Some(n) => format!("{} {n}", l.node),
-                None => l.node.to_string(),
+            let node = match (&l.node_name, l.path) {
+                (_, track::TargetPath::Pointer) => "-".to_string(),
+                (Some(n), _) => format!("{} {n}", l.node),
+                (None, _) => l.node.to_string(),
             };
             let _ = writeln!(
                 s,

@@ -28,15 +28,20 @@ pub enum TargetPath {
     Scale,
     /// `weights`: one weight per morph target.
     Weights,
+    /// `pointer`: a property that a `KHR_animation_pointer` names outside the nodes (a
+    /// material's factor or colour, a texture transform, a camera's or light's number):
+    /// one to four numbers.
+    Pointer,
 }
 
 impl TargetPath {
     /// Every path, in the report's order.
-    pub const ALL: [TargetPath; 4] = [
+    pub const ALL: [TargetPath; 5] = [
         TargetPath::Translation,
         TargetPath::Rotation,
         TargetPath::Scale,
         TargetPath::Weights,
+        TargetPath::Pointer,
     ];
 
     /// The name glTF gives it (`translation`, ...).
@@ -46,6 +51,7 @@ impl TargetPath {
             TargetPath::Rotation => "rotation",
             TargetPath::Scale => "scale",
             TargetPath::Weights => "weights",
+            TargetPath::Pointer => "pointer",
         }
     }
 
@@ -54,12 +60,13 @@ impl TargetPath {
         TargetPath::ALL.into_iter().find(|p| p.name() == name)
     }
 
-    /// Components per key: fixed for TRS, the morph-target count for weights.
+    /// Components per key: fixed for TRS, the morph-target count for weights, the
+    /// accessor's for a pointer.
     fn fixed_components(self) -> Option<usize> {
         match self {
             TargetPath::Translation | TargetPath::Scale => Some(3),
             TargetPath::Rotation => Some(4),
-            TargetPath::Weights => None,
+            TargetPath::Weights | TargetPath::Pointer => None,
         }
     }
 }
@@ -104,7 +111,8 @@ pub struct Location {
     pub node: usize,
     pub node_name: Option<String>,
     pub path: TargetPath,
-    /// The `KHR_animation_pointer` the channel targets the node's property by, if it does.
+    /// The `KHR_animation_pointer` the channel targets its property by, if it does (a
+    /// node's, or, for [`TargetPath::Pointer`], any other; `node` is then 0 and not read).
     pub pointer: Option<String>,
 }
 
@@ -113,6 +121,9 @@ impl fmt::Display for Location {
         write!(f, "animation {}", self.animation)?;
         if let Some(name) = &self.animation_name {
             write!(f, " {name:?}")?;
+        }
+        if let (TargetPath::Pointer, Some(pointer)) = (self.path, &self.pointer) {
+            return write!(f, ", channel {} (pointer {pointer:?})", self.channel);
         }
         write!(f, ", channel {} (node {}", self.channel, self.node)?;
         if let Some(name) = &self.node_name {
@@ -207,14 +218,31 @@ pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<
     // A channel with no node (`KHR_animation_pointer`, or another extension's target) is
     // not a node channel, whatever the typed view holds for it, unless its pointer names a
     // node's translation, rotation, scale or weights (the typed view then holds those).
+    let anim = &asset.root.animations[animation];
+    let ch = &anim.channels[channel];
     let pointer = if crate::asset::load::is_pointer_channel(&asset.json, animation, channel) {
-        let (_, _, pointer) = crate::asset::load::node_pointer(&asset.json, animation, channel)?;
-        Some(pointer)
+        match crate::asset::load::node_pointer(&asset.json, animation, channel) {
+            Some((_, _, pointer)) => Some(pointer),
+            // Any other property: a `pointer` channel of its own.
+            None => {
+                let pointer = asset.json["animations"][animation]["channels"][channel]["target"]
+                    ["extensions"]["KHR_animation_pointer"]["pointer"]
+                    .as_str()?;
+                return Some(Location {
+                    animation,
+                    animation_name: anim.name.clone(),
+                    channel,
+                    sampler: ch.sampler.value(),
+                    node: 0,
+                    node_name: None,
+                    path: TargetPath::Pointer,
+                    pointer: Some(pointer.to_string()),
+                });
+            }
+        }
     } else {
         None
     };
-    let anim = &asset.root.animations[animation];
-    let ch = &anim.channels[channel];
     let Checked::Valid(property) = &ch.target.path else {
         return None;
     };
@@ -417,6 +445,18 @@ fn read_raw<'a>(asset: &'a Asset, location: &Location, verify: bool) -> Result<R
                 .at(out_place));
             }
             dim
+        }
+        None if location.path == TargetPath::Pointer => {
+            if !(1..=4).contains(&output.components) || elements != n * per_key {
+                return Err(Error::invalid(format!(
+                    "pointer output must hold {} elements of 1 to 4 components, found {} of {}",
+                    n * per_key,
+                    elements,
+                    output.components
+                ))
+                .at(out_place));
+            }
+            output.components
         }
         None => {
             let floats = output.values.len();

@@ -517,6 +517,11 @@ pub(crate) fn build(
             TargetPath::Translation | TargetPath::Scale => ("VEC3", t.len()),
             TargetPath::Rotation => ("VEC4", t.len()),
             TargetPath::Weights => ("SCALAR", t.len() * b.dim),
+            // As many components as the property the pointer names.
+            TargetPath::Pointer => (
+                ["SCALAR", "VEC2", "VEC3", "VEC4"][b.dim.clamp(1, 4) - 1],
+                t.len(),
+            ),
         };
         // A normalized signed short is what core glTF allows for rotations besides floats.
         let (component, size) = if b.quantized { (5122, 2) } else { (5126, 4) };

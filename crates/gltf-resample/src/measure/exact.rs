@@ -146,7 +146,9 @@ pub(super) fn add_from_exact<const D: usize>(
             }
             TargetPath::Rotation => add_chunks::<D, Angle>(acc, keys, samples, exact, intervals),
             TargetPath::Scale => add_chunks::<D, Ratio>(acc, keys, samples, exact, intervals),
-            TargetPath::Weights => add_chunks::<D, Largest>(acc, keys, samples, exact, intervals),
+            TargetPath::Weights | TargetPath::Pointer => {
+                add_chunks::<D, Largest>(acc, keys, samples, exact, intervals)
+            }
         },
     );
     left.then(|| {

@@ -221,7 +221,9 @@ pub(super) fn middle_squared<const D: usize>(
         TargetPath::Translation => middle_measured::<D, Distance>(played, curve, ends),
         TargetPath::Rotation => middle_measured::<D, Angle>(played, curve, ends),
         TargetPath::Scale => middle_measured::<D, Ratio>(played, curve, ends),
-        TargetPath::Weights => middle_measured::<D, Largest>(played, curve, ends),
+        TargetPath::Weights | TargetPath::Pointer => {
+            middle_measured::<D, Largest>(played, curve, ends)
+        }
     }
 }
 

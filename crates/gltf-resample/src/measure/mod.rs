@@ -238,7 +238,9 @@ pub(crate) fn difference_squared(path: TargetPath, value: &[f64], reference: &[f
                 metric::measured::<D, metric::Angle>(v, r)
             }
             TargetPath::Scale => metric::measured::<D, metric::Ratio>(v, r),
-            TargetPath::Weights => metric::measured::<D, metric::Largest>(v, r),
+            TargetPath::Weights | TargetPath::Pointer => {
+                metric::measured::<D, metric::Largest>(v, r)
+            }
         }
     }
     match value.len() {

@@ -161,7 +161,7 @@ impl Hierarchy {
                     }
                 }
                 TargetPath::Scale => *s = DVec3::new(value[0], value[1], value[2]),
-                TargetPath::Weights => {}
+                TargetPath::Weights | TargetPath::Pointer => {}
             }
         }
         local

@@ -162,9 +162,13 @@ fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
         &a.root.animations[la.animation],
         &b.root.animations[lb.animation],
     );
+    let same_property = match la.path {
+        TargetPath::Pointer => la.pointer == lb.pointer,
+        _ => same_node(a, la.node, b, lb.node),
+    };
     la.path == lb.path
         && named_alike(&aa.name, &ab.name, la.animation, lb.animation)
-        && same_node(a, la.node, b, lb.node)
+        && same_property
 }
 
 /// Whether node `nb` of `b` is node `na` of `a`: named alike, else the same joint of the
@@ -297,10 +301,7 @@ impl Diff {
             );
         }
         for r in &rows[..shown] {
-            let node = match &r.id.node_name {
-                Some(n) => format!("{} {n}", r.id.node),
-                None => r.id.node.to_string(),
-            };
+            let node = r.id.target();
             let node: String = node.chars().take(24).collect();
             let _ = writeln!(
                 s,

@@ -21,6 +21,7 @@ pub(crate) fn units(path: TargetPath) -> &'static str {
         TargetPath::Rotation => "degrees",
         TargetPath::Scale => "ratio",
         TargetPath::Weights => "weight",
+        TargetPath::Pointer => "value",
     }
 }
 
@@ -75,8 +76,9 @@ pub struct ChannelId {
     pub animation_name: Option<String>,
     /// Index of the channel within the animation.
     pub channel: usize,
-    /// Index of the target node.
-    pub node: usize,
+    /// Index of the target node (none for a [`TargetPath::Pointer`] channel).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub node: Option<usize>,
     /// Its name, if it has one.
     pub node_name: Option<String>,
     /// The animated property.
@@ -95,11 +97,20 @@ impl ChannelId {
             animation: location.animation,
             animation_name: location.animation_name.clone(),
             channel: location.channel,
-            node: location.node,
+            node: (location.path != TargetPath::Pointer).then_some(location.node),
             node_name: location.node_name.clone(),
             path: location.path,
             source_interpolation: interpolation,
             pointer: location.pointer.clone(),
+        }
+    }
+
+    /// What the channel animates, for a table: the node's index and name, or the pointer.
+    pub fn target(&self) -> String {
+        match (self.node, &self.pointer) {
+            (Some(node), _) => name_of(node, &self.node_name),
+            (None, Some(pointer)) => pointer.clone(),
+            (None, None) => String::new(),
         }
     }
 }
@@ -330,7 +341,7 @@ impl Report {
                 "  {:<18} {:>3} {:<22} {:<11} {:<11} {:>13} {:>10.3e} {:>10.3e}",
                 truncate(&name_of(c.id.animation, &c.id.animation_name), 18),
                 c.id.channel,
-                truncate(&name_of(c.id.node, &c.id.node_name), 22),
+                truncate(&c.id.target(), 22),
                 c.id.path.name(),
                 c.id.source_interpolation.name(),
                 format!("{}>{}", c.keys_in, c.keys_out),

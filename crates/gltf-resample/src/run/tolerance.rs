@@ -49,6 +49,8 @@ pub struct Tolerance {
     pub scale: f64,
     /// Weight.
     pub weights: f64,
+    /// A pointer's value (`pointer=V`): the largest difference of a component.
+    pub pointer: f64,
     /// `world=D`: every node's world-space error within D scene units; the paths' values
     /// are then found per channel (weights keep theirs).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -67,6 +69,7 @@ impl Default for Tolerance {
             rotation: 0.1,
             scale: 1e-3,
             weights: 1e-3,
+            pointer: 1e-3,
             world: None,
             shell: None,
         }
@@ -81,6 +84,7 @@ impl Tolerance {
             TargetPath::Rotation => self.rotation,
             TargetPath::Scale => self.scale,
             TargetPath::Weights => self.weights,
+            TargetPath::Pointer => self.pointer,
         }
     }
 
@@ -102,10 +106,11 @@ impl Tolerance {
                 "rotation" => tolerance.rotation = value,
                 "scale" => tolerance.scale = value,
                 "weights" => tolerance.weights = value,
+                "pointer" => tolerance.pointer = value,
                 "world" => tolerance.world = Some(value),
                 _ => {
                     return Err(format!(
-                        "{name:?}: one of translation, rotation, scale, weights, world"
+                        "{name:?}: one of translation, rotation, scale, weights, pointer, world"
                     ))
                 }
             }

@@ -74,6 +74,15 @@ enum Played<'m> {
     Method(&'m dyn Method, Ends),
 }
 
+/// Whether channels of `path` move their node (weights deform a mesh, pointers set other
+/// properties).
+fn moves_a_node(path: TargetPath) -> bool {
+    matches!(
+        path,
+        TargetPath::Translation | TargetPath::Rotation | TargetPath::Scale
+    )
+}
+
 /// The shell distance for `asset`: `shell`, or [`SHELL_SHARE`] of its skeleton's extent.
 pub(crate) fn shell_for(asset: &Asset, shell: Option<f64>) -> f64 {
     shell.unwrap_or_else(|| SHELL_SHARE * Hierarchy::of(asset).extent())
@@ -95,7 +104,7 @@ fn world_report(
     let mut per_node: Vec<Vec<(ErrorStats, f64)>> = vec![Vec::new(); ha.len()];
     for animation in 0..a.root.animations.len() {
         let locations: Vec<Location> = track::channels(a)
-            .filter(|l| l.animation == animation && l.path != TargetPath::Weights)
+            .filter(|l| l.animation == animation && moves_a_node(l.path))
             .collect();
         if locations.is_empty() {
             continue;
@@ -307,7 +316,7 @@ fn budgets(
     let rest = h.rest_world();
     let n = h.len();
     let locations: Vec<Location> = track::channels(asset)
-        .filter(|l| options.paths.contains(&l.path) && l.path != TargetPath::Weights)
+        .filter(|l| options.paths.contains(&l.path) && moves_a_node(l.path))
         .collect();
     let mut animated_paths = vec![0usize; n];
     for l in &locations {
@@ -345,7 +354,9 @@ fn budgets(
             let budget = match l.path {
                 TargetPath::Translation => share,
                 TargetPath::Rotation => (share / arm[l.node]).to_degrees(),
-                TargetPath::Scale | TargetPath::Weights => share / arm[l.node],
+                TargetPath::Scale | TargetPath::Weights | TargetPath::Pointer => {
+                    share / arm[l.node]
+                }
             };
             ((l.animation, l.channel), budget)
         })

@@ -305,7 +305,7 @@ function drawTable() {
     const tr = document.createElement("tr");
     tr.dataset.node = r.node;
     tr.dataset.path = r.path;
-    const node = r.node_name ? `${r.node} ${r.node_name}` : String(r.node);
+    const node = r.node === undefined ? r.pointer : r.node_name ? `${r.node} ${r.node_name}` : String(r.node);
     tr.append(text("td", node, "text"), text("td", r.path, "text"), text("td", `${r.keys_a} → ${r.keys_b}`),
               text("td", r.interpolation_b, "text"), text("td", num(r.error.max)), text("td", num(r.error.rms)),
               text("td", r.units, "text"), text("td", r.worst_at.toFixed(3)));
