@@ -5,6 +5,10 @@ use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// mimalloc: a file of many small JSON objects takes half the time to plan and write.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod interrupts;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};

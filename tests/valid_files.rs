@@ -266,12 +266,23 @@ fn pointers_to_other_properties_are_resampled_under_the_pointer_path() {
             serde_json::json!({"sampler": sampler, "target": {"path": "pointer",
             "extensions": {"KHR_animation_pointer": {"pointer": p}}}})
         };
+        // An integer property, keyed by unsigned bytes: no curve passes between its values.
+        let views = d["bufferViews"].as_array_mut().unwrap();
+        views.push(serde_json::json!({"buffer": buffer, "byteLength": 5}));
+        let bytes_view = views.len() - 1;
+        let accessors = d["accessors"].as_array_mut().unwrap();
+        accessors.push(serde_json::json!({"bufferView": bytes_view, "componentType": 5121, "count": 5, "type": "SCALAR"}));
+        let tex_coord = accessors.len() - 1;
+        d["animations"][0]["samplers"].as_array_mut().unwrap().push(
+            serde_json::json!({"input": times, "output": tex_coord, "interpolation": "STEP"}),
+        );
         d["animations"][0]["channels"]
             .as_array_mut()
             .unwrap()
             .extend([
                 pointer(1, "/materials/0/pbrMetallicRoughness/roughnessFactor"),
                 pointer(2, "/materials/0/pbrMetallicRoughness/baseColorFactor"),
+                pointer(3, "/materials/0/occlusionTexture/texCoord"),
             ]);
         d["materials"] = serde_json::json!([{"pbrMetallicRoughness": {"roughnessFactor": 0.5}}]);
         d["meshes"][0]["primitives"][0]["material"] = serde_json::json!(0);
@@ -286,6 +297,16 @@ fn pointers_to_other_properties_are_resampled_under_the_pointer_path() {
     );
     let rows = report["channels"].as_array().unwrap();
     assert_eq!(rows.len(), 2, "{rows:?}");
+    let skipped = report["skipped"].as_array().unwrap();
+    assert_eq!(skipped.len(), 1, "{skipped:?}");
+    assert_eq!(
+        skipped[0]["pointer"],
+        "/materials/0/occlusionTexture/texCoord"
+    );
+    assert!(skipped[0]["reason"]
+        .as_str()
+        .unwrap()
+        .contains("not a float"));
     for (row, pointer) in rows.iter().zip(["roughnessFactor", "baseColorFactor"]) {
         assert_eq!(row["path"], "pointer");
         assert_eq!(row["units"], "value");

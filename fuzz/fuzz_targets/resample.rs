@@ -3,7 +3,9 @@
 #![no_main]
 
 use gltf_resample::methods::{by_name, Ends};
-use gltf_resample::{resample_asset_into, Asset, Durability, Options, Rule, Steps, TargetPath};
+use gltf_resample::{
+    resample_asset_into, Asset, Durability, Options, Rule, Steps, TargetPath, Tolerance,
+};
 use libfuzzer_sys::fuzz_target;
 use std::path::Path as FsPath;
 
@@ -13,6 +15,8 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let selector = data.first().copied().unwrap_or(0);
+    // The second byte: no tolerance, one per path, or world-space (with keys anywhere).
+    let compact = data.get(1).copied().unwrap_or(0) % 3;
     let method = ["source", "cm", "bp", "monotone"][(selector & 3) as usize];
     let options = Options {
         method: by_name(method).unwrap(),
@@ -23,9 +27,16 @@ fuzz_target!(|data: &[u8]| {
         skip_invalid: selector & 32 != 0,
         measure: selector & 64 == 0,
         durability: Durability::Synced,
-        tolerance: None,
+        tolerance: match compact {
+            0 => None,
+            1 => Some(Tolerance::default()),
+            _ => Some(Tolerance {
+                world: Some(0.01),
+                ..Tolerance::default()
+            }),
+        },
         keep_keys: false,
-        keys_anywhere: false,
+        keys_anywhere: compact == 2,
         quantize: selector & 128 != 0,
         channel_tolerances: Default::default(),
     };

@@ -907,12 +907,22 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
     if !options.paths.contains(&location.path) {
         return Ok(Outcome::Untouched);
     }
+    if location.path == track::TargetPath::Pointer && !floats_out(asset, &location) {
+        // A boolean or an integer (a node's visibility, a texture's coordinate set): no
+        // curve passes between its values.
+        return Ok(Outcome::Skipped(SkippedChannel {
+            id: ChannelId::new(&location, sampler_interpolation(asset, &location)),
+            keys: 0,
+            reason: "a pointer to a property that is not a float: carried over unchanged"
+                .to_string(),
+        }));
+    }
     let keep_times = options.rule.keeps_keys();
     let channel = match track::check(asset, location.clone(), keep_times) {
         Ok(channel) => channel,
         Err(e) if options.skip_invalid && matches!(e.kind, ErrorKind::Invalid(_)) => {
             return Ok(Outcome::Skipped(SkippedChannel {
-                id: ChannelId::new(&location, invalid_interpolation(asset, &location)),
+                id: ChannelId::new(&location, sampler_interpolation(asset, &location)),
                 keys: 0,
                 reason: format!("invalid animation data, carried over unchanged: {e}"),
             }));
@@ -944,6 +954,14 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
         }
     }
     Ok(Outcome::Ready(Box::new(channel)))
+}
+
+/// Whether the channel at `location` keys floats (its output accessor's components are
+/// FLOAT, not normalized integers).
+fn floats_out(asset: &Asset, location: &Location) -> bool {
+    let sampler = &asset.root.animations[location.animation].samplers[location.sampler];
+    let output = &asset.json["accessors"][sampler.output.value()];
+    output["componentType"].as_u64() == Some(5126) && output["normalized"] != true
 }
 
 /// `hermite` follows a CUBICSPLINE source's own tangents, which LINEAR channels do not have:
@@ -978,8 +996,9 @@ fn skip_where_hermite_cannot_apply(prepared: &mut [Outcome], options: &Options) 
     }
 }
 
-/// The interpolation a channel's sampler names, for reporting a channel that could not be read.
-fn invalid_interpolation(asset: &Asset, location: &Location) -> Interpolation {
+/// The interpolation a channel's sampler names (LINEAR where it names none known), for
+/// reporting a channel whose data is not read.
+fn sampler_interpolation(asset: &Asset, location: &Location) -> Interpolation {
     use gltf::json::animation::Interpolation as I;
     use gltf::json::validation::Checked;
     match asset.root.animations[location.animation].samplers[location.sampler].interpolation {
