@@ -359,12 +359,34 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::View(args) => view(args),
         Command::Inspect { file } => {
             let asset = Asset::open(&file)?;
-            print!(
-                "{}",
-                gltf_resample::inspect(&asset).map_err(|e| e.in_file(&file))?
-            );
-            Ok(())
+            print_out(&gltf_resample::inspect(&asset).map_err(|e| e.in_file(&file))?)
         }
+    }
+}
+
+/// Writes `text` to standard output ([`write_out`]).
+fn print_out(text: &str) -> Result<(), Error> {
+    write_out(|out| out.write_all(text.as_bytes()))
+}
+
+/// Writes `value` to standard output as pretty JSON and a newline ([`write_out`]).
+fn json_out(value: &impl serde::Serialize) -> Result<(), Error> {
+    write_out(|out| {
+        serde_json::to_writer_pretty(&mut *out, value)?;
+        writeln!(out)
+    })
+}
+
+/// Writes to standard output with `write`. A reader that has gone (a pipe closed by `head`)
+/// ends the output quietly; another failure is an error naming `<stdout>`.
+fn write_out(write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), Error> {
+    let stdout = std::io::stdout();
+    let mut lock = stdout.lock();
+    match write(&mut lock).and_then(|()| lock.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Error::io(std::path::Path::new("<stdout>"), e))
+        }
+        _ => Ok(()),
     }
 }
 
@@ -449,13 +471,7 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
     let report =
         gltf_resample::plan(&args.input[0], &args.output, &options)?.commit(report_file)?;
     if to_stdout {
-        let stdout = std::io::stdout();
-        let mut lock = stdout.lock();
-        serde_json::to_writer_pretty(&mut lock, &report)
-            .map_err(std::io::Error::from)
-            .and_then(|()| writeln!(lock))
-            .and_then(|()| lock.flush())
-            .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))?;
+        json_out(&report)?;
     }
     warn(&report, None);
     if !args.quiet {
@@ -599,11 +615,9 @@ fn curve(args: CurveArgs) -> Result<(), Error> {
             )
         }
         None => {
-            let stdout = std::io::stdout();
-            let mut lock = stdout.lock();
-            series::interpolate(&parsed, method, args.du, args.ends, &mut lock)?;
-            lock.flush()
-                .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))
+            let mut bytes = Vec::new();
+            series::interpolate(&parsed, method, args.du, args.ends, &mut bytes)?;
+            write_out(|out| out.write_all(&bytes))
         }
     }
 }
@@ -623,16 +637,17 @@ fn paper(args: PaperArgs) -> Result<(), Error> {
     }
     let started = std::time::Instant::now();
     let results = paper::run(settings);
-    println!("Table 1 (accuracy)\n\n{}", paper::table1_markdown(&results));
-    println!(
-        "Figures 1-3 (timing)\n\n{}",
+    let mut text = format!(
+        "Table 1 (accuracy)\n\n{}\nFigures 1-3 (timing)\n\n{}\n",
+        paper::table1_markdown(&results),
         paper::timing_markdown(&results)
     );
-    println!("Time per point, largest size over smallest (1 = linear time):");
+    text.push_str("Time per point, largest size over smallest (1 = linear time):\n");
     for (m, du, ratio) in paper::scaling(&results) {
-        println!("  {m:<8} ΔU {du:<5} {ratio:.2}");
+        text.push_str(&format!("  {m:<8} ΔU {du:<5} {ratio:.2}\n"));
     }
-    println!("\n({:.1} s)", started.elapsed().as_secs_f64());
+    text.push_str(&format!("\n({:.1} s)\n", started.elapsed().as_secs_f64()));
+    print_out(&text)?;
     let mut files = Vec::new();
     if let Some(path) = &args.json {
         files.push(OutputFile::json(path, &results));
@@ -675,7 +690,7 @@ fn compare(args: CompareArgs) -> Result<(), Error> {
     };
     let asset = Asset::open(&args.file)?;
     let result = compare::compare(&asset, &options).map_err(|e| e.in_file(&args.file))?;
-    print!("{}", result.table());
+    print_out(&result.table())?;
     let mut files = Vec::new();
     if let Some(path) = &args.json {
         files.push(OutputFile::json(path, &result));
@@ -698,14 +713,9 @@ fn diff(args: DiffArgs) -> Result<(), Error> {
     }
     let to_stdout = args.json.as_deref().is_some_and(|p| p.as_os_str() == "-");
     if to_stdout {
-        let stdout = std::io::stdout();
-        let mut lock = stdout.lock();
-        serde_json::to_writer_pretty(&mut lock, &result)
-            .map_err(std::io::Error::from)
-            .and_then(|()| writeln!(lock))
-            .map_err(|e| Error::io(std::path::Path::new("<stdout>"), e))?;
+        json_out(&result)?;
     } else {
-        print!("{}", result.table());
+        print_out(&result.table())?;
     }
     let mut files = Vec::new();
     if let Some(p) = args.json.as_deref().filter(|_| !to_stdout) {

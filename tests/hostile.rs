@@ -555,3 +555,32 @@ fn a_resource_named_many_times_is_read_and_written_once() {
         "{written} bytes"
     );
 }
+
+#[test]
+fn a_reader_that_goes_away_ends_the_output_quietly() {
+    // `inspect big.gltf | head -1`: the pipe closes while the listing is written. The
+    // run ends with exit 0 and nothing on stderr, not a panic.
+    let dir = out_dir("hostile_closed_pipe");
+    let input = dir.join("many.gltf");
+    let o = Command::new("python3")
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/make_many_animations.py"))
+        .args(["20000", s(&input)])
+        .output()
+        .expect("python3 runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    for args in [
+        vec!["inspect", s(&input)],
+        vec!["diff", s(&input), s(&input), "--json", "-"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_gltf-resample"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), "", "{args:?}");
+    }
+}
