@@ -88,20 +88,12 @@ fn largest_errors(input: &Path, output: &Path) -> Vec<(usize, f64)> {
 fn fox_baked_by_its_own_playback_stays_within_the_tolerance_in_fewer_keys() {
     let dir = out_dir("tolerance_fox");
     let out = dir.join("fox.glb");
-    let (_, report) = resample_reported(
+    let report = compact_bake(
         &testdata("Fox.glb"),
         &out,
-        &[
-            "--paths",
-            "all",
-            "--method",
-            "source",
-            "--tolerance",
-            "translation=0.01,rotation=0.1",
-            "-q",
-        ],
+        "translation=0.01,rotation=0.1",
+        &[],
     );
-    validate(&[&out]);
     let totals = &report["totals"];
     assert!(
         totals["keys_out"].as_u64().unwrap() * 2 < totals["keys_in"].as_u64().unwrap(),
@@ -128,20 +120,12 @@ fn channels_of_one_key_accessor_share_their_times_where_that_weighs_less() {
     // still stays within its tolerance, checked independently.
     let dir = out_dir("tolerance_shared");
     let out = dir.join("fox.glb");
-    let (_, report) = resample_reported(
+    let report = compact_bake(
         &testdata("Fox.glb"),
         &out,
-        &[
-            "--paths",
-            "all",
-            "--method",
-            "source",
-            "--tolerance",
-            "translation=1e-5,rotation=0.01",
-            "-q",
-        ],
+        "translation=1e-5,rotation=0.01",
+        &[],
     );
-    validate(&[&out]);
     let doc = gltf_json(&out);
     let inputs: std::collections::BTreeSet<u64> = doc["animations"]
         .as_array()

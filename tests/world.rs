@@ -50,21 +50,7 @@ fn world_tolerance_holds_for_every_node_in_fewer_bytes_than_per_path_tolerances(
     let fox = testdata("Fox.glb");
     let d = 0.5;
     let out = dir.join("world.glb");
-    let (_, report) = resample_reported(
-        &fox,
-        &out,
-        &[
-            "--paths",
-            "all",
-            "--method",
-            "source",
-            "--tolerance",
-            "world=0.5",
-            "--quantize",
-            "-q",
-        ],
-    );
-    validate(&[&out]);
+    let report = compact_bake(&fox, &out, "world=0.5", &["--quantize"]);
     let world = &report["world"];
     let shell = world["shell"].as_f64().unwrap();
     // 1 % of the skeleton's extent by default.
@@ -101,20 +87,7 @@ fn world_tolerance_holds_for_every_node_in_fewer_bytes_than_per_path_tolerances(
     ] {
         let spec = format!("translation={translation},rotation={rotation}");
         let local = dir.join("local.glb");
-        let (_, r) = resample_reported(
-            &fox,
-            &local,
-            &[
-                "--paths",
-                "all",
-                "--method",
-                "source",
-                "--tolerance",
-                &spec,
-                "--quantize",
-                "-q",
-            ],
-        );
+        let r = compact_bake(&fox, &local, &spec, &["--quantize"]);
         let e = world_diff(&fox, &local, shell)["error"]["max"]
             .as_f64()
             .unwrap();

@@ -85,6 +85,29 @@ pub(crate) fn resample_reported(
 
 /// Resamples `input` into `output` with `method` at step `du`, quietly, validates the output
 /// and returns the report.
+/// `resample INPUT -o OUTPUT --paths all --method source --tolerance SPEC EXTRA... -q`: the
+/// source's own playback in the fewest keys within SPEC; validated, its report returned.
+pub(crate) fn compact_bake(
+    input: &Path,
+    output: &Path,
+    spec: &str,
+    extra: &[&str],
+) -> serde_json::Value {
+    let mut args = vec![
+        "--paths",
+        "all",
+        "--method",
+        "source",
+        "--tolerance",
+        spec,
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    let (_, report) = resample_reported(input, output, &args);
+    validate(&[output]);
+    report
+}
+
 pub(crate) fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::Value {
     let (_, report) = resample_reported(input, output, &["--method", method, "--du", du, "-q"]);
     validate(&[output]);
