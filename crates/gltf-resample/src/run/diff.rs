@@ -116,25 +116,23 @@ pub(crate) struct Matched {
 
 /// The channels of `a` whose path is in `paths`, each read with its match in `b`.
 pub(crate) fn matched_tracks(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Result<Matched> {
-    let b_channels: Vec<Location> = track::channels(b).collect();
-    let mut used = vec![false; b_channels.len()];
+    let matcher = Matcher::new(a, b);
+    let mut used = vec![false; matcher.b_channels.len()];
     let mut pairs = Vec::new();
     let mut unmatched = Vec::new();
     for location in track::channels(a).filter(|l| paths.contains(&l.path)) {
-        let found = b_channels
-            .iter()
-            .enumerate()
-            .find(|(i, other)| !used[*i] && same_target(a, &location, b, other));
-        let Some((i, other)) = found else {
+        let Some(i) = matcher.first(&location, |i| !used[i]) else {
             unmatched.push(format!("{location}: no channel of B animates it"));
             continue;
         };
         used[i] = true;
+        let other = matcher.b_channels[i].clone();
         let ta = track::read(a, location.clone()).map_err(|e| e.in_file(&a.path))?;
-        let tb = track::read(b, other.clone()).map_err(|e| e.in_file(&b.path))?;
+        let tb = track::read(b, other).map_err(|e| e.in_file(&b.path))?;
         pairs.push((ta, tb));
     }
-    for (other, _) in b_channels
+    for (other, _) in matcher
+        .b_channels
         .iter()
         .zip(&used)
         .filter(|(l, u)| !**u && paths.contains(&l.path))
@@ -144,43 +142,170 @@ pub(crate) fn matched_tracks(a: &Asset, b: &Asset, paths: &[TargetPath]) -> Resu
     Ok(Matched { pairs, unmatched })
 }
 
+/// A part of what a channel animates, as the matching rule compares it.
+#[derive(Clone, PartialEq, Eq, Hash)]
+enum Part {
+    Name(String),
+    Index(usize),
+    Joint(usize, usize),
+    Pointer(String),
+}
+
+/// Finds, for a channel of A, the channels of B that animate the same thing
+/// ([`Matcher::same_target`]), through an index of B's channels by every part the rule may
+/// compare, so that matching takes time in proportion to the channels, not their square.
+struct Matcher<'f> {
+    a: &'f Asset,
+    b: &'f Asset,
+    /// B's channels, in document order.
+    b_channels: Vec<Location>,
+    /// Each node's first place in a skin, per file.
+    joints: [std::collections::HashMap<usize, (usize, usize)>; 2],
+    /// B's channels (indices, increasing) by path, animation part and node part.
+    by_key: std::collections::HashMap<(TargetPath, Part, Part), Vec<usize>>,
+}
+
+impl<'f> Matcher<'f> {
+    fn new(a: &'f Asset, b: &'f Asset) -> Self {
+        let joints_of = |asset: &Asset| {
+            let mut joints = std::collections::HashMap::new();
+            for (s, skin) in asset.root.skins.iter().enumerate() {
+                for (k, j) in skin.joints.iter().enumerate() {
+                    joints.entry(j.value()).or_insert((s, k));
+                }
+            }
+            joints
+        };
+        let mut matcher = Matcher {
+            a,
+            b,
+            b_channels: track::channels(b).collect(),
+            joints: [joints_of(a), joints_of(b)],
+            by_key: std::collections::HashMap::new(),
+        };
+        for (i, l) in matcher.b_channels.iter().enumerate() {
+            for key in matcher.keys(1, l) {
+                matcher.by_key.entry(key).or_default().push(i);
+            }
+        }
+        matcher
+    }
+
+    /// Every key a channel of file `side` (0 for A, 1 for B) may be found by: its path with
+    /// each part of its animation (its index, its name) and of its node (index, name,
+    /// joint), or its pointer.
+    fn keys(&self, side: usize, l: &Location) -> Vec<(TargetPath, Part, Part)> {
+        let asset = [self.a, self.b][side];
+        let mut animation = vec![Part::Index(l.animation)];
+        animation.extend(
+            asset.root.animations[l.animation]
+                .name
+                .clone()
+                .map(Part::Name),
+        );
+        let node = match (l.path, &l.pointer) {
+            (TargetPath::Pointer, Some(p)) => vec![Part::Pointer(p.clone())],
+            _ => {
+                let mut parts = vec![Part::Index(l.node)];
+                parts.extend(l.node_name.clone().map(Part::Name));
+                parts.extend(
+                    self.joints[side]
+                        .get(&l.node)
+                        .map(|&(s, k)| Part::Joint(s, k)),
+                );
+                parts
+            }
+        };
+        animation
+            .iter()
+            .flat_map(|an| node.iter().map(move |n| (l.path, an.clone(), n.clone())))
+            .collect()
+    }
+
+    /// The first channel of B (in document order) that `usable` allows and that animates
+    /// what `la` animates in A.
+    fn first(&self, la: &Location, usable: impl Fn(usize) -> bool) -> Option<usize> {
+        self.keys(0, la)
+            .iter()
+            .filter_map(|key| self.by_key.get(key))
+            .flat_map(|list| list.iter().copied())
+            .filter(|&i| usable(i) && self.same_target(la, &self.b_channels[i]))
+            .min()
+    }
+
+    /// Whether `lb` in B animates what `la` animates in A: the same path, of animations
+    /// named alike (else at the same index), of nodes named alike, else the same joint of
+    /// the same skin (a tool that renumbers unnamed nodes keeps a skeleton's joint order),
+    /// else at the same index; for a pointer, the same pointer.
+    fn same_target(&self, la: &Location, lb: &Location) -> bool {
+        let named_alike = |x: &Option<String>, y: &Option<String>, i: usize, j: usize| match (x, y)
+        {
+            (Some(x), Some(y)) => x == y,
+            _ => i == j,
+        };
+        let (aa, ab) = (
+            &self.a.root.animations[la.animation],
+            &self.b.root.animations[lb.animation],
+        );
+        let same_property = match la.path {
+            TargetPath::Pointer => la.pointer == lb.pointer,
+            _ => self.same_node(la.node, lb.node),
+        };
+        la.path == lb.path
+            && named_alike(&aa.name, &ab.name, la.animation, lb.animation)
+            && same_property
+    }
+
+    /// Whether node `nb` of B is node `na` of A: named alike, else the same joint of the
+    /// same skin, else at the same index.
+    fn same_node(&self, na: usize, nb: usize) -> bool {
+        match (&self.a.root.nodes[na].name, &self.b.root.nodes[nb].name) {
+            (Some(x), Some(y)) => x == y,
+            _ => match (self.joints[0].get(&na), self.joints[1].get(&nb)) {
+                (Some(x), Some(y)) => x == y,
+                _ => na == nb,
+            },
+        }
+    }
+
+    /// The node of B that is node `na` of A, if any: found, as channels are, among B's
+    /// nodes of the same name, joint or index.
+    fn node_in_b(
+        &self,
+        na: usize,
+        b_nodes: &std::collections::HashMap<Part, Vec<usize>>,
+    ) -> Option<usize> {
+        let mut parts = vec![Part::Index(na)];
+        parts.extend(self.a.root.nodes[na].name.clone().map(Part::Name));
+        parts.extend(self.joints[0].get(&na).map(|&(s, k)| Part::Joint(s, k)));
+        parts
+            .iter()
+            .filter_map(|p| b_nodes.get(p))
+            .flat_map(|list| list.iter().copied())
+            .filter(|&nb| self.same_node(na, nb))
+            .min()
+    }
+
+    /// B's nodes by each part they may be found by.
+    fn b_nodes(&self) -> std::collections::HashMap<Part, Vec<usize>> {
+        let mut nodes: std::collections::HashMap<Part, Vec<usize>> =
+            std::collections::HashMap::new();
+        for (nb, node) in self.b.root.nodes.iter().enumerate() {
+            nodes.entry(Part::Index(nb)).or_default().push(nb);
+            if let Some(name) = &node.name {
+                nodes.entry(Part::Name(name.clone())).or_default().push(nb);
+            }
+            if let Some(&(s, k)) = self.joints[1].get(&nb) {
+                nodes.entry(Part::Joint(s, k)).or_default().push(nb);
+            }
+        }
+        nodes
+    }
+}
+
 /// One row per matched pair: B's track against A's.
 pub(crate) fn rows(pairs: &[(Track, Track)]) -> Result<Vec<DiffRow>> {
     pairs.iter().map(|(ta, tb)| compare(ta, tb)).collect()
-}
-
-/// Whether `lb` in `b` animates what `la` animates in `a`: the same path, of animations
-/// named alike (else at the same index), of nodes named alike, else the same joint of the
-/// same skin (a tool that renumbers unnamed nodes keeps a skeleton's joint order), else at
-/// the same index.
-fn same_target(a: &Asset, la: &Location, b: &Asset, lb: &Location) -> bool {
-    let named_alike = |x: &Option<String>, y: &Option<String>, i: usize, j: usize| match (x, y) {
-        (Some(x), Some(y)) => x == y,
-        _ => i == j,
-    };
-    let (aa, ab) = (
-        &a.root.animations[la.animation],
-        &b.root.animations[lb.animation],
-    );
-    let same_property = match la.path {
-        TargetPath::Pointer => la.pointer == lb.pointer,
-        _ => same_node(a, la.node, b, lb.node),
-    };
-    la.path == lb.path
-        && named_alike(&aa.name, &ab.name, la.animation, lb.animation)
-        && same_property
-}
-
-/// Whether node `nb` of `b` is node `na` of `a`: named alike, else the same joint of the
-/// same skin, else at the same index.
-fn same_node(a: &Asset, na: usize, b: &Asset, nb: usize) -> bool {
-    match (&a.root.nodes[na].name, &b.root.nodes[nb].name) {
-        (Some(x), Some(y)) => x == y,
-        _ => match (joint_of(a, na), joint_of(b, nb)) {
-            (Some(x), Some(y)) => x == y,
-            _ => na == nb,
-        },
-    }
 }
 
 impl Diff {
@@ -188,24 +313,21 @@ impl Diff {
     /// (default: 1 % of A's skeleton's extent): channels and nodes matched as the rows
     /// match them.
     pub fn measure_world(&mut self, a: &Asset, b: &Asset, shell: Option<f64>) -> Result<()> {
-        let b_channels: Vec<Location> = track::channels(b).collect();
-        let matching = |l: &Location| b_channels.iter().find(|o| same_target(a, l, b, o)).cloned();
+        let matcher = Matcher::new(a, b);
+        let matching = |l: &Location| {
+            matcher
+                .first(l, |_| true)
+                .map(|i| matcher.b_channels[i].clone())
+        };
+        let b_nodes = matcher.b_nodes();
         let node_in_b: Vec<Option<usize>> = (0..a.root.nodes.len())
-            .map(|na| (0..b.root.nodes.len()).find(|&nb| same_node(a, na, b, nb)))
+            .map(|na| matcher.node_in_b(na, &b_nodes))
             .collect();
         self.world = Some(crate::run::world::diff_world(
             a, b, &matching, &node_in_b, shell,
         )?);
         Ok(())
     }
-}
-
-/// The first skin that has `node` among its joints, and where.
-fn joint_of(asset: &Asset, node: usize) -> Option<(usize, usize)> {
-    asset.root.skins.iter().enumerate().find_map(|(s, skin)| {
-        let k = skin.joints.iter().position(|j| j.value() == node)?;
-        Some((s, k))
-    })
 }
 
 /// Calls `f` with A's and B's tracks played as glTF plays them, and the time both span.
