@@ -114,6 +114,9 @@ struct Header {
     keys_out: Option<Value>,
     animation_bytes_in: Option<Value>,
     animation_bytes_out: Option<Value>,
+    /// Under `--tolerance world=D`: the report's world-space error (max) and shell.
+    world_max: Option<Value>,
+    world_shell: Option<Value>,
 }
 
 /// Everything the page's script reads, but the files.
@@ -260,6 +263,10 @@ fn header(a: &Asset, b: Option<&Asset>, clips: &[Clip], report: Option<&Value>) 
             keys_out: field("totals", "keys_out"),
             animation_bytes_in: field("totals", "animation_bytes_in"),
             animation_bytes_out: field("totals", "animation_bytes_out"),
+            world_max: report
+                .and_then(|r| r.get("world")?.get("error")?.get("max"))
+                .cloned(),
+            world_shell: field("world", "shell"),
         },
         None => {
             let rows = clips.iter().flat_map(|c| &c.channels);
@@ -277,6 +284,8 @@ fn header(a: &Asset, b: Option<&Asset>, clips: &[Clip], report: Option<&Value>) 
                 keys_out: b.and(some(keys_out as u64)),
                 animation_bytes_in: some(animation_bytes(&a.json)),
                 animation_bytes_out: b.and_then(|b| some(animation_bytes(&b.json))),
+                world_max: None,
+                world_shell: None,
             }
         }
     }

@@ -76,13 +76,23 @@ function figures() {
   if (h.method) add("method", String(h.method));
   if (h.du !== null && h.du !== undefined) add("ΔU", String(h.du));
   if (h.fps !== null && h.fps !== undefined) add("rate", h.fps + " fps");
-  if (h.tolerance) add("tolerance", JSON.stringify(h.tolerance));
+  if (h.tolerance) {
+    const t = h.tolerance;
+    const spec = t.world
+      ? `world ${num(t.world)} scene units a node`
+      : ["translation", "rotation", "scale", "weights", "pointer"]
+          .filter((p) => t[p] !== undefined).map((p) => `${p} ${num(t[p])}`).join(", ");
+    add("tolerance", spec);
+  }
   if (h.quantize) add("quantized", "yes");
   if (h.keys_in !== null && h.keys_in !== undefined) add("keys", `${h.keys_in} → ${h.keys_out}`);
   if (h.animation_bytes_in !== null && h.animation_bytes_in !== undefined) {
     const right = h.animation_bytes_out === null || h.animation_bytes_out === undefined
       ? "" : " → " + bytes(h.animation_bytes_out);
     add("animation data", bytes(h.animation_bytes_in) + right);
+  }
+  if (h.world_max !== null && h.world_max !== undefined) {
+    add("world error", `${num(h.world_max)} (shell ${num(h.world_shell)})`);
   }
   if (!h.from_report && b) add("", "(counted from the files; give --report for the run's settings)");
   $("label-a").textContent = "A: " + a.name;
