@@ -999,13 +999,7 @@ pub(crate) fn between(
     end: f64,
 ) -> ErrorStats {
     let breaks = breaks_between(curve, reference, start, end);
-    let dim = curve.dim();
-    let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
-    let mut err_sq = |t: f64| {
-        curve.eval(t, &mut a);
-        reference.eval(t, &mut b);
-        difference_squared(path, &a, &b)
-    };
+    let mut err_sq = squared_error_at(curve, reference, path);
     let mut acc = Accumulator::default();
     let mut candidates = Candidates::default();
     for (i, piece) in breaks.windows(2).enumerate() {
@@ -1018,6 +1012,21 @@ pub(crate) fn between(
         err_sq(t0 + u * h).sqrt()
     });
     acc.finish()
+}
+
+/// The squared difference of `curve` from `reference` at a time, in the units of `path`.
+fn squared_error_at<'c>(
+    curve: &'c Curve<'c>,
+    reference: &'c Curve<'c>,
+    path: TargetPath,
+) -> impl FnMut(f64) -> f64 + 'c {
+    let dim = curve.dim();
+    let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
+    move |t| {
+        curve.eval(t, &mut a);
+        reference.eval(t, &mut b);
+        difference_squared(path, &a, &b)
+    }
 }
 
 /// The times from `start` to `end` where `curve` or `reference` has a key: the pieces on
@@ -1050,13 +1059,8 @@ pub(crate) fn error_over_time(
     end: f64,
 ) -> Vec<(f64, f64)> {
     let breaks = breaks_between(curve, reference, start, end);
-    let dim = curve.dim();
-    let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
-    let mut err = |t: f64| {
-        curve.eval(t, &mut a);
-        reference.eval(t, &mut b);
-        difference(path, &a, &b)
-    };
+    let mut err_sq = squared_error_at(curve, reference, path);
+    let mut err = |t: f64| err_sq(t).sqrt();
     let mut points = Vec::with_capacity(breaks.len() * SUBDIVISIONS + 1);
     for (i, piece) in breaks.windows(2).enumerate() {
         let (t0, h) = (piece[0], piece[1] - piece[0]);
