@@ -158,6 +158,13 @@ impl Asset {
             parts.push(part.truncated(declared as usize));
         }
         self.input_bytes += external_bytes;
+        // The file itself is kept only where a buffer lies in it (a GLB's binary chunk): a
+        // `.gltf`'s text is all in the documents already.
+        let file = if parts.iter().any(|p| matches!(p, Part::InFile(_))) {
+            file
+        } else {
+            FileBytes::Read(Vec::new())
+        };
         Ok(Buffers { file, parts })
     }
 
