@@ -586,7 +586,12 @@ fn resample_batch(
 
 fn curve(args: CurveArgs) -> Result<(), Error> {
     let text = match &args.file {
-        Some(path) => std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?,
+        Some(path) => String::from_utf8(Asset::read_regular_file(path)?).map_err(|e| {
+            Error::io(
+                path,
+                std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()),
+            )
+        })?,
         None => {
             let mut s = String::new();
             std::io::stdin()
@@ -732,7 +737,7 @@ fn view(args: ViewArgs) -> Result<(), Error> {
     let b = args.b.as_deref().map(Asset::open).transpose()?;
     let report = match &args.report {
         Some(path) => {
-            let text = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+            let text = Asset::read_regular_file(path)?;
             let value: serde_json::Value = serde_json::from_slice(&text).map_err(|e| {
                 Error::new(ErrorKind::Invalid(format!("not a JSON report: {e}"))).in_file(path)
             })?;

@@ -396,6 +396,20 @@ fn resources_are_only_the_assets_own_regular_files() {
         "not a regular file",
     );
     assert!(!out.exists());
+    // Nor as any other file a command reads: `view`'s report, `curve`'s points (the FIFO
+    // among them, refused at once).
+    let page = dir.join("page.html");
+    let fox = testdata("Fox.glb");
+    for report in ["/dev/zero", s(&bin)] {
+        let start = Instant::now();
+        fails_with(
+            &["view", s(&fox), "-o", s(&page), "--report", report],
+            "not a regular file",
+        );
+        assert!(start.elapsed() < Duration::from_secs(30));
+    }
+    fails_with(&["curve", "/dev/zero", "--du", "0.5"], "not a regular file");
+    assert!(!page.exists());
 }
 
 #[test]

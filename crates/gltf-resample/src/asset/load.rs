@@ -38,6 +38,17 @@ impl Asset {
         Self::from_file_bytes(path, bytes).map_err(|e| e.in_file(path))
     }
 
+    /// Reads a file beside an asset (a report, a point series) as the asset's own files are
+    /// read: a regular file only (a device, FIFO or folder is refused before a byte is read),
+    /// its bytes as they are.
+    pub fn read_regular_file(path: &Path) -> Result<Vec<u8>> {
+        let bytes = FileBytes::of_at_most(path, None).map_err(|e| Error::io(path, e))?;
+        Ok(match bytes {
+            FileBytes::Read(bytes) => bytes,
+            FileBytes::Mapped(map) => map.to_vec(),
+        })
+    }
+
     /// Loads an asset from bytes already read; `path` names it and locates its resources.
     pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Asset> {
         Self::from_file_bytes(path, FileBytes::Read(bytes.to_vec()))
