@@ -258,13 +258,7 @@ impl Schedule {
                 ..tolerance
             });
             let distance = tolerance.world.unwrap_or_default();
-            let (tolerances, world) = world_tolerances(
-                asset,
-                FsPath::new("world.glb"),
-                &inner,
-                distance,
-                tolerance.shell,
-            )?;
+            let (tolerances, world) = world_tolerances(asset, &inner, distance, tolerance.shell)?;
             inner.channel_tolerances = tolerances;
             let mut schedule = Schedule::new(asset, container, &inner)?;
             schedule.world = Some((Box::new(inner), world));

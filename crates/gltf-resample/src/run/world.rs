@@ -225,9 +225,11 @@ fn bake_world_error(
     shell: f64,
 ) -> Result<WorldReport> {
     let identity: Vec<Option<usize>> = (0..asset.root.nodes.len()).map(Some).collect();
-    let same = |l: &Location| {
-        track::channels(output).find(|o| (o.animation, o.channel) == (l.animation, l.channel))
-    };
+    // The bake keeps every channel where it was.
+    let channels: std::collections::HashMap<(usize, usize), Location> = track::channels(output)
+        .map(|o| ((o.animation, o.channel), o))
+        .collect();
+    let same = |l: &Location| channels.get(&(l.animation, l.channel)).cloned();
     let method = (options.method, options.ends);
     world_report(
         asset,
@@ -241,18 +243,17 @@ fn bake_world_error(
 
 /// Per-channel tolerances for `--tolerance world=D`: the budgets of the module's doc, scaled
 /// by the largest of the factors tried whose bake keeps every node within `distance`; and
-/// the world error measured under them. The bake is done in memory (as a `.glb` beside
-/// `output`); the caller bakes again, with the tolerances returned, to write it.
+/// the world error measured under them. The bakes are done in memory, as a `.glb`; the
+/// caller bakes again, with the tolerances returned, to write its output.
 pub(crate) fn world_tolerances(
     asset: &Asset,
-    output: &Path,
     options: &Options,
     distance: f64,
     shell: Option<f64>,
 ) -> Result<(ChannelTolerances, WorldReport)> {
     let shell = shell_for(asset, shell);
     let seed = budgets(asset, options, distance, shell);
-    let probe = output.with_extension("glb");
+    let probe = Path::new("world.glb");
     let measured = |factor: f64| -> Result<(ChannelTolerances, WorldReport)> {
         let tolerances: BTreeMap<(usize, usize), f64> =
             seed.iter().map(|(k, v)| (*k, v * factor)).collect();
@@ -260,8 +261,8 @@ pub(crate) fn world_tolerances(
         opts.channel_tolerances = tolerances.clone();
         // The per-channel errors are not needed to try a factor: the world error is.
         opts.measure = false;
-        let (report, files) = resample_asset(asset, &probe, &opts)?;
-        let baked = Asset::from_bytes(&probe, &files[0].bytes)?;
+        let (report, files) = resample_asset(asset, probe, &opts)?;
+        let baked = Asset::from_bytes(probe, &files[0].bytes)?;
         let resampled: HashSet<(usize, usize)> = report
             .channels
             .iter()
