@@ -13,6 +13,19 @@ fn accessor_bytes(asset: &Asset, index: usize) -> Vec<u8> {
     let a = &asset.json["accessors"][index];
     let view_bytes = |view: &Value, offset: u64| -> Vec<u8> {
         let v = &asset.json["bufferViews"][view.as_u64().unwrap() as usize];
+        // A compressed view: its stream as stored, what it says of itself, and where in the
+        // decoded view the accessor starts.
+        if let Some(ext) = v["extensions"].get("EXT_meshopt_compression") {
+            let at = ext["byteOffset"].as_u64().unwrap_or(0) as usize;
+            let end = at + ext["byteLength"].as_u64().unwrap() as usize;
+            let buffer = ext["buffer"].as_u64().unwrap() as usize;
+            let mut bytes = asset.buffers[buffer][at..end].to_vec();
+            for key in ["byteStride", "count", "mode", "filter"] {
+                bytes.extend(ext[key].to_string().bytes());
+            }
+            bytes.extend(offset.to_le_bytes());
+            return bytes;
+        }
         let start = v["byteOffset"].as_u64().unwrap_or(0) + offset;
         let end = v["byteOffset"].as_u64().unwrap_or(0) + v["byteLength"].as_u64().unwrap();
         asset.buffers[v["buffer"].as_u64().unwrap() as usize][start as usize..end as usize].to_vec()
@@ -88,6 +101,20 @@ fn assert_lossless(input: &std::path::Path, output: &std::path::Path) {
         ]
         .contains(&key.as_str())
         {
+            continue;
+        }
+        // The one extension the run may retire: meshopt, once no view is compressed.
+        let compressed = |doc: &Value| {
+            doc["bufferViews"].as_array().is_some_and(|v| {
+                v.iter()
+                    .any(|v| v["extensions"].get("EXT_meshopt_compression").is_some())
+            })
+        };
+        if key.starts_with("extensions") && key != "extensions" && !compressed(&b.json) {
+            let mut names = value.as_array().unwrap().clone();
+            names.retain(|n| n != "EXT_meshopt_compression");
+            let expected = (!names.is_empty()).then_some(Value::Array(names));
+            assert_eq!(expected.as_ref(), b.json.get(key), "{name}: {key}");
             continue;
         }
         assert_eq!(Some(value), b.json.get(key), "{name}: {key}");

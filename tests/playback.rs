@@ -57,6 +57,8 @@ fn every_asset_plays_in_three_js_like_the_original_within_the_baking_error() {
         "cubic_jitter.glb",
         "fox_quantized.glb",
         "animations_external.gltf",
+        "fox_meshopt.glb",
+        "animations_meshopt.gltf",
     ] {
         let stem = asset.split('.').next().unwrap();
         assert_plays_within_baking_error(

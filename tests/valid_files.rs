@@ -420,3 +420,200 @@ fn keep_keys_makes_a_frame_rate_bake_faithful() {
         "LINEAR"
     );
 }
+
+/// A `.glb`'s or `.gltf`'s JSON and the bytes of its buffer 0 (the binary chunk, or the
+/// `.bin` its first buffer names).
+fn document_and_buffer(path: &Path) -> (serde_json::Value, Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap();
+    if bytes.starts_with(b"glTF") {
+        let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+        let json = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+        let bin = bytes.get(28 + json_len..).unwrap_or_default().to_vec();
+        (json, bin)
+    } else {
+        let json = json_of(path);
+        let uri = json["buffers"][0]["uri"].as_str().unwrap();
+        (
+            json.clone(),
+            std::fs::read(path.with_file_name(uri)).unwrap(),
+        )
+    }
+}
+
+/// The compressed streams (`EXT_meshopt_compression`) of a document's buffer views, by view
+/// index; `None` for a view that is not compressed.
+fn meshopt_streams(path: &Path) -> Vec<Option<Vec<u8>>> {
+    let (json, bin) = document_and_buffer(path);
+    let views = json["bufferViews"].as_array().cloned().unwrap_or_default();
+    views
+        .iter()
+        .map(|v| {
+            let ext = v["extensions"].get("EXT_meshopt_compression")?;
+            assert_eq!(ext["buffer"], 0, "streams lie in buffer 0 here");
+            let at = ext["byteOffset"].as_u64().unwrap_or(0) as usize;
+            let len = ext["byteLength"].as_u64().unwrap() as usize;
+            Some(bin[at..at + len].to_vec())
+        })
+        .collect()
+}
+
+/// The buffer views that accessors other than the animations' read: meshes, skins.
+fn views_not_animated(json: &serde_json::Value) -> Vec<usize> {
+    let animated: Vec<u64> = json["animations"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .flat_map(|a| a["samplers"].as_array().unwrap())
+        .flat_map(|s| [s["input"].as_u64().unwrap(), s["output"].as_u64().unwrap()])
+        .collect();
+    let mut views: Vec<usize> = json["accessors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !animated.contains(&(*i as u64)))
+        .filter_map(|(_, a)| a["bufferView"].as_u64().map(|v| v as usize))
+        .collect();
+    views.sort_unstable();
+    views.dedup();
+    views
+}
+
+/// Each accessor the animations of `path` read, as the library decodes it (sampler by
+/// sampler: input, then output).
+fn animation_floats(path: &Path) -> Vec<Vec<f32>> {
+    let asset = gltf_resample::Asset::open(path).unwrap();
+    let samplers = asset.root.animations.iter().flat_map(|a| &a.samplers);
+    samplers
+        .flat_map(|s| [s.input.value(), s.output.value()])
+        .map(|i| {
+            let decoded =
+                gltf_resample::internals::read_f32(&asset.root, &asset.buffers, i).unwrap();
+            decoded.values.to_vec()
+        })
+        .collect()
+}
+
+#[test]
+fn meshopt_compressed_animation_data_decodes_exactly() {
+    // gltfpack's `-c` output of Fox and its output without `-c` hold the same quantized
+    // keys: decoded from the compressed streams they are the same floats, bit for bit.
+    let compressed = animation_floats(&testdata("fox_meshopt.glb"));
+    let plain = animation_floats(&testdata("fox_quantized.glb"));
+    assert_eq!(compressed.len(), plain.len());
+    for (i, (c, p)) in compressed.iter().zip(&plain).enumerate() {
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(c), bits(p), "accessor {i} of the animations");
+    }
+    // With `-cc`'s filters (quaternion, exponential) the keys are the source's within the
+    // filters' precision.
+    let d = ok(&[
+        "diff",
+        s(&testdata("animations_meshopt.gltf")),
+        s(&testdata("animations.gltf")),
+        "--json",
+        "-",
+    ]);
+    let d: serde_json::Value = serde_json::from_str(&d).unwrap();
+    let max = |path: &str| d["by_path"][path]["error"]["max"].as_f64().unwrap();
+    assert!(max("rotation") < 0.1, "{}°", max("rotation"));
+    assert!(max("translation") < 2e-3 && max("scale") < 1e-3, "{d}");
+}
+
+#[test]
+fn meshopt_compressed_files_resample_and_keep_their_other_compressed_views() {
+    let dir = out_dir("valid_meshopt");
+    for (input, output) in [
+        ("fox_meshopt.glb", "fox.glb"),
+        ("animations_meshopt.gltf", "animations.gltf"),
+    ] {
+        let input = testdata(input);
+        let out = dir.join(output);
+        resample_ok(&[s(&input), "--paths", "all", "--fps", "30", "-q"], &out);
+        validate(&[&out]);
+        let (before, _) = document_and_buffer(&input);
+        let (after, _) = document_and_buffer(&out);
+        // Every stream the mesh and skin data read comes out as it was, and no other.
+        let (streams_in, streams_out) = (meshopt_streams(&input), meshopt_streams(&out));
+        let kept: Vec<&Vec<u8>> = views_not_animated(&before)
+            .into_iter()
+            .filter_map(|v| streams_in[v].as_ref())
+            .collect();
+        assert!(!kept.is_empty(), "{}", input.display());
+        for stream in &kept {
+            assert!(
+                streams_out.contains(&Some(stream.to_vec())),
+                "{}",
+                input.display()
+            );
+        }
+        for stream in streams_out.iter().flatten() {
+            assert!(
+                streams_in.contains(&Some(stream.clone())),
+                "{}",
+                input.display()
+            );
+        }
+        // The fallback buffer is carried over, and still required.
+        assert_eq!(after["buffers"][1], before["buffers"][1]);
+        assert_eq!(after["extensionsRequired"], before["extensionsRequired"]);
+        for part in ["meshes", "materials", "nodes", "skins"] {
+            assert_eq!(after[part], before[part], "{part}");
+        }
+    }
+}
+
+#[test]
+fn a_file_compressed_only_in_its_animations_comes_out_without_the_extension() {
+    let dir = out_dir("valid_meshopt_only_animations");
+    let out = dir.join("jitter.glb");
+    resample_ok(
+        &[
+            s(&testdata("linear_jitter_meshopt.glb")),
+            "--paths",
+            "all",
+            "-q",
+        ],
+        &out,
+    );
+    validate(&[&out]);
+    let (after, _) = document_and_buffer(&out);
+    assert_eq!(
+        after["buffers"].as_array().unwrap().len(),
+        1,
+        "{}",
+        after["buffers"]
+    );
+    for key in ["extensionsUsed", "extensionsRequired"] {
+        let names = after[key].as_array().cloned().unwrap_or_default();
+        assert!(!names.contains(&"EXT_meshopt_compression".into()), "{key}");
+    }
+}
+
+#[test]
+fn a_broken_meshopt_stream_is_one_error_naming_its_view() {
+    let dir = out_dir("valid_meshopt_broken");
+    for name in ["animations_meshopt.gltf", "animations_meshopt.bin"] {
+        std::fs::copy(testdata(name), dir.join(name)).unwrap();
+    }
+    let input = dir.join("animations_meshopt.gltf");
+    // The first animation data view: its stream cut to a few bytes.
+    let doc = json_of(&input);
+    let sampler = &doc["animations"][0]["samplers"][0];
+    let view = doc["accessors"][sampler["output"].as_u64().unwrap() as usize]["bufferView"]
+        .as_u64()
+        .unwrap();
+    edited(&input, |doc| {
+        doc["bufferViews"][view as usize]["extensions"]["EXT_meshopt_compression"]["byteLength"] =
+            40.into();
+    });
+    let o = run(&["resample", s(&input), "-o", s(&dir.join("out.glb"))]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("error: ") && err.contains(&format!("buffer view {view}")),
+        "{err}"
+    );
+    assert!(!dir.join("out.glb").exists());
+}

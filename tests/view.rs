@@ -148,6 +148,14 @@ fn the_page_plays_both_files_and_plots_the_measured_error_in_a_browser() {
         "bones",
         &["--method", "cm", "--du", "0.5", "--paths", "all"],
     );
+    // A compressed by gltfpack (EXT_meshopt_compression), decoded by three.js's decoder
+    // that the page carries.
+    let meshopt = case(
+        &dir,
+        &testdata("fox_meshopt.glb"),
+        "meshopt",
+        &["--method", "source", "--tolerance", "--paths", "all"],
+    );
     // A alone, a .gltf whose buffer is a file beside it.
     let alone = Case {
         page: dir.join("alone.html"),
@@ -180,6 +188,7 @@ fn the_page_plays_both_files_and_plots_the_measured_error_in_a_browser() {
         {"page": fox.page, "waits": [600, 2600], "screenshot": shot("fox.png"), "click": true},
         {"page": morph.page, "waits": [800], "screenshot": shot("morph.png")},
         {"page": bones.page, "waits": [800], "screenshot": shot("bones.png")},
+        {"page": meshopt.page, "waits": [800], "screenshot": shot("meshopt.png")},
         {"page": alone.page, "waits": [500]},
         {"page": fox.page, "waits": [500], "webgl": false},
         {"page": compare.page, "waits": [500], "screenshot": shot("compare.png")},
@@ -188,7 +197,7 @@ fn the_page_plays_both_files_and_plots_the_measured_error_in_a_browser() {
 
     for (result, case) in results
         .iter()
-        .zip([&fox, &morph, &bones, &alone, &fox, &compare])
+        .zip([&fox, &morph, &bones, &meshopt, &alone, &fox, &compare])
     {
         let name = case.page.display();
         assert_eq!(result["console"], json!([]), "{name}: console errors");
@@ -289,17 +298,17 @@ fn the_page_plays_both_files_and_plots_the_measured_error_in_a_browser() {
     );
 
     // Without WebGL: the same plots and figures, no motion.
-    let flat = &results[4]["runs"][0];
+    let flat = &results[5]["runs"][0];
     assert_eq!(flat["webgl"], false);
     assert_eq!(flat["max_error"], long["max_error"]);
     assert_eq!(flat["error_points"], long["error_points"]);
     // A alone: nothing compared.
-    assert_eq!(results[3]["runs"][0]["error_points"], 0);
+    assert_eq!(results[4]["runs"][0]["error_points"], 0);
     // compare's ranking under the file playing: a table per path and kept fraction.
     assert!(
-        results[5]["extra_headings"].as_u64().unwrap() >= 3,
+        results[6]["extra_headings"].as_u64().unwrap() >= 3,
         "{}",
-        results[5]
+        results[6]
     );
     assert_eq!(results[0]["extra_headings"], 0);
 }
@@ -330,6 +339,10 @@ fn vendored_three_is_the_pinned_package() {
         ),
         ("SkeletonUtils.js", "examples/jsm/utils/SkeletonUtils.js"),
         ("OrbitControls.js", "examples/jsm/controls/OrbitControls.js"),
+        (
+            "meshopt_decoder.module.js",
+            "examples/jsm/libs/meshopt_decoder.module.js",
+        ),
         ("LICENSE", "LICENSE"),
     ] {
         assert!(

@@ -2,6 +2,8 @@
 // dropped (Node decodes none; animation does not depend on them), external buffers inlined.
 import { readFile } from "node:fs/promises";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
+// three.js's own decoder for EXT_meshopt_compression (WebAssembly), independent of ours.
+import { MeshoptDecoder } from "three/examples/jsm/libs/meshopt_decoder.module.js";
 
 // three's FileLoader reports progress with the browser's ProgressEvent while it fetches
 // data-URI buffers; Node has Event but not ProgressEvent.
@@ -84,7 +86,7 @@ export async function load(path) {
     }
     data = JSON.stringify(json);
   }
-  const gltf = await new Promise((resolve, reject) => new GLTFLoader().parse(data, "", resolve, reject));
+  const gltf = await new Promise((resolve, reject) => new GLTFLoader().setMeshoptDecoder(MeshoptDecoder).parse(data, "", resolve, reject));
   const nodes = await gltf.parser.getDependencies("node");
   return { gltf, nodes };
 }

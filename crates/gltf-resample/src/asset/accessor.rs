@@ -80,8 +80,11 @@ fn view_bytes<'a>(
     need: u64,
 ) -> Result<&'a [u8]> {
     let v = &root.buffer_views[view];
-    let buffer = &buffers[v.buffer.value()];
-    let view_start = v.byte_offset.map_or(0, |o| o.0);
+    // A compressed view's bytes are its decoded stream, wherever its own range points.
+    let (buffer, view_start) = match buffers.decoded_view(view) {
+        Some(decoded) => (decoded, 0),
+        None => (&buffers[v.buffer.value()], v.byte_offset.map_or(0, |o| o.0)),
+    };
     let view_len = v.byte_length.0;
     let view_end = view_start
         .checked_add(view_len)

@@ -13,6 +13,7 @@ use serde_json::Value;
 
 use crate::asset::glb;
 use crate::asset::mapped::Mapped;
+use crate::asset::meshopt;
 use crate::error::{Context as _, Error, Result};
 
 /// A loaded asset: its document and the bytes of every buffer.
@@ -112,6 +113,7 @@ impl Asset {
             input_bytes,
         };
         asset.buffers = asset.resolve_buffers(bytes, bin_range)?;
+        asset.decode_views()?;
         Ok(asset)
     }
 
@@ -136,6 +138,11 @@ impl Asset {
                     let range = bin.take().unwrap_or_default();
                     let present = range.len();
                     (Part::InFile(range), present)
+                }
+                // Its views are read from their compressed streams (`decode_views`).
+                None if meshopt::is_empty_fallback(&self.json["buffers"][i]) => {
+                    let empty = std::sync::Arc::new(FileBytes::default());
+                    (Part::Own(empty, 0..0), declared as usize)
                 }
                 None => return Err(Error::invalid(
                     "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
@@ -176,7 +183,61 @@ impl Asset {
         } else {
             FileBytes::Read(Vec::new())
         };
-        Ok(Buffers { file, parts })
+        Ok(Buffers {
+            file,
+            parts,
+            decoded: std::collections::HashMap::new(),
+        })
+    }
+
+    /// Decodes the compressed buffer views (`EXT_meshopt_compression`) that animation
+    /// samplers read, into [`Buffers`]'s decoded views. Views nothing here reads (meshes'
+    /// attributes, say) stay compressed: the writer carries them over as they are.
+    fn decode_views(&mut self) -> Result<()> {
+        let root = &self.root;
+        let accessors = root
+            .animations
+            .iter()
+            .flat_map(|a| &a.samplers)
+            .flat_map(|s| [s.input.value(), s.output.value()]);
+        let mut views: Vec<usize> = accessors
+            .filter_map(|a| root.accessors.get(a))
+            .flat_map(|a| {
+                let sparse = a.sparse.as_ref();
+                [
+                    a.buffer_view.map(|v| v.value()),
+                    sparse.map(|s| s.indices.buffer_view.value()),
+                    sparse.map(|s| s.values.buffer_view.value()),
+                ]
+            })
+            .flatten()
+            .collect();
+        views.sort_unstable();
+        views.dedup();
+        for view in views {
+            let Some(compressed) = meshopt::Compressed::of_view(&self.json, view)? else {
+                continue;
+            };
+            let place = format!("buffer view {view}");
+            let stream = self
+                .buffers
+                .get(compressed.buffer)
+                .and_then(|b| {
+                    let start = usize::try_from(compressed.byte_offset).ok()?;
+                    let len = usize::try_from(compressed.byte_length).ok()?;
+                    b.get(start..start.checked_add(len)?)
+                })
+                .ok_or_else(|| {
+                    Error::invalid(format!(
+                        "its compressed bytes {}..+{} are not inside buffer {}",
+                        compressed.byte_offset, compressed.byte_length, compressed.buffer
+                    ))
+                    .at(&place)
+                })?;
+            let bytes = compressed.decode(stream).at(&place)?;
+            self.buffers.decoded.insert(view, bytes);
+        }
+        Ok(())
     }
 
     /// The files this asset reads besides itself: external buffers and images.
@@ -247,6 +308,8 @@ pub struct Buffers {
     /// The asset's own file, when a buffer lies in it.
     file: FileBytes,
     parts: Vec<Part>,
+    /// The decoded bytes of compressed buffer views, by view index.
+    decoded: std::collections::HashMap<usize, Vec<u8>>,
 }
 
 enum Part {
@@ -361,6 +424,16 @@ impl Buffers {
     pub fn is_empty(&self) -> bool {
         self.parts.is_empty()
     }
+
+    /// The decoded bytes of buffer view `view`, where it is compressed and was decoded.
+    pub(crate) fn decoded_view(&self, view: usize) -> Option<&[u8]> {
+        self.decoded.get(&view).map(Vec::as_slice)
+    }
+
+    /// Buffer `i`'s bytes, if there is such a buffer.
+    pub(crate) fn get(&self, i: usize) -> Option<&[u8]> {
+        (i < self.parts.len()).then(|| &self[i])
+    }
 }
 
 impl std::ops::Index<usize> for Buffers {
@@ -386,6 +459,7 @@ impl From<Vec<Vec<u8>>> for Buffers {
                     Part::Own(std::sync::Arc::new(FileBytes::Read(b)), all)
                 })
                 .collect(),
+            decoded: std::collections::HashMap::new(),
         }
     }
 }

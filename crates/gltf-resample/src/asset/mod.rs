@@ -8,6 +8,7 @@ pub(crate) mod glb;
 pub(crate) mod inspect;
 pub(crate) mod load;
 pub(crate) mod mapped;
+pub(crate) mod meshopt;
 pub(crate) mod sizes;
 pub(crate) mod track;
 pub(crate) mod write;

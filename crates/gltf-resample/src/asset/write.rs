@@ -9,7 +9,10 @@
 //!   and every index that pointed past them is renumbered;
 //! - all binary data goes into one buffer (the GLB binary chunk, or one sibling `.bin`),
 //!   each kept buffer view copied whole; images stored as external files are embedded as
-//!   buffer views, so the output loads from wherever it is written.
+//!   buffer views, so the output loads from wherever it is written;
+//! - a compressed view (`EXT_meshopt_compression`) keeps its place in its fallback buffer,
+//!   which is carried over after the one buffer of bytes, and its compressed stream moves
+//!   into that buffer like any view's bytes.
 //!
 //! Everything else (meshes, skins, materials, cameras, extensions, extras, key order) is
 //! carried over as it was. Indices inside extensions this tool does not know cannot be
@@ -21,6 +24,7 @@ use std::io::Write;
 use serde_json::{json, Map, Value};
 
 use crate::asset::load::Asset;
+use crate::asset::meshopt;
 use crate::asset::track::TargetPath;
 use crate::error::{Error, Result};
 
@@ -191,9 +195,90 @@ fn write_f32s_swapped(out: &mut dyn Write, values: &[f32]) -> std::io::Result<us
 struct BinLayout {
     len: usize,
     pieces: Vec<(usize, Piece)>,
+    /// Input bytes placed so far: (buffer, start) -> (end, offset).
+    placed: std::collections::BTreeMap<(usize, usize), (usize, usize)>,
+}
+
+/// The input's fallback buffers that kept compressed views reserve their places in, in the
+/// order the output lists them (after its one buffer of bytes).
+#[derive(Default)]
+struct Fallbacks {
+    input: Vec<usize>,
+}
+
+impl Fallbacks {
+    /// The output index of input buffer `buffer`, a fallback buffer.
+    fn index_of(&mut self, buffer: usize) -> usize {
+        let at = match self.input.iter().position(|&b| b == buffer) {
+            Some(at) => at,
+            None => {
+                self.input.push(buffer);
+                self.input.len() - 1
+            }
+        };
+        1 + at
+    }
+}
+
+/// Takes the meshopt extensions out of `extensionsUsed` and `extensionsRequired` once no
+/// buffer view is compressed any more (the run replaced every one animations read, and
+/// nothing else was compressed).
+fn drop_unused_meshopt(root: &mut Value) {
+    let still_used = root["bufferViews"]
+        .as_array()
+        .is_some_and(|views| views.iter().any(|v| meshopt::extension_of(v).is_some()));
+    if still_used {
+        return;
+    }
+    let Some(object) = root.as_object_mut() else {
+        return;
+    };
+    for key in ["extensionsUsed", "extensionsRequired"] {
+        if let Some(Value::Array(names)) = object.get_mut(key) {
+            names.retain(|n| !n.as_str().is_some_and(|n| meshopt::NAMES.contains(&n)));
+            if names.is_empty() {
+                object.remove(key);
+            }
+        }
+    }
 }
 
 impl BinLayout {
+    /// Places bytes `start..end` of the input's buffer `buffer` (checked to be there),
+    /// keeping their alignment class; bytes that lie inside bytes placed before (the same
+    /// view named twice, a view over part of another) are not placed again. Returns their
+    /// offset.
+    fn place_input(
+        &mut self,
+        asset: &Asset,
+        buffer: usize,
+        start: usize,
+        end: usize,
+    ) -> Result<usize> {
+        if asset
+            .buffers
+            .get(buffer)
+            .and_then(|b| b.get(start..end))
+            .is_none()
+        {
+            return Err(Error::invalid(format!(
+                "bytes {start}..{end} run past the end of buffer {buffer}"
+            )));
+        }
+        let inside = self
+            .placed
+            .range(..=(buffer, start))
+            .next_back()
+            .filter(|((b, s), (e, _))| *b == buffer && *s <= start && end <= *e)
+            .map(|((_, s), (_, at))| at + (start - s));
+        if let Some(at) = inside {
+            return Ok(at);
+        }
+        let at = self.place(end - start, start, Piece::Input { buffer, start, end });
+        self.placed.insert((buffer, start), (end, at));
+        Ok(at)
+    }
+
     /// Places `len` bytes of `piece` at an offset congruent to `align_like` modulo 16, so
     /// data keeps whatever alignment it had; returns the offset.
     fn place(&mut self, len: usize, align_like: usize, piece: Piece) -> usize {
@@ -209,6 +294,8 @@ impl BinLayout {
 /// [`ACCESSOR_REFS`] and [`VIEW_REFS`] renumber.
 const KNOWN_EXTENSIONS: &[&str] = &[
     "KHR_draco_mesh_compression",
+    "EXT_meshopt_compression",
+    "KHR_meshopt_compression",
     "KHR_lights_punctual",
     "KHR_mesh_quantization",
     "KHR_texture_basisu",
@@ -424,14 +511,6 @@ pub(crate) fn build(
                 .collect()
         })
         .unwrap_or_default();
-    if extensions_used
-        .iter()
-        .any(|e| e == "EXT_meshopt_compression")
-    {
-        return Err(Error::unsupported(
-            "EXT_meshopt_compression: its compressed buffer views cannot be relocated yet",
-        ));
-    }
     let may_renumber = extensions_used.iter().all(|e| is_known_extension(e));
 
     let (accessor_count, view_count) = (
@@ -554,36 +633,35 @@ pub(crate) fn build(
     compact(&mut root, "bufferViews", VIEW_REFS, &keep_view);
 
     // 6. Lay out the one output buffer: kept views, embedded images, then the new data.
+    // A compressed view keeps its place in its fallback buffer (output buffer 1 on), and
+    // its compressed stream moves into the output buffer like any view's bytes.
     let mut bin = BinLayout::default();
     let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
-    // Bytes of a view that lie inside a view placed before it (the same view named twice,
-    // a view over part of another) are written once: (buffer, start) -> (end, offset).
-    let mut placed: std::collections::BTreeMap<(usize, usize), (usize, usize)> =
-        std::collections::BTreeMap::new();
+    let mut fallbacks = Fallbacks::default();
     if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
         for (view, &old) in views.iter_mut().zip(&kept_views) {
             let source = &asset.root.buffer_views[old];
             let buffer = source.buffer.value();
             let start = source.byte_offset.map_or(0, |o| o.0) as usize;
             let end = start + source.byte_length.0 as usize;
-            if asset.buffers[buffer].get(start..end).is_none() {
-                return Err(Error::invalid(format!(
-                    "buffer view {old}: bytes {start}..{end} run past the end of buffer {buffer}"
-                )));
-            }
-            let inside = placed
-                .range(..=(buffer, start))
-                .next_back()
-                .filter(|((b, s), (e, _))| *b == buffer && *s <= start && end <= *e)
-                .map(|((_, s), (_, at))| at + (start - s));
-            let at = match inside {
-                Some(at) => at,
-                None => {
-                    let at = bin.place(end - start, start, Piece::Input { buffer, start, end });
-                    placed.insert((buffer, start), (end, at));
-                    at
+            if let Some(c) = meshopt::Compressed::of_view(&asset.json, old)? {
+                let wide = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
+                let stream_start = wide(c.byte_offset);
+                let stream_end = wide(c.byte_offset.saturating_add(c.byte_length));
+                let at = bin
+                    .place_input(asset, c.buffer, stream_start, stream_end)
+                    .map_err(|e| e.at(format!("buffer view {old}: its compressed stream")))?;
+                let ext = meshopt::extension_of_mut(view).expect("a compressed view");
+                ext["buffer"] = json!(0);
+                ext["byteOffset"] = json!(at);
+                if meshopt::is_empty_fallback(&asset.json["buffers"][buffer]) {
+                    view["buffer"] = json!(fallbacks.index_of(buffer));
+                    continue;
                 }
-            };
+            }
+            let at = bin
+                .place_input(asset, buffer, start, end)
+                .map_err(|e| e.at(format!("buffer view {old}")))?;
             view["buffer"] = json!(0);
             view["byteOffset"] = json!(at);
         }
@@ -608,6 +686,9 @@ pub(crate) fn build(
     }
     let bin_len = bin.len.next_multiple_of(4);
 
+    if fallbacks.input.is_empty() {
+        drop_unused_meshopt(&mut root);
+    }
     let object = root.as_object_mut().expect("validated: object");
     if bin_len == 0 {
         object.remove("buffers");
@@ -618,7 +699,15 @@ pub(crate) fn build(
         if let Container::Gltf { bin_uri } = container {
             buffer.insert("uri".into(), json!(bin_uri));
         }
-        object.insert("buffers".into(), json!([buffer]));
+        let mut buffers = vec![Value::Object(buffer)];
+        // Each fallback buffer a kept view still reserves its place in, as it was.
+        buffers.extend(
+            fallbacks
+                .input
+                .iter()
+                .map(|&b| asset.json["buffers"][b].clone()),
+        );
+        object.insert("buffers".into(), Value::Array(buffers));
     }
     Ok(Layout {
         json: root,
@@ -707,7 +796,7 @@ mod tests {
     fn placing_keeps_alignment_class() {
         let mut bin = BinLayout {
             len: 3,
-            pieces: Vec::new(),
+            ..BinLayout::default()
         };
         assert_eq!(bin.place(1, 20, Piece::Owned(vec![9])), 4);
         assert_eq!(bin.place(1, 0, Piece::Owned(vec![9])), 16);

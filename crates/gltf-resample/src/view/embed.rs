@@ -23,7 +23,7 @@ struct Module {
     renames: &'static [(&'static str, &'static str)],
 }
 
-const MODULES: [Module; 6] = [
+const MODULES: [Module; 7] = [
     Module {
         name: "three/core",
         source: include_str!("three/three.core.js"),
@@ -57,6 +57,11 @@ const MODULES: [Module; 6] = [
                 "'three/addons/utils/SkeletonUtils.js'",
             ),
         ],
+    },
+    Module {
+        name: "three/addons/libs/meshopt_decoder.module.js",
+        source: include_str!("three/meshopt_decoder.module.js"),
+        renames: &[],
     },
     Module {
         name: "three/addons/controls/OrbitControls.js",

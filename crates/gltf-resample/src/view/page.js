@@ -3,6 +3,7 @@
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
+import { MeshoptDecoder } from "three/addons/libs/meshopt_decoder.module.js";
 
 const data = JSON.parse(document.getElementById("view-data").textContent);
 const files = JSON.parse(document.getElementById("view-files").textContent);
@@ -124,7 +125,7 @@ function load(file) {
     const main = decode(file.main);
     const glb = main[0] === 0x67 && main[1] === 0x6c && main[2] === 0x54 && main[3] === 0x46;
     const body = glb ? main.buffer : new TextDecoder().decode(main);
-    new GLTFLoader(manager).parse(body, "", resolve, reject);
+    new GLTFLoader(manager).setMeshoptDecoder(MeshoptDecoder).parse(body, "", resolve, reject);
   });
 }
 
