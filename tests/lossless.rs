@@ -130,9 +130,30 @@ fn assert_lossless(input: &std::path::Path, output: &std::path::Path) {
         );
         for (p, prim) in mesh["primitives"].as_array().unwrap().iter().enumerate() {
             let out_prim = &out_mesh["primitives"][p];
+            // A Draco primitive: the same compressed bytes, wherever their view went.
+            let draco = |asset: &Asset, prim: &Value| {
+                let view =
+                    prim["extensions"]["KHR_draco_mesh_compression"]["bufferView"].as_u64()?;
+                let v = &asset.json["bufferViews"][view as usize];
+                let start = v["byteOffset"].as_u64().unwrap_or(0) as usize;
+                let end = start + v["byteLength"].as_u64().unwrap() as usize;
+                Some(asset.buffers[v["buffer"].as_u64().unwrap() as usize][start..end].to_vec())
+            };
             assert_eq!(
-                without(prim.clone(), &["attributes", "indices", "targets"]),
-                without(out_prim.clone(), &["attributes", "indices", "targets"]),
+                draco(&a, prim),
+                draco(&b, out_prim),
+                "{name}: mesh {m} Draco bytes"
+            );
+            let layout = |prim: &Value| {
+                let mut prim = without(prim.clone(), &["attributes", "indices", "targets"]);
+                if let Some(d) = prim.pointer_mut("/extensions/KHR_draco_mesh_compression") {
+                    d.as_object_mut().unwrap().remove("bufferView");
+                }
+                prim
+            };
+            assert_eq!(
+                layout(prim),
+                layout(out_prim),
                 "{name}: mesh {m} primitive {p}"
             );
             let mut pairs = Vec::new();

@@ -617,3 +617,67 @@ fn a_broken_meshopt_stream_is_one_error_naming_its_view() {
     );
     assert!(!dir.join("out.glb").exists());
 }
+
+#[test]
+fn draco_basisu_and_quantized_meshes_carry_over_untouched() {
+    let dir = out_dir("valid_compressed_meshes");
+    // Draco (glTF-Transform's `draco`): accessors without buffer views, the mesh in the
+    // extension's view; gltfpack's quantized meshes (KHR_mesh_quantization).
+    for (asset, out) in [
+        ("fox_draco.glb", "draco.glb"),
+        ("fox_quantized.glb", "quantized.glb"),
+    ] {
+        let (input, out) = (testdata(asset), dir.join(out));
+        resample_ok(&[s(&input), "--paths", "all", "-q"], &out);
+        validate(&[&out]);
+        let (before, bin_in) = document_and_buffer(&input);
+        let (after, bin_out) = document_and_buffer(&out);
+        assert_eq!(after["extensionsRequired"], before["extensionsRequired"]);
+        assert_eq!(
+            after["meshes"][0]["extensions"],
+            before["meshes"][0]["extensions"]
+        );
+        let draco_view = |doc: &serde_json::Value, bin: &[u8]| {
+            let ext =
+                &doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];
+            let view = &doc["bufferViews"][ext["bufferView"].as_u64()? as usize];
+            let at = view["byteOffset"].as_u64().unwrap_or(0) as usize;
+            Some(bin[at..at + view["byteLength"].as_u64().unwrap() as usize].to_vec())
+        };
+        assert_eq!(
+            draco_view(&before, &bin_in),
+            draco_view(&after, &bin_out),
+            "{asset}"
+        );
+    }
+    // KHR_texture_basisu: a KTX2 image beside the PNG fallback, as the extension has it
+    // (the validator does not look into KTX2 data; these bytes only carry its signature).
+    let fox = dir.join("fox.gltf");
+    fox_as_gltf(&fox);
+    let ktx2: Vec<u8> = b"\xABKTX 20\xBB\r\n\x1A\n"
+        .iter()
+        .copied()
+        .chain((0..64).map(|i| i as u8))
+        .collect();
+    let uri = format!(
+        "data:image/ktx2;base64,{}",
+        base64::Engine::encode(&base64::engine::general_purpose::STANDARD, &ktx2)
+    );
+    edited(&fox, |doc| {
+        let images = doc["images"].as_array_mut().unwrap();
+        images.push(serde_json::json!({"uri": uri, "mimeType": "image/ktx2"}));
+        let ktx2_image = images.len() - 1;
+        doc["textures"][0]["extensions"] =
+            serde_json::json!({"KHR_texture_basisu": {"source": ktx2_image}});
+        let used = doc["extensionsUsed"].as_array_mut();
+        match used {
+            Some(used) => used.push("KHR_texture_basisu".into()),
+            None => doc["extensionsUsed"] = serde_json::json!(["KHR_texture_basisu"]),
+        }
+    });
+    let (after, _) = resampled(&fox, "basisu", &["--paths", "all", "-q"]);
+    let before = json_of(&fox);
+    assert_eq!(after["textures"], before["textures"]);
+    // A data URI stays as it was.
+    assert_eq!(after["images"][1], before["images"][1]);
+}

@@ -201,11 +201,11 @@ fn read_inner<'a>(root: &Root, buffers: &'a Buffers, index: usize) -> Result<Dec
             values
         }
         None => {
-            // Without a buffer view the elements are zeros; without sparse data either, the
-            // file claims `count` elements it does not hold, so bound the allocation.
-            if acc.sparse.is_none() || floats > (1 << 24) {
+            // Without a buffer view the elements are zeros (3.6.2.3), which the file does
+            // not hold: the allocation is bounded.
+            if floats > (1 << 24) {
                 return Err(Error::invalid(format!(
-                    "has no bufferView and no sparse data to give its {count} elements"
+                    "has no bufferView, and its {count} elements of zeros are more than are read"
                 )));
             }
             vec![0.0; floats as usize]

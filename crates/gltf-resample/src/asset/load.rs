@@ -563,6 +563,12 @@ fn allowed_by_the_spec(json: &Value, path: &str) -> bool {
         let rest = path.split_once(after)?.1;
         rest.split(']').next()?.parse().ok()
     };
+    // An accessor without a buffer view holds zeros, which sparse data or an extension
+    // (`KHR_draco_mesh_compression`'s decoded attributes) may replace (3.6.2.3).
+    if path.starts_with("accessors[") && path.ends_with("].bufferView") {
+        return index("accessors[")
+            .is_some_and(|a| json["accessors"][a].get("bufferView").is_none());
+    }
     if path.starts_with("animations[") && path.contains("].target") {
         return match (index("animations["), index("channels[")) {
             (Some(a), Some(c)) => is_pointer_channel(json, a, c),
