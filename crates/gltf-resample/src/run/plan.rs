@@ -29,7 +29,7 @@ use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
 use crate::run::tolerance::{
-    choose_keys, margin, probes, saving, shared_times, Candidates, Chosen, Tolerance,
+    choose_keys, margin, probes, probes_needed, saving, shared_times, Candidates, Chosen, Tolerance,
 };
 use crate::run::world::{world_tolerances, WorldReport};
 
@@ -710,7 +710,12 @@ fn chosen_times(
         // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
         let given = Rule::FpsAndKeys(1.0);
         let mut values = values_at(&candidates, given);
-        let mut probed = probes(curve, &candidates);
+        let every_key = matches!(options.rule, Rule::Du(_) | Rule::FpsAndKeys(_));
+        let probed_at = |times: &[f32]| match probes_needed(curve, path, every_key) {
+            true => probes(curve, times),
+            false => (Vec::new(), Vec::new()),
+        };
+        let mut probed = probed_at(&candidates);
         let margin = margin(curve, path);
         if options.keys_anywhere {
             // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
@@ -734,7 +739,7 @@ fn chosen_times(
                 }
                 candidates = finer;
                 values = values_at(&candidates, given);
-                probed = probes(curve, &candidates);
+                probed = probed_at(&candidates);
             }
         }
         let mut required = vec![false; candidates.len()];

@@ -15,7 +15,7 @@
 use serde::Serialize;
 
 use crate::asset::track::TargetPath;
-use crate::curve::Curve;
+use crate::curve::{Curve, SlerpArc};
 
 /// The share of the tolerance a piece may use when keys are chosen, where the curve bends
 /// between candidates: the probes see it at [`PROBES`] points a gap, and its largest
@@ -124,6 +124,23 @@ impl Tolerance {
 /// steps of its time.
 pub(crate) const PROBES: usize = 3;
 
+/// Whether the playback between candidates at `times` must be checked inside their gaps
+/// too. Not where `curve` is LINEAR, `times` hold every key (so each gap lies inside one
+/// segment, where the curve is a straight line) and the path is played by lerp and
+/// measured by a distance or a largest component: the error is then linear in time
+/// across a gap, its size convex, and largest at the gap's ends, the candidates.
+pub(crate) fn probes_needed(
+    curve: &Curve<'_>,
+    path: TargetPath,
+    times_hold_every_key: bool,
+) -> bool {
+    let convex = matches!(
+        path,
+        TargetPath::Translation | TargetPath::Weights | TargetPath::Pointer
+    );
+    !(convex && times_hold_every_key && matches!(curve.shape, crate::curve::Shape::Linear))
+}
+
 /// The curve at [`PROBES`] points inside every gap of `times`: their times and values
 /// (`dim` each), gap after gap.
 pub(crate) fn probes(curve: &Curve<'_>, times: &[f32]) -> (Vec<f64>, Vec<f64>) {
@@ -158,7 +175,8 @@ pub(crate) struct Candidates<'a> {
     pub times: &'a [f32],
     /// `dim` values a candidate: the curve's, as they will be written.
     pub values: &'a [f32],
-    /// [`probes`] of the curve.
+    /// [`probes`] of the curve; none where the candidates' own points bound the error
+    /// ([`probes_needed`]).
     pub probe_times: &'a [f64],
     pub probe_values: &'a [f64],
     /// The share of the tolerance a piece may use ([`margin`]).
@@ -189,43 +207,73 @@ impl<'a> Candidates<'a> {
 
     /// Whether the playback (lerp, slerp for rotations) from candidate `i` to candidate `j`
     /// stays within its margin of `tolerance` of the curve at every candidate and probe
-    /// between them.
+    /// between them. (The points are looked at from `j` back, where a piece that has grown
+    /// too long fails first; the answer is the same in any order.)
     pub(crate) fn piece_fits(&self, i: usize, j: usize, tolerance: f64) -> bool {
+        match self.dim {
+            1 => self.components_fit::<1>(i, j, tolerance, 0),
+            2 => self.components_fit::<2>(i, j, tolerance, 0),
+            3 => self.components_fit::<3>(i, j, tolerance, 0),
+            4 => self.components_fit::<4>(i, j, tolerance, 0),
+            // Many morph weights, measured by their largest difference: the piece fits
+            // where each weight's does.
+            _ => {
+                assert_eq!(
+                    self.path,
+                    TargetPath::Weights,
+                    "only weights have > 4 components"
+                );
+                (0..self.dim).all(|c| self.components_fit::<1>(i, j, tolerance, c))
+            }
+        }
+    }
+
+    /// [`Candidates::piece_fits`] for the `D` components from `first` on of each value
+    /// (all of them, but for many weights).
+    fn components_fit<const D: usize>(
+        &self,
+        i: usize,
+        j: usize,
+        tolerance: f64,
+        first: usize,
+    ) -> bool {
         let dim = self.dim;
-        let value = |k: usize| -> Vec<f64> {
-            self.values[k * dim..(k + 1) * dim]
-                .iter()
-                .map(|&v| f64::from(v))
-                .collect()
+        let part = |values: &[f64], k: usize| -> [f64; D] {
+            std::array::from_fn(|c| values[k * dim + first + c])
         };
-        let (a, b) = (value(i), value(j));
+        let at = |k: usize| -> [f64; D] {
+            std::array::from_fn(|c| f64::from(self.values[k * dim + first + c]))
+        };
+        let (a, b) = (at(i), at(j));
         let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
-        let mut played = vec![0.0; dim];
-        let play = |t: f64, played: &mut Vec<f64>| {
+        // `slerp` is this arc's `eval`: the arc found once for the piece.
+        let arc = (self.path == TargetPath::Rotation).then(|| SlerpArc::between(&a, &b));
+        let play = |t: f64| -> [f64; D] {
             let u = ((t - ti) / (tj - ti)).clamp(0.0, 1.0);
-            if self.path == TargetPath::Rotation {
-                crate::curve::slerp(&a, &b, u, played);
-            } else {
-                for c in 0..dim {
-                    played[c] = a[c] + (b[c] - a[c]) * u;
-                }
+            match &arc {
+                Some(arc) => arc.eval_fixed(&a, &b, u),
+                None => std::array::from_fn(|c| a[c] + (b[c] - a[c]) * u),
             }
         };
-        let limit = self.margin * tolerance;
-        for k in i..j {
-            if k > i {
-                play(f64::from(self.times[k]), &mut played);
-                if crate::measure::difference(self.path, &played, &value(k)) > limit {
+        // Squared sizes compared: the same order as the sizes', with no root taken.
+        let limit = (self.margin * tolerance).powi(2);
+        let off = |played: [f64; D], on: [f64; D]| {
+            crate::measure::difference_squared(self.path, &played, &on) > limit
+        };
+        let probes = if self.probe_times.is_empty() {
+            0
+        } else {
+            PROBES
+        };
+        for k in (i..j).rev() {
+            for p in (0..probes).rev() {
+                let q = k * PROBES + p;
+                if off(play(self.probe_times[q]), part(self.probe_values, q)) {
                     return false;
                 }
             }
-            for p in 0..PROBES {
-                let q = k * PROBES + p;
-                play(self.probe_times[q], &mut played);
-                let on = &self.probe_values[q * dim..(q + 1) * dim];
-                if crate::measure::difference(self.path, &played, on) > limit {
-                    return false;
-                }
+            if k > i && off(play(f64::from(self.times[k])), at(k)) {
+                return false;
             }
         }
         true
@@ -502,5 +550,61 @@ mod tests {
         required[777] = true;
         let kept = choose_keys(&candidates, &required, tolerance);
         assert!(kept.contains(&777));
+    }
+
+    #[test]
+    fn probes_inside_a_linear_curves_segments_change_nothing() {
+        // Noisy 3-D keys, LINEAR, candidates at every key and between: the probes are not
+        // needed for translation (the error is linear across a gap), and the keys chosen
+        // with them and without are the same. Rotations need them.
+        let mut rng = crate::rng::SplitMix64::new(7);
+        let n = 400;
+        let key_times: Vec<f64> = (0..n)
+            .map(|k| k as f64 * 0.1 + 0.03 * rng.next_f64())
+            .collect();
+        let key_values: Vec<f64> = (0..3 * n).map(|_| rng.next_f64()).collect();
+        let curve = Curve::new(
+            Keys {
+                times: &key_times,
+                values: &key_values,
+                dim: 3,
+                space: Space::Vector,
+            },
+            Shape::Linear,
+        );
+        assert!(!probes_needed(&curve, TargetPath::Translation, true));
+        assert!(probes_needed(&curve, TargetPath::Translation, false));
+        assert!(probes_needed(&curve, TargetPath::Rotation, true));
+        assert!(probes_needed(&curve, TargetPath::Scale, true));
+        let times: Vec<f32> = crate::bake::sample_times(&key_times, crate::bake::Rule::Du(0.25));
+        let mut values = vec![0.0; 3 * times.len()];
+        for (k, &t) in times.iter().enumerate() {
+            let seg = key_times
+                .partition_point(|&x| x <= f64::from(t))
+                .clamp(1, n - 1)
+                - 1;
+            let mut v = [0.0; 3];
+            curve.eval_near(seg, f64::from(t), &mut v);
+            for c in 0..3 {
+                values[3 * k + c] = v[c] as f32;
+            }
+        }
+        let probed = probes(&curve, &times);
+        let none = (Vec::new(), Vec::new());
+        let margin = margin(&curve, TargetPath::Translation);
+        for tolerance in [0.05, 0.2, 0.6] {
+            let with =
+                Candidates::new(TargetPath::Translation, 3, &times, &values, &probed, margin);
+            let without =
+                Candidates::new(TargetPath::Translation, 3, &times, &values, &none, margin);
+            let required = vec![false; times.len()];
+            let kept = choose_keys(&with, &required, tolerance);
+            assert!(kept.len() < times.len() / 2, "keys are dropped");
+            assert_eq!(
+                kept,
+                choose_keys(&without, &required, tolerance),
+                "{tolerance}"
+            );
+        }
     }
 }
