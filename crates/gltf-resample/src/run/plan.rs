@@ -744,18 +744,36 @@ fn chosen_times(
         }
         let mut required = vec![false; candidates.len()];
         if options.keeps_every_key() {
-            let mut next = 0;
-            for (k, &t) in candidates.iter().enumerate() {
-                while next < track.len() && (track.times[next] as f32) < t {
-                    next += 1;
-                }
-                required[k] = next < track.len() && track.times[next] as f32 == t;
+            for k in keys_among(&candidates, &track.times) {
+                required[k] = true;
             }
         }
-        let checked = Candidates::new(path, track.dim, &candidates, &values, &probed, margin);
+        // Where no probes are needed, the keys among the candidates bound every piece's
+        // error (`Candidates::with_corners`).
+        let corners = keys_among(&candidates, &track.times);
+        let mut checked = Candidates::new(path, track.dim, &candidates, &values, &probed, margin);
+        if probed.0.is_empty() {
+            checked = checked.with_corners(&corners);
+        }
         let kept = choose_keys(&checked, &required, tolerance);
         Ok(kept.into_iter().map(|k| candidates[k]).collect())
     })
+}
+
+/// The indices of `candidates` (increasing times) that are key times of `keys` (increasing),
+/// as f32.
+fn keys_among(candidates: &[f32], keys: &[f64]) -> Vec<usize> {
+    let mut next = 0;
+    let mut at = Vec::with_capacity(keys.len());
+    for (k, &t) in candidates.iter().enumerate() {
+        while next < keys.len() && (keys[next] as f32) < t {
+            next += 1;
+        }
+        if next < keys.len() && keys[next] as f32 == t {
+            at.push(k);
+        }
+    }
+    at
 }
 
 /// The values of `curve` at `times` as they will be written: baked by `rule`, and rounded

@@ -126,19 +126,28 @@ pub(crate) const PROBES: usize = 3;
 
 /// Whether the playback between candidates at `times` must be checked inside their gaps
 /// too. Not where `curve` is LINEAR, `times` hold every key (so each gap lies inside one
-/// segment, where the curve is a straight line) and the path is played by lerp and
-/// measured by a distance or a largest component: the error is then linear in time
-/// across a gap, its size convex, and largest at the gap's ends, the candidates.
+/// segment, where the curve is a straight line) and the path is played by lerp with an
+/// error whose size along a straight piece is largest at its ends: a distance or a largest
+/// component (translation, weights, pointer), whose error is linear across a gap; or a
+/// scale ratio where no component of the curve changes sign inside a segment (the ratio
+/// of two linear functions is monotone where the divisor keeps its sign).
 pub(crate) fn probes_needed(
     curve: &Curve<'_>,
     path: TargetPath,
     times_hold_every_key: bool,
 ) -> bool {
-    let convex = matches!(
-        path,
-        TargetPath::Translation | TargetPath::Weights | TargetPath::Pointer
-    );
-    !(convex && times_hold_every_key && matches!(curve.shape, crate::curve::Shape::Linear))
+    let ends_bound = match path {
+        TargetPath::Translation | TargetPath::Weights | TargetPath::Pointer => true,
+        TargetPath::Scale => {
+            let (values, dim) = (curve.keys.values, curve.keys.dim);
+            values
+                .chunks_exact(dim)
+                .zip(values.chunks_exact(dim).skip(1))
+                .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x * y > 0.0))
+        }
+        TargetPath::Rotation => false,
+    };
+    !(ends_bound && times_hold_every_key && matches!(curve.shape, crate::curve::Shape::Linear))
 }
 
 /// The curve at [`PROBES`] points inside every gap of `times`: their times and values
@@ -181,6 +190,9 @@ pub(crate) struct Candidates<'a> {
     pub probe_values: &'a [f64],
     /// The share of the tolerance a piece may use ([`margin`]).
     pub margin: f64,
+    /// Where set, the only candidates a piece is checked at (and no probes): the keys of
+    /// a curve that is a straight line between them ([`Candidates::with_corners`]).
+    pub corners: Option<&'a [usize]>,
 }
 
 impl<'a> Candidates<'a> {
@@ -202,6 +214,19 @@ impl<'a> Candidates<'a> {
             probe_times: &probes.0,
             probe_values: &probes.1,
             margin,
+            corners: None,
+        }
+    }
+
+    /// These candidates with pieces checked at `corners` alone (increasing candidate
+    /// indices): where the curve is a straight line from each corner to the next and
+    /// [`probes_needed`] says no probes are, the playback's error is linear from corner to
+    /// corner (and from a piece's end, where it is nought, to the first), so its size is
+    /// largest at a corner.
+    pub(crate) fn with_corners(self, corners: &'a [usize]) -> Self {
+        Candidates {
+            corners: Some(corners),
+            ..self
         }
     }
 
@@ -260,6 +285,14 @@ impl<'a> Candidates<'a> {
         let off = |played: [f64; D], on: [f64; D]| {
             crate::measure::difference_squared(self.path, &played, &on) > limit
         };
+        if let Some(corners) = self.corners {
+            let inside =
+                &corners[corners.partition_point(|&c| c <= i)..corners.partition_point(|&c| c < j)];
+            return !inside
+                .iter()
+                .rev()
+                .any(|&k| off(play(f64::from(self.times[k])), at(k)));
+        }
         let probes = if self.probe_times.is_empty() {
             0
         } else {
@@ -517,6 +550,7 @@ mod tests {
             probe_times: &probe_times,
             probe_values: &probe_values,
             margin: margin(&curve, TargetPath::Weights),
+            corners: None,
         };
         let kept = choose_keys(&candidates, &vec![false; n], tolerance);
         assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
@@ -553,16 +587,17 @@ mod tests {
     }
 
     #[test]
-    fn probes_inside_a_linear_curves_segments_change_nothing() {
-        // Noisy 3-D keys, LINEAR, candidates at every key and between: the probes are not
-        // needed for translation (the error is linear across a gap), and the keys chosen
-        // with them and without are the same. Rotations need them.
+    fn probes_and_points_inside_a_linear_curves_segments_change_nothing() {
+        // Noisy 3-D keys in (0.2, 1), LINEAR, candidates at every key and between: probes
+        // are not needed for translation (the error is linear across a gap) nor for scale
+        // (no component changes sign), and the keys chosen with them, without them and at
+        // the keys alone are the same. Rotations need them; so does a scale through 0.
         let mut rng = crate::rng::SplitMix64::new(7);
         let n = 400;
         let key_times: Vec<f64> = (0..n)
             .map(|k| k as f64 * 0.1 + 0.03 * rng.next_f64())
             .collect();
-        let key_values: Vec<f64> = (0..3 * n).map(|_| rng.next_f64()).collect();
+        let key_values: Vec<f64> = (0..3 * n).map(|_| 0.2 + 0.8 * rng.next_f64()).collect();
         let curve = Curve::new(
             Keys {
                 times: &key_times,
@@ -575,7 +610,17 @@ mod tests {
         assert!(!probes_needed(&curve, TargetPath::Translation, true));
         assert!(probes_needed(&curve, TargetPath::Translation, false));
         assert!(probes_needed(&curve, TargetPath::Rotation, true));
-        assert!(probes_needed(&curve, TargetPath::Scale, true));
+        assert!(!probes_needed(&curve, TargetPath::Scale, true));
+        let mut through_nought = key_values.clone();
+        through_nought[3 * 7] = -0.5;
+        let bent = Curve::new(
+            Keys {
+                values: &through_nought,
+                ..curve.keys
+            },
+            Shape::Linear,
+        );
+        assert!(probes_needed(&bent, TargetPath::Scale, true));
         let times: Vec<f32> = crate::bake::sample_times(&key_times, crate::bake::Rule::Du(0.25));
         let mut values = vec![0.0; 3 * times.len()];
         for (k, &t) in times.iter().enumerate() {
@@ -592,17 +637,32 @@ mod tests {
         let probed = probes(&curve, &times);
         let none = (Vec::new(), Vec::new());
         let margin = margin(&curve, TargetPath::Translation);
-        for tolerance in [0.05, 0.2, 0.6] {
-            let with =
-                Candidates::new(TargetPath::Translation, 3, &times, &values, &probed, margin);
-            let without =
-                Candidates::new(TargetPath::Translation, 3, &times, &values, &none, margin);
+        for (path, tolerance) in [
+            (TargetPath::Translation, 0.05),
+            (TargetPath::Translation, 0.2),
+            (TargetPath::Translation, 0.6),
+            (TargetPath::Scale, 0.1),
+            (TargetPath::Scale, 0.4),
+        ] {
+            let with = Candidates::new(path, 3, &times, &values, &probed, margin);
+            let without = Candidates::new(path, 3, &times, &values, &none, margin);
             let required = vec![false; times.len()];
             let kept = choose_keys(&with, &required, tolerance);
             assert!(kept.len() < times.len() / 2, "keys are dropped");
             assert_eq!(
                 kept,
                 choose_keys(&without, &required, tolerance),
+                "{tolerance}"
+            );
+            // Checked at the keys alone, the same.
+            let corners: Vec<usize> = (0..times.len())
+                .filter(|&k| key_times.iter().any(|&t| t as f32 == times[k]))
+                .collect();
+            assert_eq!(corners.len(), n);
+            let at_keys = without.with_corners(&corners);
+            assert_eq!(
+                kept,
+                choose_keys(&at_keys, &required, tolerance),
                 "{tolerance}"
             );
         }
