@@ -751,13 +751,50 @@ fn chosen_times(
         // Where no probes are needed, the keys among the candidates bound every piece's
         // error (`Candidates::with_corners`).
         let corners = keys_among(&candidates, &track.times);
-        let mut checked = Candidates::new(path, track.dim, &candidates, &values, &probed, margin);
-        if probed.0.is_empty() {
-            checked = checked.with_corners(&corners);
+        // The keys chosen are measured as the report measures them; where the checks (at
+        // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
+        // they are chosen again with less of it to use.
+        let mut share = margin;
+        for attempt in 1.. {
+            let mut checked =
+                Candidates::new(path, track.dim, &candidates, &values, &probed, share);
+            if probed.0.is_empty() {
+                checked = checked.with_corners(&corners);
+            }
+            let kept = choose_keys(&checked, &required, tolerance);
+            let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
+            if attempt == GUARD_TRIES || within(curve, &track, &chosen, quantized, tolerance) {
+                return Ok(chosen);
+            }
+            share *= GUARD_SHRINK;
         }
-        let kept = choose_keys(&checked, &required, tolerance);
-        Ok(kept.into_iter().map(|k| candidates[k]).collect())
+        unreachable!("the last try returns")
     })
+}
+
+/// How many times [`chosen_times`] chooses a channel's keys at most, each time with
+/// [`GUARD_SHRINK`] of the share of the tolerance before, until the measure finds them
+/// within it (the last choice stands either way: a grid too coarse for the tolerance is
+/// warned of).
+const GUARD_TRIES: usize = 4;
+const GUARD_SHRINK: f64 = 0.8;
+
+/// Whether `track`'s curve played from keys at `times` stays within `tolerance` of it, as
+/// the report measures the written keys ([`measure::baking_error`]).
+fn within(
+    curve: &Curve<'_>,
+    track: &Track,
+    times: &[f32],
+    quantized: bool,
+    tolerance: f64,
+) -> bool {
+    let values = written_values(curve, track, times, Rule::FpsAndKeys(1.0), quantized);
+    let samples = SampleView {
+        times,
+        values: &values,
+        dim: track.dim,
+    };
+    measure::baking_error(curve, samples, track.location.path, None).max <= tolerance
 }
 
 /// The indices of `candidates` (increasing times) that are key times of `keys` (increasing),
@@ -866,7 +903,7 @@ fn share_chosen_times(
 }
 
 /// Whether `channel`'s playback keyed at `times` stays within `tolerance` of its curve
-/// between every two of them, checked as [`choose_keys`] checks a piece.
+/// between every two of them, as the report measures it.
 fn fits_at(
     asset: &Asset,
     channel: &CheckedChannel,
@@ -877,17 +914,7 @@ fn fits_at(
     let track = track::read_checked(asset, channel.location.clone())?;
     let quantized = quantizes(options, channel);
     with_curve(&track, options, |curve, _| {
-        let values = written_values(curve, &track, times, Rule::FpsAndKeys(1.0), quantized);
-        let probed = probes(curve, times);
-        let checked = Candidates::new(
-            track.location.path,
-            track.dim,
-            times,
-            &values,
-            &probed,
-            margin(curve, track.location.path),
-        );
-        Ok((0..times.len().saturating_sub(1)).all(|k| checked.piece_fits(k, k + 1, tolerance)))
+        Ok(within(curve, &track, times, quantized, tolerance))
     })
 }
 
