@@ -763,38 +763,34 @@ fn chosen_times(
             }
             let kept = choose_keys(&checked, &required, tolerance);
             let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
-            if attempt == GUARD_TRIES || within(curve, &track, &chosen, quantized, tolerance) {
+            let error = measured_max(curve, &track, &chosen, quantized);
+            if attempt == GUARD_TRIES || error <= tolerance {
                 return Ok(chosen);
             }
-            share *= GUARD_SHRINK;
+            // As much less as the error was over, and a little more.
+            share *= GUARD_SHRINK * tolerance / error;
         }
         unreachable!("the last try returns")
     })
 }
 
-/// How many times [`chosen_times`] chooses a channel's keys at most, each time with
-/// [`GUARD_SHRINK`] of the share of the tolerance before, until the measure finds them
-/// within it (the last choice stands either way: a grid too coarse for the tolerance is
-/// warned of).
+/// How many times [`chosen_times`] chooses a channel's keys at most, until the measure
+/// finds them within the tolerance, each time with the share of the tolerance before
+/// shrunk by the error's overshoot and by [`GUARD_SHRINK`] (the last choice stands either
+/// way: a grid too coarse for the tolerance is warned of).
 const GUARD_TRIES: usize = 4;
-const GUARD_SHRINK: f64 = 0.8;
+const GUARD_SHRINK: f64 = 0.99;
 
-/// Whether `track`'s curve played from keys at `times` stays within `tolerance` of it, as
-/// the report measures the written keys ([`measure::baking_error`]).
-fn within(
-    curve: &Curve<'_>,
-    track: &Track,
-    times: &[f32],
-    quantized: bool,
-    tolerance: f64,
-) -> bool {
+/// The largest error of `track`'s curve played from keys at `times`, as the report
+/// measures the written keys ([`measure::baking_error`]).
+fn measured_max(curve: &Curve<'_>, track: &Track, times: &[f32], quantized: bool) -> f64 {
     let values = written_values(curve, track, times, Rule::FpsAndKeys(1.0), quantized);
     let samples = SampleView {
         times,
         values: &values,
         dim: track.dim,
     };
-    measure::baking_error(curve, samples, track.location.path, None).max <= tolerance
+    measure::baking_error(curve, samples, track.location.path, None).max
 }
 
 /// The indices of `candidates` (increasing times) that are key times of `keys` (increasing),
@@ -914,7 +910,7 @@ fn fits_at(
     let track = track::read_checked(asset, channel.location.clone())?;
     let quantized = quantizes(options, channel);
     with_curve(&track, options, |curve, _| {
-        Ok(within(curve, &track, times, quantized, tolerance))
+        Ok(measured_max(curve, &track, times, quantized) <= tolerance)
     })
 }
 

@@ -19,8 +19,10 @@ use crate::curve::{Curve, SlerpArc};
 
 /// The share of the tolerance a piece may use when keys are chosen, where the curve bends
 /// between candidates: the probes see it at [`PROBES`] points a gap, and its largest
-/// error may fall between them.
-pub(crate) const MARGIN: f64 = 0.95;
+/// error may fall between them. (The keys chosen are then measured, and chosen again with
+/// less where they are over; a share near 1 costs a few such choices, one well below it
+/// costs keys.)
+pub(crate) const MARGIN: f64 = 0.995;
 
 /// The same share where the curve is LINEAR and the playback a lerp (every path but
 /// rotation): between two candidates playback and curve are then single straight pieces,
