@@ -127,12 +127,14 @@ impl Tolerance {
 pub(crate) const PROBES: usize = 3;
 
 /// Whether the playback between candidates at `times` must be checked inside their gaps
-/// too. Not where `curve` is LINEAR, `times` hold every key (so each gap lies inside one
-/// segment, where the curve is a straight line) and the path is played by lerp with an
-/// error whose size along a straight piece is largest at its ends: a distance or a largest
-/// component (translation, weights, pointer), whose error is linear across a gap; or a
-/// scale ratio where no component of the curve changes sign inside a segment (the ratio
-/// of two linear functions is monotone where the divisor keeps its sign).
+/// too. Not where `curve` is LINEAR and `times` hold every key (so each gap lies inside one
+/// segment, where the curve is a straight line or one slerp arc) and the path's error
+/// along a piece is largest at its ends: a distance or a largest component (translation,
+/// weights, pointer), whose error is linear across a gap; a scale ratio where no component
+/// of the curve changes sign inside a segment (the ratio of two linear functions is
+/// monotone where the divisor keeps its sign); and a rotation, whose angle between two
+/// slerp arcs is all but linear across a segment (what little it bends, the measure of the
+/// chosen keys sees: it looks at each piece's middle too).
 pub(crate) fn probes_needed(
     curve: &Curve<'_>,
     path: TargetPath,
@@ -147,7 +149,7 @@ pub(crate) fn probes_needed(
                 .zip(values.chunks_exact(dim).skip(1))
                 .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x * y > 0.0))
         }
-        TargetPath::Rotation => false,
+        TargetPath::Rotation => true,
     };
     !(ends_bound && times_hold_every_key && matches!(curve.shape, crate::curve::Shape::Linear))
 }
@@ -221,10 +223,10 @@ impl<'a> Candidates<'a> {
     }
 
     /// These candidates with pieces checked at `corners` alone (increasing candidate
-    /// indices): where the curve is a straight line from each corner to the next and
-    /// [`probes_needed`] says no probes are, the playback's error is linear from corner to
-    /// corner (and from a piece's end, where it is nought, to the first), so its size is
-    /// largest at a corner.
+    /// indices): where the curve is a straight line (or a slerp arc) from each corner to the
+    /// next and [`probes_needed`] says no probes are, the playback's error is linear (or all
+    /// but) from corner to corner, and from a piece's end, where it is nought, to the
+    /// first, so its size is largest at a corner.
     pub(crate) fn with_corners(self, corners: &'a [usize]) -> Self {
         Candidates {
             corners: Some(corners),
@@ -593,7 +595,7 @@ mod tests {
         // Noisy 3-D keys in (0.2, 1), LINEAR, candidates at every key and between: probes
         // are not needed for translation (the error is linear across a gap) nor for scale
         // (no component changes sign), and the keys chosen with them, without them and at
-        // the keys alone are the same. Rotations need them; so does a scale through 0.
+        // the keys alone are the same. A scale through 0 needs them.
         let mut rng = crate::rng::SplitMix64::new(7);
         let n = 400;
         let key_times: Vec<f64> = (0..n)
@@ -611,7 +613,6 @@ mod tests {
         );
         assert!(!probes_needed(&curve, TargetPath::Translation, true));
         assert!(probes_needed(&curve, TargetPath::Translation, false));
-        assert!(probes_needed(&curve, TargetPath::Rotation, true));
         assert!(!probes_needed(&curve, TargetPath::Scale, true));
         let mut through_nought = key_values.clone();
         through_nought[3 * 7] = -0.5;
