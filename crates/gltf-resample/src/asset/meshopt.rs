@@ -79,7 +79,11 @@ impl Compressed {
     /// the extension sets (stride and count against the view's length, filters against
     /// strides); `None` where the view is not compressed.
     pub(crate) fn of_view(json: &Value, index: usize) -> Result<Option<Compressed>> {
-        let view = &json["bufferViews"][index];
+        Self::of(&json["bufferViews"][index], index)
+    }
+
+    /// [`Compressed::of_view`] of the buffer view `view` (index `index`, for messages).
+    pub(crate) fn of(view: &Value, index: usize) -> Result<Option<Compressed>> {
         let Some(ext) = extension_of(view) else {
             return Ok(None);
         };

@@ -69,6 +69,7 @@ pub(crate) enum Piece {
 
 /// The new document, and where each piece of its one buffer goes: everything but the baked
 /// values, which [`Layout::write_bin`] asks for in order as it streams the buffer out.
+#[derive(Default)]
 pub(crate) struct Layout {
     pub json: Value,
     /// (offset, piece), by increasing offset.
@@ -493,15 +494,17 @@ fn sniff_image_mime(bytes: &[u8], uri: &str) -> Option<&'static str> {
     }
 }
 
-/// Lays out the new document from `asset` with `baked` channels replaced; `times` are the
-/// run's distinct time series, which the channels point into.
+/// Lays out the new document from `asset` with `baked` channels replaced, editing `root`
+/// (the asset's document, which the asset itself may no longer hold: only its typed
+/// document and buffers are read); `times` are the run's distinct time series, which the
+/// channels point into.
 pub(crate) fn build(
     asset: &Asset,
+    mut root: Value,
     baked: &[BakedChannel],
     times: &[Vec<f32>],
     container: &Container,
 ) -> Result<Layout> {
-    let mut root = asset.json.clone();
     let extensions_used: Vec<String> = root
         .get("extensionsUsed")
         .and_then(Value::as_array)
@@ -638,13 +641,15 @@ pub(crate) fn build(
     let mut bin = BinLayout::default();
     let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
     let mut fallbacks = Fallbacks::default();
+    // The input's buffers, read here (the output's replace them below).
+    let buffers_in = root.get_mut("buffers").map(Value::take).unwrap_or_default();
     if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
         for (view, &old) in views.iter_mut().zip(&kept_views) {
             let source = &asset.root.buffer_views[old];
             let buffer = source.buffer.value();
             let start = source.byte_offset.map_or(0, |o| o.0) as usize;
             let end = start + source.byte_length.0 as usize;
-            if let Some(c) = meshopt::Compressed::of_view(&asset.json, old)? {
+            if let Some(c) = meshopt::Compressed::of(view, old)? {
                 let wide = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
                 let stream_start = wide(c.byte_offset);
                 let stream_end = wide(c.byte_offset.saturating_add(c.byte_length));
@@ -654,7 +659,7 @@ pub(crate) fn build(
                 let ext = meshopt::extension_of_mut(view).expect("a compressed view");
                 ext["buffer"] = json!(0);
                 ext["byteOffset"] = json!(at);
-                if meshopt::is_empty_fallback(&asset.json["buffers"][buffer]) {
+                if meshopt::is_empty_fallback(&buffers_in[buffer]) {
                     view["buffer"] = json!(fallbacks.index_of(buffer));
                     continue;
                 }
@@ -705,7 +710,7 @@ pub(crate) fn build(
             fallbacks
                 .input
                 .iter()
-                .map(|&b| asset.json["buffers"][b].clone()),
+                .map(|&b| buffers_in[b].clone()),
         );
         object.insert("buffers".into(), Value::Array(buffers));
     }

@@ -12,6 +12,7 @@ use std::io::Write;
 use std::path::{Path as FsPath, PathBuf};
 
 use rayon::prelude::*;
+use serde_json::Value;
 
 use crate::asset::load::Asset;
 use crate::asset::track::{self, CheckedChannel, Interpolation, Location, Track};
@@ -135,14 +136,19 @@ fn percent_encode(name: &str) -> String {
 /// yet ([`Plan::commit`] does).
 pub fn plan(input: &FsPath, output: &FsPath, options: &Options) -> Result<Plan> {
     let (container, bin_path) = outputs_for(output)?;
-    let asset = Asset::open(input)?;
+    let mut asset = Asset::open(input)?;
     // Neither the input nor any file it reads may be written over.
     let inputs: Vec<PathBuf> = std::iter::once(input.to_path_buf())
         .chain(asset.external_files())
         .collect();
     let outputs: Vec<&FsPath> = std::iter::once(output).chain(bin_path.as_deref()).collect();
     check_outputs(&paths(&inputs), &outputs).map_err(|e| e.in_file(input))?;
-    let plan = Schedule::new(&asset, &container, options).map_err(|e| e.in_file(input))?;
+    let mut plan = Schedule::planned(&asset, options).map_err(|e| e.in_file(input))?;
+    // The output's document is the input's, edited: taken over rather than copied (the
+    // rest of the run reads the typed document and the buffers, not this one).
+    let document = std::mem::take(&mut asset.json);
+    plan.lay_out(&asset, document, &container)
+        .map_err(|e| e.in_file(input))?;
     Ok(Plan {
         asset,
         inputs,
@@ -246,10 +252,23 @@ struct Schedule {
     /// Under `--tolerance world=D`: the options the channels are baked by (each channel's
     /// own tolerance found), and the world-space error measured under them.
     world: Option<(Box<Options>, WorldReport)>,
+    /// The input's bytes of each baked channel, by (animation, channel), and of all its
+    /// animations: read before the layout takes the document over.
+    bytes_in: HashMap<(usize, usize), u64>,
+    animation_bytes_in: u64,
 }
 
 impl Schedule {
+    /// The run planned and its output laid out, over a copy of the asset's document.
     fn new(asset: &Asset, container: &Container, options: &Options) -> Result<Schedule> {
+        let mut schedule = Schedule::planned(asset, options)?;
+        schedule.lay_out(asset, asset.json.clone(), container)?;
+        Ok(schedule)
+    }
+
+    /// Everything decided but the output's layout ([`Schedule::lay_out`]): what reads the
+    /// asset's document is done here, so that the layout may take it over.
+    fn planned(asset: &Asset, options: &Options) -> Result<Schedule> {
         if let Some(tolerance) = options.tolerance.filter(|t| t.world.is_some()) {
             // Each channel's tolerance found first; then the run is planned with them.
             let mut inner = options.clone();
@@ -260,7 +279,7 @@ impl Schedule {
             let distance = tolerance.world.unwrap_or_default();
             let (tolerances, world) = world_tolerances(asset, &inner, distance, tolerance.shell)?;
             inner.channel_tolerances = tolerances;
-            let mut schedule = Schedule::new(asset, container, &inner)?;
+            let mut schedule = Schedule::planned(asset, &inner)?;
             schedule.world = Some((Box::new(inner), world));
             return Ok(schedule);
         }
@@ -350,7 +369,31 @@ impl Schedule {
                 }
             }
         }
-        let channels: Vec<BakedChannel> = baked
+        use crate::asset::sizes::{animation_bytes, channel_bytes};
+        let bytes_in = baked
+            .iter()
+            .map(|p| {
+                let (a, c) = (p.location.animation, p.location.channel);
+                ((a, c), channel_bytes(&asset.json, a, c))
+            })
+            .collect();
+        Ok(Schedule {
+            baked,
+            skipped,
+            untouched,
+            times,
+            layout: Layout::default(),
+            prefix: Vec::new(),
+            world: None,
+            bytes_in,
+            animation_bytes_in: animation_bytes(&asset.json),
+        })
+    }
+
+    /// Lays out the output in `document` (the asset's, taken over, or a copy of it).
+    fn lay_out(&mut self, asset: &Asset, document: Value, container: &Container) -> Result<()> {
+        let channels: Vec<BakedChannel> = self
+            .baked
             .iter()
             .map(|p| BakedChannel {
                 animation: p.location.animation,
@@ -361,17 +404,9 @@ impl Schedule {
                 quantized: p.quantized,
             })
             .collect();
-        let layout = write::build(asset, &channels, &times, container)?;
-        let prefix = layout.main_prefix(container)?;
-        Ok(Schedule {
-            baked,
-            skipped,
-            untouched,
-            times,
-            layout,
-            prefix,
-            world: None,
-        })
+        self.layout = write::build(asset, document, &channels, &self.times, container)?;
+        self.prefix = self.layout.main_prefix(container)?;
+        Ok(())
     }
 
     fn output_bytes(&self) -> u64 {
@@ -387,11 +422,12 @@ impl Schedule {
     ) -> Report {
         use crate::asset::sizes::{animation_bytes, channel_bytes};
         for c in &mut channels {
-            c.bytes_in = channel_bytes(&asset.json, c.id.animation, c.id.channel);
+            let id = (c.id.animation, c.id.channel);
+            c.bytes_in = self.bytes_in.get(&id).copied().unwrap_or_default();
             c.bytes_out = channel_bytes(&self.layout.json, c.id.animation, c.id.channel);
         }
         let mut totals = Totals::new(&channels, self.skipped.len(), self.untouched);
-        totals.animation_bytes_in = animation_bytes(&asset.json);
+        totals.animation_bytes_in = self.animation_bytes_in;
         totals.animation_bytes_out = animation_bytes(&self.layout.json);
         Report {
             tool: report::Tool::this(),
