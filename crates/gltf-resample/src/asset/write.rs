@@ -706,12 +706,7 @@ pub(crate) fn build(
         }
         let mut buffers = vec![Value::Object(buffer)];
         // Each fallback buffer a kept view still reserves its place in, as it was.
-        buffers.extend(
-            fallbacks
-                .input
-                .iter()
-                .map(|&b| buffers_in[b].clone()),
-        );
+        buffers.extend(fallbacks.input.iter().map(|&b| buffers_in[b].clone()));
         object.insert("buffers".into(), Value::Array(buffers));
     }
     Ok(Layout {
