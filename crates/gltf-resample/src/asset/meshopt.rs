@@ -174,7 +174,9 @@ impl Compressed {
         if len as u64 > expansion * stream.len() as u64 + 64 {
             return failed("is too short to decode to them");
         }
-        let mut out = vec![0u8; len];
+        let Some(mut out) = zeroed(len) else {
+            return failed("would decode to more bytes than this machine can hold");
+        };
         let (dst, src) = (out.as_mut_ptr().cast(), stream.as_ptr());
         // SAFETY: `out` holds `count × stride` bytes, what each decoder writes at most;
         // `stream` is read within its length, which the decoders check every read
@@ -222,6 +224,21 @@ impl Compressed {
         }
         Ok(out)
     }
+}
+
+/// `len` zero bytes, or `None` where the allocator cannot give them (rather than the abort
+/// of `vec!`): the pages are the system's zeroed ones, taken as the decoder writes them.
+fn zeroed(len: usize) -> Option<Vec<u8>> {
+    if len == 0 {
+        return Some(Vec::new());
+    }
+    let layout = std::alloc::Layout::array::<u8>(len).ok()?;
+    // SAFETY: the layout's size is not zero.
+    let ptr = unsafe { std::alloc::alloc_zeroed(layout) };
+    // SAFETY: a non-null `ptr` is `len` initialized (zeroed) bytes from the global
+    // allocator with the layout of `[u8; len]`, which is what a `Vec<u8>` of capacity
+    // `len` frees it with.
+    (!ptr.is_null()).then(|| unsafe { Vec::from_raw_parts(ptr, len, len) })
 }
 
 #[cfg(test)]
@@ -286,6 +303,9 @@ mod tests {
             .flat_map(|f| f.to_le_bytes())
             .collect();
         assert_eq!(decoded, expected);
+        // More than memory holds is an error, not an abort.
+        assert!(zeroed(usize::MAX / 2).is_none());
+        assert_eq!(zeroed(3), Some(vec![0, 0, 0]));
         // Cut short, it is an error, not garbage or a crash.
         assert!(c.decode(&stream[..stream.len() / 2]).is_err());
         assert!(c.decode(&[0xa0, 0, 0]).is_err());
