@@ -458,6 +458,33 @@ fn indices_past_32_bits_are_errors() {
 }
 
 #[test]
+fn a_buffer_view_past_every_buffer_is_an_error_however_large_its_numbers() {
+    // Offsets and lengths near 2^64 (which a sum would wrap) are refused, naming the view.
+    let dir = out_dir("hostile_huge_view");
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(testdata("BoxAnimated.gltf")).unwrap())
+            .unwrap();
+    let views = doc["bufferViews"].as_array_mut().unwrap();
+    views
+        .push(serde_json::json!({"buffer": 0, "byteOffset": 1u64 << 63, "byteLength": 1u64 << 63}));
+    let view = format!("buffer view {}", views.len() - 1);
+    let path = dir.join("huge.gltf");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    fails_with(
+        &[
+            "resample",
+            s(&path),
+            "-o",
+            s(&dir.join("o.glb")),
+            "--paths",
+            "all",
+        ],
+        &format!("{view}: bytes 9223372036854775808.."),
+    );
+    assert!(!dir.join("o.glb").exists());
+}
+
+#[test]
 fn a_curve_that_leaves_f32_is_an_error_naming_the_channel() {
     let dir = out_dir("hostile_overflow");
     let input = dir.join("huge.gltf");

@@ -647,10 +647,11 @@ pub(crate) fn build(
         for (view, &old) in views.iter_mut().zip(&kept_views) {
             let source = &asset.root.buffer_views[old];
             let buffer = source.buffer.value();
-            let start = source.byte_offset.map_or(0, |o| o.0) as usize;
-            let end = start + source.byte_length.0 as usize;
+            // Ranges past any buffer (however large their numbers) fail to be placed.
+            let wide = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
+            let start = wide(source.byte_offset.map_or(0, |o| o.0));
+            let end = start.saturating_add(wide(source.byte_length.0));
             if let Some(c) = meshopt::Compressed::of(view, old)? {
-                let wide = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
                 let stream_start = wide(c.byte_offset);
                 let stream_end = wide(c.byte_offset.saturating_add(c.byte_length));
                 let at = bin
