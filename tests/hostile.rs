@@ -485,6 +485,34 @@ fn a_buffer_view_past_every_buffer_is_an_error_however_large_its_numbers() {
 }
 
 #[test]
+fn an_accessor_count_past_its_view_is_an_error_however_large() {
+    // A strided view and a count whose byte span passes 2^64.
+    let dir = out_dir("hostile_huge_count");
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(testdata("BoxAnimated.gltf")).unwrap())
+            .unwrap();
+    let output = doc["animations"][0]["samplers"][0]["output"]
+        .as_u64()
+        .unwrap() as usize;
+    let view = doc["accessors"][output]["bufferView"].as_u64().unwrap() as usize;
+    doc["bufferViews"][view]["byteStride"] = 252.into();
+    doc["accessors"][output]["count"] = 100_000_000_000_000_000u64.into();
+    let path = dir.join("huge.gltf");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    fails_with(
+        &[
+            "resample",
+            s(&path),
+            "-o",
+            s(&dir.join("o.glb")),
+            "--paths",
+            "all",
+        ],
+        &format!("accessor {output}: needs 18446744073709551615 bytes"),
+    );
+}
+
+#[test]
 fn a_curve_that_leaves_f32_is_an_error_naming_the_channel() {
     let dir = out_dir("hostile_overflow");
     let input = dir.join("huge.gltf");

@@ -174,10 +174,11 @@ fn read_inner<'a>(root: &Root, buffers: &'a Buffers, index: usize) -> Result<Dec
                     view.value()
                 )));
             }
+            // (A count past what any buffer holds saturates, and is refused as too long.)
             let need = if count == 0 {
                 0
             } else {
-                stride * (count - 1) + elem
+                stride.saturating_mul(count - 1).saturating_add(elem)
             };
             let offset = acc.byte_offset.map_or(0, |o| o.0);
             let bytes = view_bytes(root, buffers, view.value(), offset, need)?;
