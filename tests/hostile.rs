@@ -428,30 +428,39 @@ fn batch_mode_does_not_follow_symlinked_folders() {
     assert_eq!(listing(&out), ["box.bin", "box.gltf"]);
 }
 
+/// `asset` edited by `edit`, resampled: refused with one `error:` line that says `says`,
+/// nothing written.
+fn edited_asset_fails(
+    test: &str,
+    asset: &str,
+    edit: impl FnOnce(&mut serde_json::Value),
+    says: &str,
+) {
+    let dir = out_dir(test);
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(testdata(asset)).unwrap()).unwrap();
+    edit(&mut doc);
+    let path = dir.join(asset);
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let out = dir.join("o.glb");
+    fails_with(
+        &["resample", s(&path), "-o", s(&out), "--paths", "all"],
+        says,
+    );
+    assert!(!out.exists());
+}
+
 #[test]
 fn indices_past_32_bits_are_errors() {
-    let dir = out_dir("hostile_wide_indices");
     for (name, edit) in [
         ("node", "/animations/0/channels/0/target/node"),
         ("sampler", "/animations/0/channels/0/sampler"),
         ("input", "/animations/0/samplers/0/input"),
     ] {
-        let mut doc: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(testdata("AnimatedTriangle.gltf")).unwrap(),
-        )
-        .unwrap();
-        *doc.pointer_mut(edit).unwrap() = serde_json::json!(4_294_967_296u64);
-        let path = dir.join(format!("{name}.gltf"));
-        std::fs::write(&path, doc.to_string()).unwrap();
-        fails_with(
-            &[
-                "resample",
-                s(&path),
-                "-o",
-                s(&dir.join("o.glb")),
-                "--paths",
-                "all",
-            ],
+        edited_asset_fails(
+            &format!("hostile_wide_indices_{name}"),
+            "AnimatedTriangle.gltf",
+            |doc| *doc.pointer_mut(edit).unwrap() = serde_json::json!(4_294_967_296u64),
             "is an index of 2^32 or more",
         );
     }
@@ -460,55 +469,29 @@ fn indices_past_32_bits_are_errors() {
 #[test]
 fn a_buffer_view_past_every_buffer_is_an_error_however_large_its_numbers() {
     // Offsets and lengths near 2^64 (which a sum would wrap) are refused, naming the view.
-    let dir = out_dir("hostile_huge_view");
-    let mut doc: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(testdata("BoxAnimated.gltf")).unwrap())
-            .unwrap();
-    let views = doc["bufferViews"].as_array_mut().unwrap();
-    views
-        .push(serde_json::json!({"buffer": 0, "byteOffset": 1u64 << 63, "byteLength": 1u64 << 63}));
-    let view = format!("buffer view {}", views.len() - 1);
-    let path = dir.join("huge.gltf");
-    std::fs::write(&path, doc.to_string()).unwrap();
-    fails_with(
-        &[
-            "resample",
-            s(&path),
-            "-o",
-            s(&dir.join("o.glb")),
-            "--paths",
-            "all",
-        ],
-        &format!("{view}: bytes 9223372036854775808.."),
+    let huge = serde_json::json!({"buffer": 0, "byteOffset": 1u64 << 63, "byteLength": 1u64 << 63});
+    edited_asset_fails(
+        "hostile_huge_view",
+        "BoxAnimated.gltf",
+        |doc| doc["bufferViews"].as_array_mut().unwrap().push(huge),
+        // BoxAnimated has 5 views: the new one is view 5.
+        "buffer view 5: bytes 9223372036854775808..",
     );
-    assert!(!dir.join("o.glb").exists());
 }
 
 #[test]
 fn an_accessor_count_past_its_view_is_an_error_however_large() {
-    // A strided view and a count whose byte span passes 2^64.
-    let dir = out_dir("hostile_huge_count");
-    let mut doc: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(testdata("BoxAnimated.gltf")).unwrap())
-            .unwrap();
-    let output = doc["animations"][0]["samplers"][0]["output"]
-        .as_u64()
-        .unwrap() as usize;
-    let view = doc["accessors"][output]["bufferView"].as_u64().unwrap() as usize;
-    doc["bufferViews"][view]["byteStride"] = 252.into();
-    doc["accessors"][output]["count"] = 100_000_000_000_000_000u64.into();
-    let path = dir.join("huge.gltf");
-    std::fs::write(&path, doc.to_string()).unwrap();
-    fails_with(
-        &[
-            "resample",
-            s(&path),
-            "-o",
-            s(&dir.join("o.glb")),
-            "--paths",
-            "all",
-        ],
-        &format!("accessor {output}: needs 18446744073709551615 bytes"),
+    // A strided view and a count whose byte span passes 2^64: BoxAnimated's first
+    // sampler's output is accessor 7, over view 3.
+    edited_asset_fails(
+        "hostile_huge_count",
+        "BoxAnimated.gltf",
+        |doc| {
+            assert_eq!(doc["animations"][0]["samplers"][0]["output"], 7);
+            doc["bufferViews"][3]["byteStride"] = 252.into();
+            doc["accessors"][7]["count"] = 100_000_000_000_000_000u64.into();
+        },
+        "accessor 7: needs 18446744073709551615 bytes",
     );
 }
 
