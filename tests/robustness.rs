@@ -76,6 +76,8 @@ fn every_file_of_the_validator_corpus_is_answered_cleanly() {
     assert!(files.len() > 300, "the corpus is there");
     let mut written = Vec::new();
     let mut refused = 0;
+    // Every file the validator passes (its official report beside it has no error) loads.
+    let mut valid_refused = Vec::new();
     for (i, input) in files.iter().enumerate() {
         let output = dir.join(format!("{i}.glb"));
         if contract(
@@ -86,10 +88,15 @@ fn every_file_of_the_validator_corpus_is_answered_cleanly() {
             written.push((input.clone(), output));
         } else {
             refused += 1;
+            if official_errors(input).is_empty() {
+                valid_refused.push(input.display().to_string());
+            }
         }
     }
+    assert_eq!(valid_refused, Vec::<String>::new(), "valid files refused");
+    // The corpus holds both: files broken past reading, and files read.
     assert!(
-        refused > 100 && written.len() > 100,
+        refused > 50 && written.len() > 200,
         "{refused} refused, {} written",
         written.len()
     );
@@ -111,20 +118,13 @@ fn every_file_of_the_validator_corpus_is_answered_cleanly() {
             .collect();
         assert_eq!(lines.len(), chunk.len(), "{}", stderr(&o));
         for ((input, _), line) in chunk.iter().zip(&lines) {
-            let official = report(&PathBuf::from(format!("{}.report.json", input.display())));
-            let input_errors: Vec<&str> = official["issues"]["messages"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .filter(|m| m["severity"] == 0)
-                .map(|m| m["code"].as_str().unwrap())
-                .collect();
+            let input_errors = official_errors(input);
             if input_errors.is_empty() {
                 clean_inputs += 1;
             }
             for code in line["errors"].as_array().unwrap() {
                 assert!(
-                    input_errors.contains(&code.as_str().unwrap()),
+                    input_errors.iter().any(|e| e == code.as_str().unwrap()),
                     "{}: output has {code}, which the input did not",
                     input.display()
                 );
@@ -135,6 +135,18 @@ fn every_file_of_the_validator_corpus_is_answered_cleanly() {
         clean_inputs > 50,
         "valid corpus inputs came out valid: {clean_inputs}"
     );
+}
+
+/// The error codes of the corpus file `input`'s official validator report (beside it).
+fn official_errors(input: &Path) -> Vec<String> {
+    let official = report(&PathBuf::from(format!("{}.report.json", input.display())));
+    official["issues"]["messages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["severity"] == 0)
+        .map(|m| m["code"].as_str().unwrap().to_string())
+        .collect()
 }
 
 fn mutated(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {

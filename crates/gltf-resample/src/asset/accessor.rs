@@ -80,6 +80,9 @@ fn view_bytes<'a>(
     need: u64,
 ) -> Result<&'a [u8]> {
     let v = &root.buffer_views[view];
+    if let Some(why) = buffers.unread(v.buffer.value()) {
+        return Err(Error::request(format!("buffer view {view}: {why}")));
+    }
     // A compressed view's bytes are its decoded stream, wherever its own range points.
     let (buffer, view_start) = match buffers.decoded_view(view) {
         Some(decoded) => (decoded, 0),

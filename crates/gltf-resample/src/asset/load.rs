@@ -14,7 +14,7 @@ use serde_json::Value;
 use crate::asset::glb;
 use crate::asset::mapped::Mapped;
 use crate::asset::meshopt;
-use crate::error::{Context as _, Error, Result};
+use crate::error::{Context as _, Error, ErrorKind, Result};
 
 /// A loaded asset: its document and the bytes of every buffer.
 pub struct Asset {
@@ -139,28 +139,31 @@ impl Asset {
                     let present = range.len();
                     (Part::InFile(range), present)
                 }
-                // Its views are read from their compressed streams (`decode_views`).
-                None if meshopt::is_empty_fallback(&self.json["buffers"][i]) => {
-                    let empty = std::sync::Arc::new(FileBytes::default());
-                    (Part::Own(empty, 0..0), declared as usize)
-                }
-                None => return Err(Error::invalid(
-                    "has no uri and is not the GLB binary chunk (only buffer 0 of a .glb may be)",
-                )
-                .at(place)),
+                // No bytes: a place holder (a meshopt fallback buffer, whose views are read
+                // from their compressed streams, `decode_views`; or a buffer whose data the
+                // file does not carry, which only what reads it fails on).
+                None => (Part::Placeholder, declared as usize),
                 Some(uri) => {
                     let data = match loaded.get(uri.as_str()) {
                         Some((data, limit)) if *limit >= declared => data.clone(),
-                        _ => {
-                            let (data, external) =
-                                self.load_uri_limited(uri, Some(declared)).at(&place)?;
-                            if external {
-                                external_bytes += data.len() as u64;
+                        _ => match self.load_uri_limited(uri, Some(declared)) {
+                            Ok((data, external)) => {
+                                if external {
+                                    external_bytes += data.len() as u64;
+                                }
+                                let data = std::sync::Arc::new(data);
+                                loaded.insert(uri, (data.clone(), declared));
+                                data
                             }
-                            let data = std::sync::Arc::new(data);
-                            loaded.insert(uri, (data.clone(), declared));
-                            data
-                        }
+                            // A URI outside the asset (a scheme, an absolute path, `..`, a
+                            // link out of its folder) is not read: the buffer is carried over
+                            // as it is, and what needs its bytes fails with this.
+                            Err(e) if matches!(e.kind, ErrorKind::Request(_)) => {
+                                parts.push(Part::Unread(e.at(&place).to_string()));
+                                continue;
+                            }
+                            Err(e) => return Err(e.at(&place)),
+                        },
                     };
                     let present = data.len();
                     (Part::Own(data, 0..present), present)
@@ -315,6 +318,10 @@ pub struct Buffers {
 enum Part {
     /// Bytes of [`Buffers::file`].
     InFile(std::ops::Range<usize>),
+    /// None: a buffer with no `uri` that is not the GLB binary chunk.
+    Placeholder,
+    /// None read: a buffer whose URI leads outside the asset, and why it is not read.
+    Unread(String),
     /// Bytes of their own (an external file's, a data URI's), which several buffers naming
     /// one URI share.
     Own(std::sync::Arc<FileBytes>, std::ops::Range<usize>),
@@ -326,6 +333,8 @@ impl Part {
         let cut = |r: std::ops::Range<usize>| r.start..r.end.min(r.start + len);
         match self {
             Part::InFile(range) => Part::InFile(cut(range)),
+            Part::Placeholder => Part::Placeholder,
+            Part::Unread(why) => Part::Unread(why),
             Part::Own(data, range) => Part::Own(data, cut(range)),
         }
     }
@@ -430,6 +439,19 @@ impl Buffers {
         self.decoded.get(&view).map(Vec::as_slice)
     }
 
+    /// Whether buffer `i` holds no bytes: no `uri`, and not the GLB binary chunk.
+    pub(crate) fn is_placeholder(&self, i: usize) -> bool {
+        matches!(self.parts.get(i), Some(Part::Placeholder))
+    }
+
+    /// Why buffer `i` was not read (its URI leads outside the asset), if it was not.
+    pub(crate) fn unread(&self, i: usize) -> Option<&str> {
+        match self.parts.get(i) {
+            Some(Part::Unread(why)) => Some(why),
+            _ => None,
+        }
+    }
+
     /// Buffer `i`'s bytes, if there is such a buffer.
     pub(crate) fn get(&self, i: usize) -> Option<&[u8]> {
         (i < self.parts.len()).then(|| &self[i])
@@ -442,6 +464,7 @@ impl std::ops::Index<usize> for Buffers {
     fn index(&self, i: usize) -> &[u8] {
         match &self.parts[i] {
             Part::InFile(range) => &self.file[range.clone()],
+            Part::Placeholder | Part::Unread(_) => &[],
             Part::Own(data, range) => &data[range.clone()],
         }
     }
@@ -563,6 +586,29 @@ fn allowed_by_the_spec(json: &Value, path: &str) -> bool {
         let rest = path.split_once(after)?.1;
         rest.split(']').next()?.parse().ok()
     };
+    // A texture without a source (an extension gives it, 5.29); a primitive without
+    // POSITION (clients skip drawing it, 3.7.2.1); an accessor of a type this tool does
+    // not know (an error only where an animation reads it).
+    let at_member = |array: &str, member: &str| {
+        path.starts_with(&format!("{array}["))
+            && (path.ends_with(&format!("].{member}"))
+                || path.ends_with(&format!("[\"{member}\"]")))
+    };
+    if at_member("textures", "source")
+        && index("textures[").is_some_and(|t| json["textures"][t].get("source").is_none())
+    {
+        return true;
+    }
+    if path.starts_with("meshes[") && path.ends_with(".attributes[\"POSITION\"]") {
+        if let (Some(m), Some(p)) = (index("meshes["), index("primitives[")) {
+            return json["meshes"][m]["primitives"][p]["attributes"]
+                .get("POSITION")
+                .is_none();
+        }
+    }
+    if at_member("accessors", "type") {
+        return true;
+    }
     // An accessor without a buffer view holds zeros, which sparse data or an extension
     // (`KHR_draco_mesh_compression`'s decoded attributes) may replace (3.6.2.3).
     if path.starts_with("accessors[") && path.ends_with("].bufferView") {
@@ -603,7 +649,8 @@ fn is_core_semantic(name: &str) -> bool {
 }
 
 /// The document as glTF's typed reading will take it, where it refuses what the
-/// specification allows: a scene without `nodes` gets an empty list, `extras` (which may be
+/// specification allows: integers written as floats become integers, a scene without
+/// `nodes` gets an empty list, `extras` (which may be
 /// any JSON value) are left out, and a `KHR_animation_pointer` channel gets node 0 (a node
 /// is added if there is none), so that the channels keep their indices; such channels are
 /// never read as node channels ([`is_pointer_channel`]). Only this copy changes: the
@@ -619,8 +666,30 @@ fn typed_view(json: &Value) -> Value {
             _ => {}
         }
     }
+    // Integers written as floats (`"count": 1.0`, which the validator accepts with a
+    // warning) as the integers they are.
+    fn integers_as_integers(value: &mut Value) {
+        match value {
+            Value::Number(n) if n.as_u64().is_none() && n.as_i64().is_none() => {
+                let whole = n
+                    .as_f64()
+                    .filter(|f| f.fract() == 0.0 && f.abs() < 2f64.powi(53));
+                if let Some(f) = whole {
+                    *value = if f < 0.0 {
+                        Value::from(f as i64)
+                    } else {
+                        Value::from(f as u64)
+                    };
+                }
+            }
+            Value::Object(members) => members.values_mut().for_each(integers_as_integers),
+            Value::Array(items) => items.iter_mut().for_each(integers_as_integers),
+            _ => {}
+        }
+    }
     let mut view = json.clone();
     drop_extras(&mut view);
+    integers_as_integers(&mut view);
     // (`get_mut`, not indexing, which would add the member as `null` where it is absent.)
     let scenes = view.get_mut("scenes").and_then(Value::as_array_mut);
     for scene in scenes
@@ -675,9 +744,12 @@ fn decode_data_uri(rest: &str) -> Result<Vec<u8>> {
         .split_once(',')
         .ok_or_else(|| Error::invalid("data URI has no ',' before its payload"))?;
     if !meta.ends_with(";base64") {
-        return Err(Error::unsupported(format!(
-            "data URI \"data:{meta},...\" is not base64-encoded"
-        )));
+        // RFC 2397: without `;base64` the payload is the bytes themselves, percent-encoded.
+        return percent_decode_bytes(payload).ok_or_else(|| {
+            Error::invalid(format!(
+                "data URI \"data:{meta},...\": bad percent-encoding"
+            ))
+        });
     }
     base64::engine::general_purpose::GeneralPurpose::new(
         &base64::alphabet::STANDARD,
@@ -837,6 +909,11 @@ fn place_of(steps: &[PathStep<'_>]) -> String {
 
 /// Decodes `%XX` escapes; `None` on a malformed escape or non-UTF-8 result.
 fn percent_decode(s: &str) -> Option<String> {
+    String::from_utf8(percent_decode_bytes(s)?).ok()
+}
+
+/// The bytes `s` percent-encodes (`%41` is `A`; other characters stand for themselves).
+fn percent_decode_bytes(s: &str) -> Option<Vec<u8>> {
     let bytes = s.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -850,7 +927,7 @@ fn percent_decode(s: &str) -> Option<String> {
             i += 1;
         }
     }
-    String::from_utf8(out).ok()
+    Some(out)
 }
 
 #[cfg(test)]
@@ -874,7 +951,7 @@ mod tests {
     }
 
     #[test]
-    fn data_uris_decode_with_or_without_padding() {
+    fn data_uris_decode_with_or_without_padding_or_base64() {
         assert_eq!(
             decode_data_uri("application/octet-stream;base64,AAECAw==").unwrap(),
             vec![0, 1, 2, 3]
@@ -884,7 +961,9 @@ mod tests {
             vec![0, 1, 2, 3]
         );
         assert!(decode_data_uri("application/octet-stream;base64,@@@").is_err());
-        assert!(decode_data_uri("text/plain,hello").is_err());
+        // Without `;base64`, the payload percent-encoded (RFC 2397).
+        assert_eq!(decode_data_uri("text/plain,hi%00%FF").unwrap(), b"hi\x00\xFF");
+        assert!(decode_data_uri("text/plain,bad%G0").is_err());
     }
 
     #[test]

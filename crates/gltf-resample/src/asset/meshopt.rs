@@ -30,14 +30,6 @@ pub(crate) fn extension_of_mut(object: &mut Value) -> Option<&mut Value> {
     object["extensions"].get_mut(*name)
 }
 
-/// Whether buffer `buffer` (its JSON) is a fallback buffer with no bytes of its own: one
-/// without a `uri` that the extension marks `fallback`. Such a buffer only reserves the
-/// place of the views decoded into it.
-pub(crate) fn is_empty_fallback(buffer: &Value) -> bool {
-    buffer.get("uri").is_none()
-        && extension_of(buffer).is_some_and(|e| e["fallback"] == Value::Bool(true))
-}
-
 /// How a compressed stream is laid out (the extension's `mode`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Mode {

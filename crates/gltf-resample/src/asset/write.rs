@@ -200,16 +200,20 @@ struct BinLayout {
     placed: std::collections::BTreeMap<(usize, usize), (usize, usize)>,
 }
 
-/// The input's fallback buffers that kept compressed views reserve their places in, in the
-/// order the output lists them (after its one buffer of bytes).
+/// The input's buffers of no bytes (meshopt fallbacks, buffers whose data the file does not
+/// carry, and those whose URI leads outside the asset, which are not read) that kept views
+/// lie in, in the order the output lists them (after its
+/// one buffer of bytes), and the kept views in each.
 #[derive(Default)]
-struct Fallbacks {
+struct Placeholders {
     input: Vec<usize>,
+    /// (output view, position in `input`).
+    views: Vec<(usize, usize)>,
 }
 
-impl Fallbacks {
-    /// The output index of input buffer `buffer`, a fallback buffer.
-    fn index_of(&mut self, buffer: usize) -> usize {
+impl Placeholders {
+    /// Output view `view` lies in input buffer `buffer`, a place holder.
+    fn place(&mut self, buffer: usize, view: usize) {
         let at = match self.input.iter().position(|&b| b == buffer) {
             Some(at) => at,
             None => {
@@ -217,7 +221,7 @@ impl Fallbacks {
                 self.input.len() - 1
             }
         };
-        1 + at
+        self.views.push((view, at));
     }
 }
 
@@ -416,13 +420,23 @@ fn for_each_index(root: &mut Value, refs: &[&[Step]], f: &mut dyn FnMut(&mut Val
 fn count_refs(root: &mut Value, refs: &[&[Step]], len: usize) -> Vec<usize> {
     let mut counts = vec![0; len];
     for_each_index(root, refs, &mut |v| {
-        if let Some(i) = v.as_u64() {
+        if let Some(i) = index_value(v) {
             if let Some(c) = counts.get_mut(i as usize) {
                 *c += 1;
             }
         }
     });
     counts
+}
+
+/// The index a JSON number holds: an integer, or one written as a float (`1.0`), which the
+/// validator accepts (with a warning).
+fn index_value(v: &Value) -> Option<u64> {
+    v.as_u64().or_else(|| {
+        v.as_f64()
+            .filter(|f| f.fract() == 0.0 && *f >= 0.0 && *f < 2f64.powi(53))
+            .map(|f| f as u64)
+    })
 }
 
 /// Keeps the elements of the array `root[key]` whose `keep` is true and renumbers the
@@ -446,7 +460,7 @@ fn compact(root: &mut Value, key: &str, refs: &[&[Step]], keep: &[bool]) -> Vec<
         });
     }
     for_each_index(root, refs, &mut |v| {
-        if let Some(Some(new)) = v.as_u64().and_then(|i| remap.get(i as usize)) {
+        if let Some(Some(new)) = index_value(v).and_then(|i| remap.get(i as usize)) {
             *v = json!(new);
         }
     });
@@ -640,11 +654,11 @@ pub(crate) fn build(
     // its compressed stream moves into the output buffer like any view's bytes.
     let mut bin = BinLayout::default();
     let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
-    let mut fallbacks = Fallbacks::default();
+    let mut placeholders = Placeholders::default();
     // The input's buffers, read here (the output's replace them below).
     let buffers_in = root.get_mut("buffers").map(Value::take).unwrap_or_default();
     if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
-        for (view, &old) in views.iter_mut().zip(&kept_views) {
+        for (view_index, (view, &old)) in views.iter_mut().zip(&kept_views).enumerate() {
             let source = &asset.root.buffer_views[old];
             let buffer = source.buffer.value();
             // Ranges past any buffer (however large their numbers) fail to be placed.
@@ -660,10 +674,11 @@ pub(crate) fn build(
                 let ext = meshopt::extension_of_mut(view).expect("a compressed view");
                 ext["buffer"] = json!(0);
                 ext["byteOffset"] = json!(at);
-                if meshopt::is_empty_fallback(&buffers_in[buffer]) {
-                    view["buffer"] = json!(fallbacks.index_of(buffer));
-                    continue;
-                }
+            }
+            if asset.buffers.is_placeholder(buffer) || asset.buffers.unread(buffer).is_some() {
+                // Its place in a buffer of no bytes, kept: the buffer is carried over.
+                placeholders.place(buffer, view_index);
+                continue;
             }
             let at = bin
                 .place_input(asset, buffer, start, end)
@@ -690,13 +705,21 @@ pub(crate) fn build(
             accessors.push(a);
         }
     }
-    let bin_len = bin.len.next_multiple_of(4);
+    let mut bin_len = bin.len.next_multiple_of(4);
+    if bin_len == 0 && !placeholders.input.is_empty() && *container == Container::Glb {
+        // In a GLB, buffer 0 without a URI is the binary chunk: a place holder cannot be
+        // it, so a chunk of 4 zero bytes stands first.
+        bin_len = 4;
+    }
 
-    if fallbacks.input.is_empty() {
-        drop_unused_meshopt(&mut root);
+    drop_unused_meshopt(&mut root);
+    // The place holders follow the buffer of bytes, where there is one.
+    let first = usize::from(bin_len > 0);
+    for &(view, at) in &placeholders.views {
+        root["bufferViews"][view]["buffer"] = json!(first + at);
     }
     let object = root.as_object_mut().expect("validated: object");
-    if bin_len == 0 {
+    if bin_len == 0 && placeholders.input.is_empty() {
         object.remove("buffers");
         object.remove("bufferViews");
     } else {
@@ -705,9 +728,12 @@ pub(crate) fn build(
         if let Container::Gltf { bin_uri } = container {
             buffer.insert("uri".into(), json!(bin_uri));
         }
-        let mut buffers = vec![Value::Object(buffer)];
-        // Each fallback buffer a kept view still reserves its place in, as it was.
-        buffers.extend(fallbacks.input.iter().map(|&b| buffers_in[b].clone()));
+        let mut buffers = Vec::new();
+        if bin_len > 0 {
+            buffers.push(Value::Object(buffer));
+        }
+        // Each place holder a kept view still lies in, as it was.
+        buffers.extend(placeholders.input.iter().map(|&b| buffers_in[b].clone()));
         object.insert("buffers".into(), Value::Array(buffers));
     }
     Ok(Layout {

@@ -993,6 +993,18 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
                 .to_string(),
         }));
     }
+    if let Some(accessor) = keys_not_stored(asset, &location) {
+        // A valid file may leave an accessor's bytes out (zeros, or a buffer it does not
+        // carry): there are no keys to resample.
+        return Ok(Outcome::Skipped(SkippedChannel {
+            id: ChannelId::new(&location, sampler_interpolation(asset, &location)),
+            keys: 0,
+            reason: format!(
+                "accessor {accessor} stores no data in the file (no buffer view, or a buffer \
+                 of no bytes): carried over unchanged"
+            ),
+        }));
+    }
     let keep_times = options.rule.keeps_keys();
     let channel = match track::check(asset, location.clone(), keep_times) {
         Ok(channel) => channel,
@@ -1030,6 +1042,26 @@ fn prepare(asset: &Asset, location: Location, options: &Options) -> Result<Outco
         }
     }
     Ok(Outcome::Ready(Box::new(channel)))
+}
+
+/// The first accessor of the channel at `location`'s sampler (input, then output) whose
+/// elements the file does not store: no buffer view and no sparse data (all zeros), or a
+/// view in a buffer of no bytes that is not a decoded compressed view.
+fn keys_not_stored(asset: &Asset, location: &Location) -> Option<usize> {
+    let sampler = &asset.root.animations[location.animation].samplers[location.sampler];
+    [sampler.input.value(), sampler.output.value()]
+        .into_iter()
+        .find(|&a| {
+            let accessor = &asset.root.accessors[a];
+            match accessor.buffer_view {
+                None => accessor.sparse.is_none(),
+                Some(view) => {
+                    let buffer = asset.root.buffer_views[view.value()].buffer.value();
+                    asset.buffers.is_placeholder(buffer)
+                        && asset.buffers.decoded_view(view.value()).is_none()
+                }
+            }
+        })
 }
 
 /// Whether the channel at `location` keys floats (its output accessor's components are
