@@ -962,7 +962,10 @@ mod tests {
         );
         assert!(decode_data_uri("application/octet-stream;base64,@@@").is_err());
         // Without `;base64`, the payload percent-encoded (RFC 2397).
-        assert_eq!(decode_data_uri("text/plain,hi%00%FF").unwrap(), b"hi\x00\xFF");
+        assert_eq!(
+            decode_data_uri("text/plain,hi%00%FF").unwrap(),
+            b"hi\x00\xFF"
+        );
         assert!(decode_data_uri("text/plain,bad%G0").is_err());
     }
 
