@@ -7,6 +7,7 @@
 
 use std::borrow::Cow;
 use std::fmt;
+use std::sync::Arc;
 
 use gltf::json::animation::{Interpolation as JsonInterpolation, Property};
 use gltf::json::validation::Checked;
@@ -105,11 +106,12 @@ impl Interpolation {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Location {
     pub animation: usize,
-    pub animation_name: Option<String>,
+    /// Names are shared by every location (and report row) that names them, not copied.
+    pub animation_name: Option<Arc<str>>,
     pub channel: usize,
     pub sampler: usize,
     pub node: usize,
-    pub node_name: Option<String>,
+    pub node_name: Option<Arc<str>>,
     pub path: TargetPath,
     /// The `KHR_animation_pointer` the channel targets its property by, if it does (a
     /// node's, or, for [`TargetPath::Pointer`], any other; `node` is then 0 and not read).
@@ -213,8 +215,29 @@ impl Track {
     }
 }
 
+/// The names of an asset's animations and nodes, each held once.
+struct Names {
+    animations: Vec<Option<Arc<str>>>,
+    nodes: Vec<Option<Arc<str>>>,
+}
+
+impl Names {
+    fn of(asset: &Asset) -> Names {
+        let shared = |name: &Option<String>| name.as_deref().map(Arc::from);
+        Names {
+            animations: asset
+                .root
+                .animations
+                .iter()
+                .map(|a| shared(&a.name))
+                .collect(),
+            nodes: asset.root.nodes.iter().map(|n| shared(&n.name)).collect(),
+        }
+    }
+}
+
 /// Where a channel sits, read from the (validated) document.
-pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<Location> {
+fn locate(asset: &Asset, names: &Names, animation: usize, channel: usize) -> Option<Location> {
     // A channel with no node (`KHR_animation_pointer`, or another extension's target) is
     // not a node channel, whatever the typed view holds for it, unless its pointer names a
     // node's translation, rotation, scale or weights (the typed view then holds those).
@@ -230,7 +253,7 @@ pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<
                     .as_str()?;
                 return Some(Location {
                     animation,
-                    animation_name: anim.name.clone(),
+                    animation_name: names.animations[animation].clone(),
                     channel,
                     sampler: ch.sampler.value(),
                     node: 0,
@@ -255,11 +278,11 @@ pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<
     let node = ch.target.node.value();
     Some(Location {
         animation,
-        animation_name: anim.name.clone(),
+        animation_name: names.animations[animation].clone(),
         channel,
         sampler: ch.sampler.value(),
         node,
-        node_name: asset.root.nodes[node].name.clone(),
+        node_name: names.nodes[node].clone(),
         path,
         pointer,
     })
@@ -267,13 +290,15 @@ pub(crate) fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<
 
 /// Every channel of the asset, in document order, with its location.
 pub fn channels(asset: &Asset) -> impl Iterator<Item = Location> + '_ {
+    let names = Arc::new(Names::of(asset));
     asset
         .root
         .animations
         .iter()
         .enumerate()
         .flat_map(move |(a, anim)| {
-            (0..anim.channels.len()).filter_map(move |c| locate(asset, a, c))
+            let names = names.clone();
+            (0..anim.channels.len()).filter_map(move |c| locate(asset, &names, a, c))
         })
 }
 

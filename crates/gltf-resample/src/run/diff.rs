@@ -207,7 +207,7 @@ impl<'f> Matcher<'f> {
             (TargetPath::Pointer, Some(p)) => vec![Part::Pointer(p.clone())],
             _ => {
                 let mut parts = vec![Part::Index(l.node)];
-                parts.extend(l.node_name.clone().map(Part::Name));
+                parts.extend(l.node_name.as_deref().map(|n| Part::Name(n.to_string())));
                 parts.extend(
                     self.joints[side]
                         .get(&l.node)

@@ -73,14 +73,14 @@ pub struct ChannelId {
     /// Index of the animation.
     pub animation: usize,
     /// Its name, if it has one.
-    pub animation_name: Option<String>,
+    pub animation_name: Option<std::sync::Arc<str>>,
     /// Index of the channel within the animation.
     pub channel: usize,
     /// Index of the target node (none for a [`TargetPath::Pointer`] channel).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub node: Option<usize>,
     /// Its name, if it has one.
-    pub node_name: Option<String>,
+    pub node_name: Option<std::sync::Arc<str>>,
     /// The animated property.
     pub path: TargetPath,
     /// The sampler's interpolation in the input.
@@ -108,7 +108,7 @@ impl ChannelId {
     /// What the channel animates, for a table: the node's index and name, or the pointer.
     pub fn target(&self) -> String {
         match (self.node, &self.pointer) {
-            (Some(node), _) => name_of(node, &self.node_name),
+            (Some(node), _) => name_of(node, self.node_name.as_deref()),
             (None, Some(pointer)) => pointer.clone(),
             (None, None) => String::new(),
         }
@@ -277,7 +277,7 @@ fn human_bytes(n: u64) -> String {
     }
 }
 
-fn name_of(index: usize, name: &Option<String>) -> String {
+fn name_of(index: usize, name: Option<&str>) -> String {
     match name {
         Some(n) => format!("{index} {n}"),
         None => index.to_string(),
@@ -339,7 +339,7 @@ impl Report {
             let _ = writeln!(
                 s,
                 "  {:<18} {:>3} {:<22} {:<11} {:<11} {:>13} {:>10.3e} {:>10.3e}",
-                truncate(&name_of(c.id.animation, &c.id.animation_name), 18),
+                truncate(&name_of(c.id.animation, c.id.animation_name.as_deref()), 18),
                 c.id.channel,
                 truncate(&c.id.target(), 22),
                 c.id.path.name(),
