@@ -747,7 +747,8 @@ fn chosen_times(
         let given = Rule::FpsAndKeys(1.0);
         let mut values = values_at(&candidates, given);
         let every_key = matches!(options.rule, Rule::Du(_) | Rule::FpsAndKeys(_));
-        let probed_at = |times: &[f32]| match probes_needed(curve, path, every_key) {
+        let needs_probes = probes_needed(curve, path, every_key);
+        let probed_at = |times: &[f32]| match needs_probes {
             true => probes(curve, times),
             false => (Vec::new(), Vec::new()),
         };
@@ -778,15 +779,16 @@ fn chosen_times(
                 probed = probed_at(&candidates);
             }
         }
+        // The original keys among the candidates: kept with `--keep-keys`, and, where no
+        // probes are needed, the points that bound every piece's error
+        // (`Candidates::with_corners`).
+        let keys = keys_among(&candidates, &track.times);
         let mut required = vec![false; candidates.len()];
         if options.keeps_every_key() {
-            for k in keys_among(&candidates, &track.times) {
+            for &k in &keys {
                 required[k] = true;
             }
         }
-        // Where no probes are needed, the keys among the candidates bound every piece's
-        // error (`Candidates::with_corners`).
-        let corners = keys_among(&candidates, &track.times);
         // The keys chosen are measured as the report measures them; where the checks (at
         // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
         // they are chosen again with less of it to use.
@@ -794,8 +796,8 @@ fn chosen_times(
         for attempt in 1.. {
             let mut checked =
                 Candidates::new(path, track.dim, &candidates, &values, &probed, share);
-            if probed.0.is_empty() {
-                checked = checked.with_corners(&corners);
+            if !needs_probes {
+                checked = checked.with_corners(&keys);
             }
             let kept = choose_keys(&checked, &required, tolerance);
             let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();

@@ -140,17 +140,14 @@ pub(crate) fn probes_needed(
     path: TargetPath,
     times_hold_every_key: bool,
 ) -> bool {
-    let ends_bound = match path {
-        TargetPath::Translation | TargetPath::Weights | TargetPath::Pointer => true,
-        TargetPath::Scale => {
-            let (values, dim) = (curve.keys.values, curve.keys.dim);
-            values
-                .chunks_exact(dim)
-                .zip(values.chunks_exact(dim).skip(1))
-                .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x * y > 0.0))
-        }
-        TargetPath::Rotation => true,
+    let keeps_sign = || {
+        let (values, dim) = (curve.keys.values, curve.keys.dim);
+        values
+            .chunks_exact(dim)
+            .zip(values.chunks_exact(dim).skip(1))
+            .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x * y > 0.0))
     };
+    let ends_bound = path != TargetPath::Scale || keeps_sign();
     !(ends_bound && times_hold_every_key && matches!(curve.shape, crate::curve::Shape::Linear))
 }
 
