@@ -444,6 +444,11 @@ impl Buffers {
         matches!(self.parts.get(i), Some(Part::Placeholder))
     }
 
+    /// Whether buffer `i` has no bytes here: a place holder, or a buffer not read.
+    pub(crate) fn has_no_bytes(&self, i: usize) -> bool {
+        matches!(self.parts.get(i), Some(Part::Placeholder | Part::Unread(_)))
+    }
+
     /// Why buffer `i` was not read (its URI leads outside the asset), if it was not.
     pub(crate) fn unread(&self, i: usize) -> Option<&str> {
         match self.parts.get(i) {
@@ -611,7 +616,7 @@ fn allowed_by_the_spec(json: &Value, path: &str) -> bool {
     }
     // An accessor without a buffer view holds zeros, which sparse data or an extension
     // (`KHR_draco_mesh_compression`'s decoded attributes) may replace (3.6.2.3).
-    if path.starts_with("accessors[") && path.ends_with("].bufferView") {
+    if at_member("accessors", "bufferView") {
         return index("accessors[")
             .is_some_and(|a| json["accessors"][a].get("bufferView").is_none());
     }
@@ -671,10 +676,7 @@ fn typed_view(json: &Value) -> Value {
     fn integers_as_integers(value: &mut Value) {
         match value {
             Value::Number(n) if n.as_u64().is_none() && n.as_i64().is_none() => {
-                let whole = n
-                    .as_f64()
-                    .filter(|f| f.fract() == 0.0 && f.abs() < 2f64.powi(53));
-                if let Some(f) = whole {
+                if let Some(f) = whole_number(n) {
                     *value = if f < 0.0 {
                         Value::from(f as i64)
                     } else {
@@ -905,6 +907,13 @@ fn place_of(steps: &[PathStep<'_>]) -> String {
         }
     }
     out
+}
+
+/// The integer a number written as a float holds (`1.0`), exactly: whole, and within
+/// f64's integers.
+pub(crate) fn whole_number(n: &serde_json::Number) -> Option<f64> {
+    n.as_f64()
+        .filter(|f| f.fract() == 0.0 && f.abs() < 2f64.powi(53))
 }
 
 /// Decodes `%XX` escapes; `None` on a malformed escape or non-UTF-8 result.

@@ -10,9 +10,10 @@
 //! - all binary data goes into one buffer (the GLB binary chunk, or one sibling `.bin`),
 //!   each kept buffer view copied whole; images stored as external files are embedded as
 //!   buffer views, so the output loads from wherever it is written;
-//! - a compressed view (`EXT_meshopt_compression`) keeps its place in its fallback buffer,
-//!   which is carried over after the one buffer of bytes, and its compressed stream moves
-//!   into that buffer like any view's bytes.
+//! - a view in a buffer with no bytes here (a meshopt fallback, a buffer the file does not
+//!   carry, one whose URI leads outside the asset) keeps its place there, and that buffer
+//!   is carried over as it was, after the one buffer of bytes; a compressed view's stream
+//!   (`EXT_meshopt_compression`) moves into that buffer like any view's bytes.
 //!
 //! Everything else (meshes, skins, materials, cameras, extensions, extras, key order) is
 //! carried over as it was. Indices inside extensions this tool does not know cannot be
@@ -200,10 +201,10 @@ struct BinLayout {
     placed: std::collections::BTreeMap<(usize, usize), (usize, usize)>,
 }
 
-/// The input's buffers of no bytes (meshopt fallbacks, buffers whose data the file does not
-/// carry, and those whose URI leads outside the asset, which are not read) that kept views
-/// lie in, in the order the output lists them (after its
-/// one buffer of bytes), and the kept views in each.
+/// The input's buffers with no bytes here (meshopt fallbacks, buffers whose data the file
+/// does not carry, and those whose URI leads outside the asset, which are not read) that
+/// kept views lie in, in the order the output lists them (after its one buffer of bytes),
+/// and the kept views in each.
 #[derive(Default)]
 struct Placeholders {
     input: Vec<usize>,
@@ -432,9 +433,12 @@ fn count_refs(root: &mut Value, refs: &[&[Step]], len: usize) -> Vec<usize> {
 /// The index a JSON number holds: an integer, or one written as a float (`1.0`), which the
 /// validator accepts (with a warning).
 fn index_value(v: &Value) -> Option<u64> {
-    v.as_u64().or_else(|| {
-        v.as_f64()
-            .filter(|f| f.fract() == 0.0 && *f >= 0.0 && *f < 2f64.powi(53))
+    let Value::Number(n) = v else {
+        return None;
+    };
+    n.as_u64().or_else(|| {
+        crate::asset::load::whole_number(n)
+            .filter(|f| *f >= 0.0)
             .map(|f| f as u64)
     })
 }
@@ -650,8 +654,8 @@ pub(crate) fn build(
     compact(&mut root, "bufferViews", VIEW_REFS, &keep_view);
 
     // 6. Lay out the one output buffer: kept views, embedded images, then the new data.
-    // A compressed view keeps its place in its fallback buffer (output buffer 1 on), and
-    // its compressed stream moves into the output buffer like any view's bytes.
+    // A view in a buffer with no bytes here keeps its place there (that buffer is carried
+    // over after this one); a compressed view's stream is placed like any view's bytes.
     let mut bin = BinLayout::default();
     let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
     let mut placeholders = Placeholders::default();
@@ -675,7 +679,7 @@ pub(crate) fn build(
                 ext["buffer"] = json!(0);
                 ext["byteOffset"] = json!(at);
             }
-            if asset.buffers.is_placeholder(buffer) || asset.buffers.unread(buffer).is_some() {
+            if asset.buffers.has_no_bytes(buffer) {
                 // Its place in a buffer of no bytes, kept: the buffer is carried over.
                 placeholders.place(buffer, view_index);
                 continue;
