@@ -269,22 +269,22 @@ fn parse_du(s: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_positive(s: &str) -> Result<f64, String> {
+/// A finite number above 0; `what` (with its space) begins the message otherwise.
+fn positive(s: &str, what: &str) -> Result<f64, String> {
     let x: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
     if x.is_finite() && x > 0.0 {
         Ok(x)
     } else {
-        Err(format!("must be > 0, got {s}"))
+        Err(format!("{what}must be > 0, got {s}"))
     }
 }
 
+fn parse_positive(s: &str) -> Result<f64, String> {
+    positive(s, "")
+}
+
 fn parse_fps(s: &str) -> Result<f64, String> {
-    let fps: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
-    if fps.is_finite() && fps > 0.0 {
-        Ok(fps)
-    } else {
-        Err(format!("frames per second must be > 0, got {s}"))
-    }
+    positive(s, "frames per second ")
 }
 
 fn parse_paths(s: &str) -> Result<Vec<TargetPath>, String> {
