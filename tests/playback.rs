@@ -99,13 +99,7 @@ fn compact_and_quantized_bakes_play_in_three_js_within_their_tolerance() {
             "{}.report.json",
             output.display()
         )));
-        for c in report["channels"].as_array().unwrap() {
-            let (e, t) = (
-                c["baking_error"]["max"].as_f64().unwrap(),
-                c["tolerance"].as_f64().unwrap(),
-            );
-            assert!(e <= t, "{asset}: {c}");
-        }
+        assert_within_tolerances(&report, asset);
         assert_eq!(report["options"]["quantize"], true);
         // Rotations and morph weights (in [-1, 1] here) went to 16 bits.
         let doc = json_of(&output);

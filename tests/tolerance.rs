@@ -99,18 +99,9 @@ fn fox_baked_by_its_own_playback_stays_within_the_tolerance_in_fewer_keys() {
         totals["keys_out"].as_u64().unwrap() * 2 < totals["keys_in"].as_u64().unwrap(),
         "{totals}"
     );
-    for c in report["channels"].as_array().unwrap() {
-        let (e, t) = (
-            c["baking_error"]["max"].as_f64().unwrap(),
-            c["tolerance"].as_f64().unwrap(),
-        );
-        assert!(e <= t, "{c}");
-    }
+    assert_within_tolerances(&report, "Fox");
     // Independently: Fox's LINEAR keys against the written ones.
-    for (dim, worst) in largest_errors(&testdata("Fox.glb"), &out) {
-        let tolerance = if dim == 4 { 0.1 } else { 0.01 };
-        assert!(worst <= tolerance * 1.001, "{worst} over {tolerance}");
-    }
+    assert_fox_within(&out, 0.01, 0.1);
 }
 
 #[test]
@@ -140,8 +131,14 @@ fn channels_of_one_key_accessor_share_their_times_where_that_weighs_less() {
         "{} time accessors for {channels} channels",
         inputs.len()
     );
-    for (dim, worst) in largest_errors(&testdata("Fox.glb"), &out) {
-        let tolerance = if dim == 4 { 0.01 } else { 1e-5 };
+    assert_fox_within(&out, 1e-5, 0.01);
+}
+
+/// Asserts that the keys at `out`, played against Fox's own (both LINEAR, measured here by
+/// [`largest_errors`]), stay within `translation` (3 components) and `rotation` (degrees).
+fn assert_fox_within(out: &Path, translation: f64, rotation: f64) {
+    for (dim, worst) in largest_errors(&testdata("Fox.glb"), out) {
+        let tolerance = if dim == 4 { rotation } else { translation };
         assert!(worst <= tolerance * 1.001, "{worst} over {tolerance}");
     }
 }
@@ -214,12 +211,7 @@ fn hard_curves_keep_their_keys_where_they_need_them() {
     );
     let (_, dense) =
         resample_reported(&input, &dir.join("cm-dense.glb"), &["--method", "cm", "-q"]);
-    for c in smooth["channels"].as_array().unwrap() {
-        assert!(
-            c["baking_error"]["max"].as_f64().unwrap() <= c["tolerance"].as_f64().unwrap(),
-            "{c}"
-        );
-    }
+    assert_within_tolerances(&smooth, "cm");
     let max = |r: &serde_json::Value| {
         r["totals"]["by_path"]["translation"]["baking_error"]["max"]
             .as_f64()

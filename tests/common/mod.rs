@@ -83,8 +83,6 @@ pub(crate) fn resample_reported(
     (o, report(&report_path))
 }
 
-/// Resamples `input` into `output` with `method` at step `du`, quietly, validates the output
-/// and returns the report.
 /// `resample INPUT -o OUTPUT --paths all --method source --tolerance SPEC EXTRA... -q`: the
 /// source's own playback in the fewest keys within SPEC; validated, its report returned.
 pub(crate) fn compact_bake(
@@ -108,6 +106,20 @@ pub(crate) fn compact_bake(
     report
 }
 
+/// Asserts that every channel row of `report` met its tolerance: its `baking_error.max` at
+/// most its `tolerance`. `what` names the run in a failure.
+pub(crate) fn assert_within_tolerances(report: &serde_json::Value, what: &str) {
+    for c in report["channels"].as_array().unwrap() {
+        let (e, t) = (
+            c["baking_error"]["max"].as_f64().unwrap(),
+            c["tolerance"].as_f64().unwrap(),
+        );
+        assert!(e <= t, "{what}: {c}");
+    }
+}
+
+/// Resamples `input` into `output` with `method` at step `du`, quietly, validates the output
+/// and returns the report.
 pub(crate) fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::Value {
     let (_, report) = resample_reported(input, output, &["--method", method, "--du", du, "-q"]);
     validate(&[output]);
