@@ -636,3 +636,59 @@ fn a_reader_that_goes_away_ends_the_output_quietly() {
         assert_eq!(stderr(&o), "", "{args:?}");
     }
 }
+
+/// The peak memory (resident set, bytes) of the binary run with `args`, and whether it
+/// succeeded: from its own resource usage (`wait4`), not that of every child of the tests.
+fn peak_memory(args: &[&str]) -> (u64, bool) {
+    #[allow(clippy::zombie_processes, reason = "reaped below, by wait4")]
+    let child = binary()
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut status = 0;
+    // SAFETY: a zeroed `rusage` is a valid value of the plain C struct that `wait4` fills.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: waits for our own child, writing into the two locals above, which outlive it.
+    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+    assert_eq!(pid, child.id() as i32);
+    let ok = libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0;
+    (usage.ru_maxrss as u64 * 1024, ok)
+}
+
+#[test]
+fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
+    // One node named with 20 MB, resampled with a report (which names it): the peak memory
+    // beyond that of the same file with a short name is at most 3.5 times the name's size
+    // (the document, the name shared by the report's rows, the output's text). It was 6.
+    let dir = out_dir("hostile_huge_name");
+    let size = 20_000_000;
+    let mut peaks = Vec::new();
+    for (file, length) in [("short.gltf", 1), ("huge.gltf", size)] {
+        let input = dir.join(file);
+        one_channel_gltf(&input);
+        let mut doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&input).unwrap()).unwrap();
+        doc["nodes"][0]["name"] = serde_json::json!("n".repeat(length));
+        std::fs::write(&input, doc.to_string()).unwrap();
+        let (out, report) = (dir.join("o.glb"), dir.join("r.json"));
+        let (peak, ok) = peak_memory(&[
+            "resample",
+            s(&input),
+            "-o",
+            s(&out),
+            "--report",
+            s(&report),
+            "--no-sync",
+        ]);
+        assert!(ok, "{file}");
+        peaks.push(peak);
+    }
+    let beyond = peaks[1].saturating_sub(peaks[0]);
+    assert!(
+        beyond as f64 <= 3.5 * size as f64,
+        "{beyond} bytes more for a {size}-byte name ({:.1} times)",
+        beyond as f64 / size as f64
+    );
+}

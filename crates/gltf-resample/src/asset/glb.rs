@@ -89,32 +89,45 @@ pub(crate) fn parse(bytes: &[u8]) -> Result<Chunks<'_>> {
     Ok(Chunks { json, bin })
 }
 
-/// The start of a GLB holding `json` and a binary chunk of `bin_len` bytes (a multiple of
-/// 4): the header, the JSON chunk (padded with spaces) and the binary chunk's header, after
-/// which the binary chunk's bytes follow. Fails when the file would pass the 4 GiB a GLB's
-/// 32-bit length can say.
+/// [`frame`] of a copy of `json`.
+#[cfg(test)]
 pub(crate) fn header(json: &[u8], bin_len: Option<usize>) -> crate::Result<Vec<u8>> {
-    let json_len = json.len().next_multiple_of(4);
-    let total = 12 + 8 + json_len + bin_len.map_or(0, |b| 8 + b.next_multiple_of(4));
+    let mut framed = Vec::with_capacity(HEADER_ROOM + json.len() + 11);
+    framed.resize(HEADER_ROOM, 0);
+    framed.extend_from_slice(json);
+    frame(framed, bin_len)
+}
+
+/// The bytes before the JSON in a GLB: the file's header and the JSON chunk's.
+pub(crate) const HEADER_ROOM: usize = 12 + 8;
+
+/// The start of a GLB holding the JSON in `framed` (after [`HEADER_ROOM`] bytes, where it
+/// stays: a document of any size is not copied to be framed) and a binary chunk of
+/// `bin_len` bytes (a multiple of 4): the header, the JSON chunk (padded with spaces) and
+/// the binary chunk's header, after which the binary chunk's bytes follow. Fails when the file would pass the 4 GiB a GLB's
+/// 32-bit length can say.
+pub(crate) fn frame(mut framed: Vec<u8>, bin_len: Option<usize>) -> crate::Result<Vec<u8>> {
+    let json_len = (framed.len() - HEADER_ROOM).next_multiple_of(4);
+    let total = HEADER_ROOM + json_len + bin_len.map_or(0, |b| 8 + b.next_multiple_of(4));
     let Ok(total32) = u32::try_from(total) else {
         return Err(crate::Error::request(format!(
             "the output would be {total} bytes, more than a .glb can hold (4 GiB); \
              write .gltf instead, or use a larger --du or a lower --fps"
         )));
     };
-    let mut out = Vec::with_capacity(12 + 8 + json_len + 8);
-    out.extend_from_slice(MAGIC);
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&total32.to_le_bytes());
-    out.extend_from_slice(&(json_len as u32).to_le_bytes());
-    out.extend_from_slice(&CHUNK_JSON.to_le_bytes());
-    out.extend_from_slice(json);
-    out.resize(12 + 8 + json_len, b' ');
+    let mut head = [0u8; HEADER_ROOM];
+    head[0..4].copy_from_slice(MAGIC);
+    head[4..8].copy_from_slice(&2u32.to_le_bytes());
+    head[8..12].copy_from_slice(&total32.to_le_bytes());
+    head[12..16].copy_from_slice(&(json_len as u32).to_le_bytes());
+    head[16..20].copy_from_slice(&CHUNK_JSON.to_le_bytes());
+    framed[..HEADER_ROOM].copy_from_slice(&head);
+    framed.resize(HEADER_ROOM + json_len, b' ');
     if let Some(bin_len) = bin_len {
-        out.extend_from_slice(&(bin_len.next_multiple_of(4) as u32).to_le_bytes());
-        out.extend_from_slice(&CHUNK_BIN.to_le_bytes());
+        framed.extend_from_slice(&(bin_len.next_multiple_of(4) as u32).to_le_bytes());
+        framed.extend_from_slice(&CHUNK_BIN.to_le_bytes());
     }
-    Ok(out)
+    Ok(framed)
 }
 
 /// A whole GLB in memory: [`header`] and the binary chunk, padded with zeros.

@@ -39,9 +39,7 @@ pub fn listing(asset: &Asset) -> Result<String> {
             .iter()
             .map(|t| t.times[t.len() - 1])
             .fold(f64::NEG_INFINITY, f64::max);
-        let name = anim
-            .name
-            .as_deref()
+        let name = (asset.names.animation(a))
             .map(|n| format!(" {n:?}"))
             .unwrap_or_default();
         let _ = write!(s, "animation {a}{name}: {} channels", anim.channels.len());

@@ -24,8 +24,11 @@ pub struct Asset {
     pub base_dir: PathBuf,
     /// The document as written, for lossless carry-over.
     pub json: Value,
-    /// The same document, typed and validated.
+    /// The same document, typed and validated (without names, which the asset holds once,
+    /// shared).
     pub root: Root,
+    /// The names of its animations and nodes.
+    pub(crate) names: crate::asset::names::Names,
     /// The bytes of each buffer, exactly `byteLength` long.
     pub buffers: Buffers,
     /// Bytes read: the file and its external buffers.
@@ -84,7 +87,7 @@ impl Asset {
         // twice as long.
         let text = &bytes[json_range];
         let (json, root) = rayon::join(
-            || serde_json::from_slice::<Value>(text),
+            || crate::asset::json::from_slice(text),
             || serde_json::from_slice::<Root>(text),
         );
         let json = json.map_err(|e| Error::format(format!("not glTF JSON: {e}")))?;
@@ -109,10 +112,14 @@ impl Asset {
             base_dir,
             json,
             root,
+            names: Default::default(),
             buffers: Buffers::default(),
             input_bytes,
         };
         asset.buffers = asset.resolve_buffers(bytes, bin_range)?;
+        // Read after the file is let go (where its bytes hold no buffer): a name of any size
+        // is then held twice, never three times.
+        asset.names = crate::asset::names::Names::of(&asset.json);
         asset.decode_views()?;
         Ok(asset)
     }

@@ -6,9 +6,11 @@
 pub(crate) mod accessor;
 pub(crate) mod glb;
 pub(crate) mod inspect;
+pub(crate) mod json;
 pub(crate) mod load;
 pub(crate) mod mapped;
 pub(crate) mod meshopt;
+pub(crate) mod names;
 pub(crate) mod sizes;
 pub(crate) mod track;
 pub(crate) mod write;

@@ -215,29 +215,9 @@ impl Track {
     }
 }
 
-/// The names of an asset's animations and nodes, each held once.
-struct Names {
-    animations: Vec<Option<Arc<str>>>,
-    nodes: Vec<Option<Arc<str>>>,
-}
-
-impl Names {
-    fn of(asset: &Asset) -> Names {
-        let shared = |name: &Option<String>| name.as_deref().map(Arc::from);
-        Names {
-            animations: asset
-                .root
-                .animations
-                .iter()
-                .map(|a| shared(&a.name))
-                .collect(),
-            nodes: asset.root.nodes.iter().map(|n| shared(&n.name)).collect(),
-        }
-    }
-}
-
 /// Where a channel sits, read from the (validated) document.
-fn locate(asset: &Asset, names: &Names, animation: usize, channel: usize) -> Option<Location> {
+fn locate(asset: &Asset, animation: usize, channel: usize) -> Option<Location> {
+    let names = &asset.names;
     // A channel with no node (`KHR_animation_pointer`, or another extension's target) is
     // not a node channel, whatever the typed view holds for it, unless its pointer names a
     // node's translation, rotation, scale or weights (the typed view then holds those).
@@ -253,7 +233,7 @@ fn locate(asset: &Asset, names: &Names, animation: usize, channel: usize) -> Opt
                     .as_str()?;
                 return Some(Location {
                     animation,
-                    animation_name: names.animations[animation].clone(),
+                    animation_name: names.animation(animation).cloned(),
                     channel,
                     sampler: ch.sampler.value(),
                     node: 0,
@@ -278,11 +258,11 @@ fn locate(asset: &Asset, names: &Names, animation: usize, channel: usize) -> Opt
     let node = ch.target.node.value();
     Some(Location {
         animation,
-        animation_name: names.animations[animation].clone(),
+        animation_name: names.animation(animation).cloned(),
         channel,
         sampler: ch.sampler.value(),
         node,
-        node_name: names.nodes[node].clone(),
+        node_name: names.node(node).cloned(),
         path,
         pointer,
     })
@@ -290,15 +270,13 @@ fn locate(asset: &Asset, names: &Names, animation: usize, channel: usize) -> Opt
 
 /// Every channel of the asset, in document order, with its location.
 pub fn channels(asset: &Asset) -> impl Iterator<Item = Location> + '_ {
-    let names = Arc::new(Names::of(asset));
     asset
         .root
         .animations
         .iter()
         .enumerate()
         .flat_map(move |(a, anim)| {
-            let names = names.clone();
-            (0..anim.channels.len()).filter_map(move |c| locate(asset, &names, a, c))
+            (0..anim.channels.len()).filter_map(move |c| locate(asset, a, c))
         })
 }
 

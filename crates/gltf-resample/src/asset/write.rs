@@ -24,6 +24,7 @@ use std::io::Write;
 
 use serde_json::{json, Map, Value};
 
+use crate::asset::json::{self, object};
 use crate::asset::load::Asset;
 use crate::asset::meshopt;
 use crate::asset::track::TargetPath;
@@ -86,12 +87,14 @@ impl Layout {
     pub(crate) fn main_prefix(&self, container: &Container) -> Result<Vec<u8>> {
         match container {
             Container::Glb => {
-                let json = serde_json::to_vec(&self.json).expect("JSON values serialize");
-                crate::asset::glb::header(&json, (self.bin_len > 0).then_some(self.bin_len))
+                use crate::asset::glb;
+                // Room for the header before, and for the padding and the binary chunk's
+                // header after.
+                let framed = json::to_vec_exact(&self.json, false, glb::HEADER_ROOM, 3 + 8);
+                glb::frame(framed, (self.bin_len > 0).then_some(self.bin_len))
             }
             Container::Gltf { .. } => {
-                let mut text =
-                    serde_json::to_vec_pretty(&self.json).expect("JSON values serialize");
+                let mut text = json::to_vec_exact(&self.json, true, 0, 1);
                 text.push(b'\n');
                 Ok(text)
             }
@@ -485,12 +488,21 @@ fn top_level_array<'a>(root: &'a mut Value, key: &str) -> &'a mut Vec<Value> {
         .expect("validated: top-level members are arrays")
 }
 
+/// A buffer view of `len` bytes from `at` in buffer 0.
+fn view_object(at: usize, len: usize) -> Value {
+    object([
+        ("buffer", json!(0)),
+        ("byteOffset", json!(at)),
+        ("byteLength", json!(len)),
+    ])
+}
+
 /// Places a piece of `len` bytes in the output buffer as a new buffer view; returns its
 /// index.
 fn push_view(root: &mut Value, bin: &mut BinLayout, len: usize, piece: Piece) -> usize {
     let at = bin.place(len, 0, piece);
     let views = top_level_array(root, "bufferViews");
-    views.push(json!({"buffer": 0, "byteOffset": at, "byteLength": len}));
+    views.push(view_object(at, len));
     views.len() - 1
 }
 
@@ -548,7 +560,11 @@ pub(crate) fn build(
         let samplers = anim["samplers"]
             .as_array_mut()
             .expect("validated: samplers array");
-        samplers.push(json!({"input": null, "output": null, "interpolation": "LINEAR"}));
+        samplers.push(object([
+            ("input", Value::Null),
+            ("output", Value::Null),
+            ("interpolation", json!("LINEAR")),
+        ]));
         let index = samplers.len() - 1;
         anim["channels"][b.channel]["sampler"] = json!(index);
         new_samplers.push(index);
@@ -600,11 +616,15 @@ pub(crate) fn build(
         let input = match times_accessor[b.times] {
             Some(index) => index,
             None => {
-                new_accessors.push(json!({
-                    "bufferView": null, "byteOffset": new_len, "componentType": 5126,
-                    "count": t.len(), "type": "SCALAR",
-                    "min": [t[0]], "max": [t[t.len() - 1]],
-                }));
+                new_accessors.push(object([
+                    ("bufferView", Value::Null),
+                    ("byteOffset", json!(new_len)),
+                    ("componentType", json!(5126)),
+                    ("count", json!(t.len())),
+                    ("type", json!("SCALAR")),
+                    ("min", json!([t[0]])),
+                    ("max", json!([t[t.len() - 1]])),
+                ]));
                 new_data.push((4 * t.len(), Piece::Times(b.times)));
                 new_len += 4 * t.len();
                 let index = first_new + new_accessors.len() - 1;
@@ -625,14 +645,20 @@ pub(crate) fn build(
         };
         // A normalized signed short is what core glTF allows for rotations besides floats.
         let (component, size) = if b.quantized { (5122, 2) } else { (5126, 4) };
-        let mut accessor = json!({
-            "bufferView": null, "byteOffset": new_len, "componentType": component,
-            "count": count, "type": ty,
+        let members = [
+            ("bufferView", Value::Null),
+            ("byteOffset", json!(new_len)),
+            ("componentType", json!(component)),
+            ("count", json!(count)),
+            ("type", json!(ty)),
+        ];
+        new_accessors.push(match b.quantized {
+            false => object(members),
+            true => {
+                let [a, b, c, d, e] = members;
+                object([a, b, c, d, e, ("normalized", json!(true))])
+            }
         });
-        if b.quantized {
-            accessor["normalized"] = json!(true);
-        }
-        new_accessors.push(accessor);
         // Kept a multiple of 4, so that the float accessors after it stay aligned: 16-bit
         // values are written with their padding.
         let bytes = (size * t.len() * b.dim).next_multiple_of(4);
@@ -701,8 +727,7 @@ pub(crate) fn build(
             bin.pieces.push((bin.len, piece));
             bin.len += len;
         }
-        top_level_array(&mut root, "bufferViews")
-            .push(json!({"buffer": 0, "byteOffset": start, "byteLength": new_len}));
+        top_level_array(&mut root, "bufferViews").push(view_object(start, new_len));
         let accessors = top_level_array(&mut root, "accessors");
         for mut a in new_accessors {
             a["bufferView"] = json!(view);

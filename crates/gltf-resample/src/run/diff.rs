@@ -198,10 +198,10 @@ impl<'f> Matcher<'f> {
         let asset = [self.a, self.b][side];
         let mut animation = vec![Part::Index(l.animation)];
         animation.extend(
-            asset.root.animations[l.animation]
-                .name
-                .clone()
-                .map(Part::Name),
+            asset
+                .names
+                .animation(l.animation)
+                .map(|n| Part::Name(n.to_string())),
         );
         let node = match (l.path, &l.pointer) {
             (TargetPath::Pointer, Some(p)) => vec![Part::Pointer(p.clone())],
@@ -238,28 +238,28 @@ impl<'f> Matcher<'f> {
     /// the same skin (a tool that renumbers unnamed nodes keeps a skeleton's joint order),
     /// else at the same index; for a pointer, the same pointer.
     fn same_target(&self, la: &Location, lb: &Location) -> bool {
-        let named_alike = |x: &Option<String>, y: &Option<String>, i: usize, j: usize| match (x, y)
-        {
+        let named_alike = |x: Option<&std::sync::Arc<str>>,
+                           y: Option<&std::sync::Arc<str>>,
+                           i: usize,
+                           j: usize| match (x, y) {
             (Some(x), Some(y)) => x == y,
             _ => i == j,
         };
         let (aa, ab) = (
-            &self.a.root.animations[la.animation],
-            &self.b.root.animations[lb.animation],
+            self.a.names.animation(la.animation),
+            self.b.names.animation(lb.animation),
         );
         let same_property = match la.path {
             TargetPath::Pointer => la.pointer == lb.pointer,
             _ => self.same_node(la.node, lb.node),
         };
-        la.path == lb.path
-            && named_alike(&aa.name, &ab.name, la.animation, lb.animation)
-            && same_property
+        la.path == lb.path && named_alike(aa, ab, la.animation, lb.animation) && same_property
     }
 
     /// Whether node `nb` of B is node `na` of A: named alike, else the same joint of the
     /// same skin, else at the same index.
     fn same_node(&self, na: usize, nb: usize) -> bool {
-        match (&self.a.root.nodes[na].name, &self.b.root.nodes[nb].name) {
+        match (self.a.names.node(na), self.b.names.node(nb)) {
             (Some(x), Some(y)) => x == y,
             _ => match (self.joints[0].get(&na), self.joints[1].get(&nb)) {
                 (Some(x), Some(y)) => x == y,
@@ -276,7 +276,7 @@ impl<'f> Matcher<'f> {
         b_nodes: &std::collections::HashMap<Part, Vec<usize>>,
     ) -> Option<usize> {
         let mut parts = vec![Part::Index(na)];
-        parts.extend(self.a.root.nodes[na].name.clone().map(Part::Name));
+        parts.extend(self.a.names.node(na).map(|n| Part::Name(n.to_string())));
         parts.extend(self.joints[0].get(&na).map(|&(s, k)| Part::Joint(s, k)));
         parts
             .iter()
@@ -290,10 +290,13 @@ impl<'f> Matcher<'f> {
     fn b_nodes(&self) -> std::collections::HashMap<Part, Vec<usize>> {
         let mut nodes: std::collections::HashMap<Part, Vec<usize>> =
             std::collections::HashMap::new();
-        for (nb, node) in self.b.root.nodes.iter().enumerate() {
+        for nb in 0..self.b.root.nodes.len() {
             nodes.entry(Part::Index(nb)).or_default().push(nb);
-            if let Some(name) = &node.name {
-                nodes.entry(Part::Name(name.clone())).or_default().push(nb);
+            if let Some(name) = self.b.names.node(nb) {
+                nodes
+                    .entry(Part::Name(name.to_string()))
+                    .or_default()
+                    .push(nb);
             }
             if let Some(&(s, k)) = self.joints[1].get(&nb) {
                 nodes.entry(Part::Joint(s, k)).or_default().push(nb);

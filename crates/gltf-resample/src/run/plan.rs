@@ -56,7 +56,7 @@ impl Plan {
 
     /// [`Plan::commit`] up to the files' syncs and renames, which [`Staged::commit`]
     /// then does: every byte written to the temporary files.
-    pub fn stage(self, report_path: Option<&FsPath>) -> Result<(Staged, Report)> {
+    pub fn stage(mut self, report_path: Option<&FsPath>) -> Result<(Staged, Report)> {
         // Every output checked before any is written.
         let outputs: Vec<&FsPath> = std::iter::once(self.output.as_path())
             .chain(self.bin_path.as_deref())
@@ -68,7 +68,7 @@ impl Plan {
         // buffer goes to its own file, a `.glb`'s follows the prefix.
         let bin_len = self.plan.layout.bin_len as u64;
         let main_len = if self.bin_path.is_some() {
-            self.plan.prefix.len() as u64
+            self.plan.prefix_len as u64
         } else {
             self.plan.output_bytes()
         };
@@ -85,6 +85,8 @@ impl Plan {
             staged.finish(path, writer)?;
         }
         staged.finish(&self.output, main)?;
+        // Written: its memory goes to the report.
+        self.plan.prefix = Vec::new();
         let report = self
             .plan
             .report(&self.asset, &self.output, &self.options, rows);
@@ -249,13 +251,45 @@ struct Schedule {
     layout: Layout,
     /// The main file's bytes before the buffer.
     prefix: Vec<u8>,
+    /// Its length (the prefix itself is let go once written).
+    prefix_len: usize,
     /// Under `--tolerance world=D`: the options the channels are baked by (each channel's
     /// own tolerance found), and the world-space error measured under them.
     world: Option<(Box<Options>, WorldReport)>,
-    /// The input's bytes of each baked channel, by (animation, channel), and of all its
-    /// animations: read before the layout takes the document over.
-    bytes_in: HashMap<(usize, usize), u64>,
-    animation_bytes_in: u64,
+    /// The input's animation bytes, read before the layout takes the document over.
+    bytes_in: AnimationBytes,
+    /// The output's, read before its document is dropped for its text ([`Schedule::prefix`]).
+    bytes_out: AnimationBytes,
+}
+
+/// The bytes of a document's animations: of each baked channel's accessors, by (animation,
+/// channel), and of all the accessors its animations read.
+#[derive(Default)]
+struct AnimationBytes {
+    channels: HashMap<(usize, usize), u64>,
+    animations: u64,
+}
+
+impl AnimationBytes {
+    fn of(json: &Value, baked: &[Planned]) -> AnimationBytes {
+        use crate::asset::sizes::{animation_bytes, channel_bytes};
+        let channels = baked
+            .iter()
+            .map(|p| {
+                let (a, c) = (p.location.animation, p.location.channel);
+                ((a, c), channel_bytes(json, a, c))
+            })
+            .collect();
+        AnimationBytes {
+            channels,
+            animations: animation_bytes(json),
+        }
+    }
+
+    fn of_channel(&self, id: &ChannelId) -> u64 {
+        let key = (id.animation, id.channel);
+        self.channels.get(&key).copied().unwrap_or_default()
+    }
 }
 
 impl Schedule {
@@ -369,14 +403,7 @@ impl Schedule {
                 }
             }
         }
-        use crate::asset::sizes::{animation_bytes, channel_bytes};
-        let bytes_in = baked
-            .iter()
-            .map(|p| {
-                let (a, c) = (p.location.animation, p.location.channel);
-                ((a, c), channel_bytes(&asset.json, a, c))
-            })
-            .collect();
+        let bytes_in = AnimationBytes::of(&asset.json, &baked);
         Ok(Schedule {
             baked,
             skipped,
@@ -384,9 +411,10 @@ impl Schedule {
             times,
             layout: Layout::default(),
             prefix: Vec::new(),
+            prefix_len: 0,
             world: None,
             bytes_in,
-            animation_bytes_in: animation_bytes(&asset.json),
+            bytes_out: AnimationBytes::default(),
         })
     }
 
@@ -404,13 +432,18 @@ impl Schedule {
                 quantized: p.quantized,
             })
             .collect();
-        self.layout = write::build(asset, document, &channels, &self.times, container)?;
-        self.prefix = self.layout.main_prefix(container)?;
+        let mut layout = write::build(asset, document, &channels, &self.times, container)?;
+        self.prefix = layout.main_prefix(container)?;
+        self.prefix_len = self.prefix.len();
+        // Its text is all that is written of the document now: it goes.
+        let document = std::mem::take(&mut layout.json);
+        self.bytes_out = AnimationBytes::of(&document, &self.baked);
+        self.layout = layout;
         Ok(())
     }
 
     fn output_bytes(&self) -> u64 {
-        (self.prefix.len() + self.layout.bin_len) as u64
+        (self.prefix_len + self.layout.bin_len) as u64
     }
 
     fn report(
@@ -420,15 +453,13 @@ impl Schedule {
         options: &Options,
         mut channels: Vec<ChannelReport>,
     ) -> Report {
-        use crate::asset::sizes::{animation_bytes, channel_bytes};
         for c in &mut channels {
-            let id = (c.id.animation, c.id.channel);
-            c.bytes_in = self.bytes_in.get(&id).copied().unwrap_or_default();
-            c.bytes_out = channel_bytes(&self.layout.json, c.id.animation, c.id.channel);
+            c.bytes_in = self.bytes_in.of_channel(&c.id);
+            c.bytes_out = self.bytes_out.of_channel(&c.id);
         }
         let mut totals = Totals::new(&channels, self.skipped.len(), self.untouched);
-        totals.animation_bytes_in = self.animation_bytes_in;
-        totals.animation_bytes_out = animation_bytes(&self.layout.json);
+        totals.animation_bytes_in = self.bytes_in.animations;
+        totals.animation_bytes_out = self.bytes_out.animations;
         Report {
             tool: report::Tool::this(),
             input: FileSize {

@@ -189,7 +189,7 @@ fn world_report(
         .filter(|(_, parts)| !parts.is_empty())
         .map(|(n, parts)| NodeWorldError {
             node: n,
-            node_name: a.root.nodes[n].name.clone(),
+            node_name: a.names.node(n).map(|n| n.to_string()),
             error: combine(parts.iter().copied()),
         })
         .collect();

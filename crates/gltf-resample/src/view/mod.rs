@@ -140,14 +140,10 @@ fn page(
     if estimate > Page::MAX_BYTES as u64 {
         return Err(too_large(a, estimate));
     }
-    let mut clips: Vec<Clip> = a
-        .root
-        .animations
-        .iter()
-        .enumerate()
-        .map(|(index, anim)| Clip {
+    let mut clips: Vec<Clip> = (0..a.root.animations.len())
+        .map(|index| Clip {
             index,
-            name: anim.name.clone(),
+            name: a.names.animation(index).map(|n| n.to_string()),
             series: BTreeMap::new(),
             channels: Vec::new(),
         })
