@@ -606,9 +606,12 @@ pub(crate) fn build(
 
     // 4. Append the new accessors (each time series once, before its first channel's
     // values). Their data follows in one new buffer view, laid out in this order.
-    let mut new_data = Vec::new();
+    // Room for every channel's values and each time series, made once (a million channels
+    // would otherwise grow these lists, and the document's, a copy at a time).
+    let new_count = baked.len() + times.len();
+    let mut new_data = Vec::with_capacity(new_count);
     let mut new_len = 0;
-    let mut new_accessors = Vec::new();
+    let mut new_accessors = Vec::with_capacity(new_count);
     let first_new = array_len(&root, "accessors");
     let mut times_accessor: Vec<Option<usize>> = vec![None; times.len()];
     for (i, (b, &sampler)) in baked.iter().zip(&new_samplers).enumerate() {
@@ -723,12 +726,14 @@ pub(crate) fn build(
         let view = top_level_array(&mut root, "bufferViews").len();
         bin.len = bin.len.next_multiple_of(16);
         let start = bin.len;
+        bin.pieces.reserve(new_data.len());
         for (len, piece) in new_data {
             bin.pieces.push((bin.len, piece));
             bin.len += len;
         }
         top_level_array(&mut root, "bufferViews").push(view_object(start, new_len));
         let accessors = top_level_array(&mut root, "accessors");
+        accessors.reserve_exact(new_accessors.len());
         for mut a in new_accessors {
             a["bufferView"] = json!(view);
             accessors.push(a);
