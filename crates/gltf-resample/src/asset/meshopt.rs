@@ -295,8 +295,10 @@ mod tests {
             .flat_map(|f| f.to_le_bytes())
             .collect();
         assert_eq!(decoded, expected);
-        // More than memory holds is an error, not an abort.
-        assert!(zeroed(usize::MAX / 2).is_none());
+        // More than memory holds is an error, not an abort. (Kept from the optimizer, which
+        // may take an allocation that is never used as one that succeeded.)
+        let huge = std::hint::black_box(usize::MAX / 2);
+        assert!(std::hint::black_box(zeroed(huge)).is_none());
         assert_eq!(zeroed(3), Some(vec![0, 0, 0]));
         // Cut short, it is an error, not garbage or a crash.
         assert!(c.decode(&stream[..stream.len() / 2]).is_err());
