@@ -104,8 +104,8 @@ pub(crate) const HEADER_ROOM: usize = 12 + 8;
 /// The start of a GLB holding the JSON in `framed` (after [`HEADER_ROOM`] bytes, where it
 /// stays: a document of any size is not copied to be framed) and a binary chunk of
 /// `bin_len` bytes (a multiple of 4): the header, the JSON chunk (padded with spaces) and
-/// the binary chunk's header, after which the binary chunk's bytes follow. Fails when the file would pass the 4 GiB a GLB's
-/// 32-bit length can say.
+/// the binary chunk's header, after which the binary chunk's bytes follow. Fails when the
+/// file would pass the 4 GiB a GLB's 32-bit length can say.
 pub(crate) fn frame(mut framed: Vec<u8>, bin_len: Option<usize>) -> crate::Result<Vec<u8>> {
     let json_len = (framed.len() - HEADER_ROOM).next_multiple_of(4);
     let total = HEADER_ROOM + json_len + bin_len.map_or(0, |b| 8 + b.next_multiple_of(4));

@@ -14,9 +14,11 @@ pub(crate) fn from_slice(text: &[u8]) -> serde_json::Result<Value> {
     serde_json::from_slice::<Compact>(text).map(|c| c.0)
 }
 
-/// An object of `members`, in order, allocated for just them.
-pub(crate) fn object<const N: usize>(members: [(&str, Value); N]) -> Value {
-    let mut map = Map::with_capacity(N);
+/// An object of `members`, in order, allocated for just them (as many as the iterator
+/// says it holds at least).
+pub(crate) fn object<'a>(members: impl IntoIterator<Item = (&'a str, Value)>) -> Value {
+    let members = members.into_iter();
+    let mut map = Map::with_capacity(members.size_hint().0);
     for (key, value) in members {
         map.insert(key.to_owned(), value);
     }

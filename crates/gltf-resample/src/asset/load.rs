@@ -117,8 +117,8 @@ impl Asset {
             input_bytes,
         };
         asset.buffers = asset.resolve_buffers(bytes, bin_range)?;
-        // Read after the file is let go (where its bytes hold no buffer): a name of any size
-        // is then held twice, never three times.
+        // Read after the file is let go (where its bytes hold no buffer), so that a name of
+        // any size is held by the document and here, not by the file's text as well.
         asset.names = crate::asset::names::Names::of(&asset.json);
         asset.decode_views()?;
         Ok(asset)

@@ -648,20 +648,18 @@ pub(crate) fn build(
         };
         // A normalized signed short is what core glTF allows for rotations besides floats.
         let (component, size) = if b.quantized { (5122, 2) } else { (5126, 4) };
-        let members = [
-            ("bufferView", Value::Null),
-            ("byteOffset", json!(new_len)),
-            ("componentType", json!(component)),
-            ("count", json!(count)),
-            ("type", json!(ty)),
-        ];
-        new_accessors.push(match b.quantized {
-            false => object(members),
-            true => {
-                let [a, b, c, d, e] = members;
-                object([a, b, c, d, e, ("normalized", json!(true))])
-            }
-        });
+        let normalized = b.quantized.then(|| ("normalized", json!(true)));
+        new_accessors.push(object(
+            [
+                ("bufferView", Value::Null),
+                ("byteOffset", json!(new_len)),
+                ("componentType", json!(component)),
+                ("count", json!(count)),
+                ("type", json!(ty)),
+            ]
+            .into_iter()
+            .chain(normalized),
+        ));
         // Kept a multiple of 4, so that the float accessors after it stay aligned: 16-bit
         // values are written with their padding.
         let bytes = (size * t.len() * b.dim).next_multiple_of(4);
