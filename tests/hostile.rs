@@ -531,11 +531,10 @@ fn names_and_paths_reach_the_terminal_escaped_and_short() {
     let dir = out_dir("hostile_printing");
     let input = dir.join("named.gltf");
     one_channel_gltf(&input);
-    let mut doc: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&input).unwrap()).unwrap();
-    doc["nodes"][0]["name"] = serde_json::json!("evil\u{1b}[2J\r\nname");
-    doc["animations"][0]["name"] = serde_json::json!("x".repeat(1_000_000));
-    std::fs::write(&input, doc.to_string()).unwrap();
+    edit_json(&input, |doc| {
+        doc["nodes"][0]["name"] = serde_json::json!("evil\u{1b}[2J\r\nname");
+        doc["animations"][0]["name"] = serde_json::json!("x".repeat(1_000_000));
+    });
     let o = run(&["resample", s(&input), "-o", s(&dir.join("o.glb"))]);
     assert!(o.status.success(), "{}", stderr(&o));
     let table = stderr(&o);
@@ -556,10 +555,9 @@ fn names_and_paths_reach_the_terminal_escaped_and_short() {
     // An error naming the animation (its name a megabyte long): decreasing key times.
     let bad = dir.join("bad.gltf");
     synthetic_gltf(&bad, &[(vec![0.0, 2.0, 1.0], vec![0.0; 9], "LINEAR")]);
-    let mut bad_doc: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&bad).unwrap()).unwrap();
-    bad_doc["animations"][0]["name"] = serde_json::json!("y".repeat(1_000_000));
-    std::fs::write(&bad, bad_doc.to_string()).unwrap();
+    edit_json(&bad, |doc| {
+        doc["animations"][0]["name"] = serde_json::json!("y".repeat(1_000_000));
+    });
     let o = run(&["resample", s(&bad), "-o", s(&dir.join("q.glb"))]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1));
@@ -668,10 +666,9 @@ fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
     for (file, length) in [("short.gltf", 1), ("huge.gltf", size)] {
         let input = dir.join(file);
         one_channel_gltf(&input);
-        let mut doc: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&input).unwrap()).unwrap();
-        doc["nodes"][0]["name"] = serde_json::json!("n".repeat(length));
-        std::fs::write(&input, doc.to_string()).unwrap();
+        edit_json(&input, |doc| {
+            doc["nodes"][0]["name"] = serde_json::json!("n".repeat(length))
+        });
         let (out, report) = (dir.join("o.glb"), dir.join("r.json"));
         let (peak, ok) = peak_memory(&[
             "resample",

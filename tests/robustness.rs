@@ -159,10 +159,7 @@ fn mutated(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
 fn edited(dir: &Path, name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
     let path = dir.join(name);
     one_channel_gltf(&path);
-    let mut doc: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-    edit(&mut doc);
-    std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+    edit_json(&path, edit);
     path
 }
 

@@ -14,13 +14,6 @@ fn json_of(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// `path` with `edit` applied to its JSON.
-fn edited(path: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
-    let mut doc = json_of(path);
-    edit(&mut doc);
-    std::fs::write(path, serde_json::to_vec_pretty(&doc).unwrap()).unwrap();
-}
-
 /// Resamples `input` into a `.gltf` (JSON to compare) with `extra` flags; returns the
 /// output's JSON and the report, having validated the output.
 fn resampled(input: &Path, name: &str, extra: &[&str]) -> (serde_json::Value, serde_json::Value) {
@@ -87,7 +80,7 @@ fn triangle(
 ) -> std::path::PathBuf {
     let path = dir.join(name);
     std::fs::copy(testdata("AnimatedTriangle.gltf"), &path).unwrap();
-    edited(&path, edit);
+    edit_json(&path, edit);
     validate(&[&path]);
     path
 }
@@ -603,7 +596,7 @@ fn a_broken_meshopt_stream_is_one_error_naming_its_view() {
     let view = doc["accessors"][sampler["output"].as_u64().unwrap() as usize]["bufferView"]
         .as_u64()
         .unwrap();
-    edited(&input, |doc| {
+    edit_json(&input, |doc| {
         doc["bufferViews"][view as usize]["extensions"]["EXT_meshopt_compression"]["byteLength"] =
             40.into();
     });
@@ -663,7 +656,7 @@ fn draco_basisu_and_quantized_meshes_carry_over_untouched() {
         "data:image/ktx2;base64,{}",
         base64::Engine::encode(&base64::engine::general_purpose::STANDARD, &ktx2)
     );
-    edited(&fox, |doc| {
+    edit_json(&fox, |doc| {
         let images = doc["images"].as_array_mut().unwrap();
         images.push(serde_json::json!({"uri": uri, "mimeType": "image/ktx2"}));
         let ktx2_image = images.len() - 1;

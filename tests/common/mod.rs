@@ -118,6 +118,13 @@ pub(crate) fn assert_within_tolerances(report: &serde_json::Value, what: &str) {
     }
 }
 
+/// The `.gltf` at `path` with `edit` applied to its JSON, written back in place.
+pub(crate) fn edit_json(path: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
+    let mut doc: serde_json::Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    edit(&mut doc);
+    std::fs::write(path, serde_json::to_vec(&doc).unwrap()).unwrap();
+}
+
 /// Resamples `input` into `output` with `method` at step `du`, quietly, validates the output
 /// and returns the report.
 pub(crate) fn bake(input: &Path, output: &Path, method: &str, du: &str) -> serde_json::Value {
