@@ -689,3 +689,54 @@ fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
         beyond as f64 / size as f64
     );
 }
+
+#[test]
+fn a_node_cycle_cannot_hang_the_world_space_error() {
+    // The spec forbids cycles in the node tree; a file with one (the animated node its own
+    // grandparent) once hung `--tolerance world=D` and `diff --shell`, which walk up the
+    // tree. Its nodes now count as roots: both runs end, and promptly.
+    let dir = out_dir("hostile_node_cycle");
+    let input = dir.join("cycle.gltf");
+    one_channel_gltf(&input);
+    edit_json(&input, |doc| {
+        doc["nodes"][0]["children"] = serde_json::json!([1]);
+        doc["nodes"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({"children": [0], "translation": [1.0, 0.0, 0.0]}));
+    });
+    let out = dir.join("o.glb");
+    for args in [
+        vec![
+            "resample",
+            s(&input),
+            "-o",
+            s(&out),
+            "--tolerance",
+            "world=0.01",
+        ],
+        vec!["diff", s(&input), s(&input), "--shell", "1"],
+    ] {
+        let mut child = binary()
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // A liveness guard, not a measure of speed: the run takes milliseconds.
+        let deadline = Instant::now() + Duration::from_secs(60);
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break Some(status);
+            }
+            if Instant::now() > deadline {
+                child.kill().unwrap();
+                child.wait().unwrap();
+                break None;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        let status = status.unwrap_or_else(|| panic!("{args:?} still ran after 60 s"));
+        assert!(status.success(), "{args:?}: {status}");
+    }
+}

@@ -35,9 +35,29 @@ pub(crate) struct Animated<'c> {
     pub curve: &'c Curve<'c>,
 }
 
+/// The nodes reachable from a root (a node of no parent), parents before children.
+fn top_down(parents: &[Option<usize>]) -> Vec<usize> {
+    let mut children = vec![Vec::new(); parents.len()];
+    for (c, p) in parents.iter().enumerate() {
+        if let Some(p) = p {
+            children[*p].push(c);
+        }
+    }
+    let mut order: Vec<usize> = (0..parents.len())
+        .filter(|&n| parents[n].is_none())
+        .collect();
+    let mut k = 0;
+    while k < order.len() {
+        let n = order[k];
+        order.extend(&children[n]);
+        k += 1;
+    }
+    order
+}
+
 impl Hierarchy {
-    /// The tree of `asset`'s nodes (a node listed as a child twice, or in a cycle, counts
-    /// under its first parent only).
+    /// The tree of `asset`'s nodes (a node listed as a child twice counts under its first
+    /// parent only; one in a cycle, or under one, as a root).
     pub(crate) fn of(asset: &Asset) -> Hierarchy {
         let nodes = &asset.root.nodes;
         let mut parents = vec![None; nodes.len()];
@@ -72,18 +92,18 @@ impl Hierarchy {
                 }
             })
             .collect();
-        let mut children = vec![Vec::new(); nodes.len()];
-        for (c, p) in parents.iter().enumerate() {
-            if let Some(p) = p {
-                children[*p].push(c);
+        let mut order = top_down(&parents);
+        if order.len() < nodes.len() {
+            // Nodes in a cycle (which the spec forbids), or under one, reach no root: each
+            // counts as a root of its own, so that every walk up the tree ends.
+            let mut reached = vec![false; nodes.len()];
+            order.iter().for_each(|&n| reached[n] = true);
+            for (n, parent) in parents.iter_mut().enumerate() {
+                if !reached[n] {
+                    *parent = None;
+                }
             }
-        }
-        let mut order: Vec<usize> = (0..nodes.len()).filter(|&n| parents[n].is_none()).collect();
-        let mut k = 0;
-        while k < order.len() {
-            let n = order[k];
-            order.extend(&children[n]);
-            k += 1;
+            order = top_down(&parents);
         }
         Hierarchy {
             parents,
