@@ -659,7 +659,8 @@ fn peak_memory(args: &[&str]) -> (u64, bool) {
 fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
     // One node named with 20 MB, resampled with a report (which names it): the peak memory
     // beyond that of the same file with a short name is at most 3.5 times the name's size
-    // (the document, the name shared by the report's rows, the output's text). It was 6.
+    // (the file's text while it is read, the document, the name shared by the report's
+    // rows; the output's and the report's texts are written as they are made). It was 6.
     let dir = out_dir("hostile_huge_name");
     let size = 20_000_000;
     let mut peaks = Vec::new();

@@ -89,26 +89,27 @@ pub(crate) fn parse(bytes: &[u8]) -> Result<Chunks<'_>> {
     Ok(Chunks { json, bin })
 }
 
-/// [`frame`] of a copy of `json`.
+/// [`frame`] around a copy of `json`: the GLB's bytes up to its binary chunk's.
 #[cfg(test)]
 pub(crate) fn header(json: &[u8], bin_len: Option<usize>) -> crate::Result<Vec<u8>> {
-    let mut framed = Vec::with_capacity(HEADER_ROOM + json.len() + 11);
-    framed.resize(HEADER_ROOM, 0);
-    framed.extend_from_slice(json);
-    frame(framed, bin_len)
+    let (head, tail) = frame(json.len(), bin_len)?;
+    Ok([&head[..], json, &tail].concat())
 }
 
 /// The bytes before the JSON in a GLB: the file's header and the JSON chunk's.
 pub(crate) const HEADER_ROOM: usize = 12 + 8;
 
-/// The start of a GLB holding the JSON in `framed` (after [`HEADER_ROOM`] bytes, where it
-/// stays: a document of any size is not copied to be framed) and a binary chunk of
-/// `bin_len` bytes (a multiple of 4): the header, the JSON chunk (padded with spaces) and
-/// the binary chunk's header, after which the binary chunk's bytes follow. Fails when the
-/// file would pass the 4 GiB a GLB's 32-bit length can say.
-pub(crate) fn frame(mut framed: Vec<u8>, bin_len: Option<usize>) -> crate::Result<Vec<u8>> {
-    let json_len = (framed.len() - HEADER_ROOM).next_multiple_of(4);
-    let total = HEADER_ROOM + json_len + bin_len.map_or(0, |b| 8 + b.next_multiple_of(4));
+/// The bytes around a GLB's JSON text of `json_len` bytes, with a binary chunk of `bin_len`
+/// bytes (a multiple of 4) after it: before the text, the file's header and the JSON
+/// chunk's; after it, the chunk's padding (spaces) and the binary chunk's header, which the
+/// binary chunk's bytes follow. Fails when the file would pass the 4 GiB a GLB's 32-bit
+/// length can say.
+pub(crate) fn frame(
+    json_len: usize,
+    bin_len: Option<usize>,
+) -> crate::Result<([u8; HEADER_ROOM], Vec<u8>)> {
+    let padded = json_len.next_multiple_of(4);
+    let total = HEADER_ROOM + padded + bin_len.map_or(0, |b| 8 + b.next_multiple_of(4));
     let Ok(total32) = u32::try_from(total) else {
         return Err(crate::Error::request(format!(
             "the output would be {total} bytes, more than a .glb can hold (4 GiB); \
@@ -119,15 +120,14 @@ pub(crate) fn frame(mut framed: Vec<u8>, bin_len: Option<usize>) -> crate::Resul
     head[0..4].copy_from_slice(MAGIC);
     head[4..8].copy_from_slice(&2u32.to_le_bytes());
     head[8..12].copy_from_slice(&total32.to_le_bytes());
-    head[12..16].copy_from_slice(&(json_len as u32).to_le_bytes());
+    head[12..16].copy_from_slice(&(padded as u32).to_le_bytes());
     head[16..20].copy_from_slice(&CHUNK_JSON.to_le_bytes());
-    framed[..HEADER_ROOM].copy_from_slice(&head);
-    framed.resize(HEADER_ROOM + json_len, b' ');
+    let mut tail = vec![b' '; padded - json_len];
     if let Some(bin_len) = bin_len {
-        framed.extend_from_slice(&(bin_len.next_multiple_of(4) as u32).to_le_bytes());
-        framed.extend_from_slice(&CHUNK_BIN.to_le_bytes());
+        tail.extend_from_slice(&(bin_len.next_multiple_of(4) as u32).to_le_bytes());
+        tail.extend_from_slice(&CHUNK_BIN.to_le_bytes());
     }
-    Ok(framed)
+    Ok((head, tail))
 }
 
 /// A whole GLB in memory: [`header`] and the binary chunk, padded with zeros.

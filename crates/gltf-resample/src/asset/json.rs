@@ -25,6 +25,26 @@ pub(crate) fn object<'a>(members: impl IntoIterator<Item = (&'a str, Value)>) ->
     Value::Object(map)
 }
 
+/// Writes `value` as JSON text (pretty-printed where `pretty`) into `out`.
+pub(crate) fn write_text(
+    value: &impl serde::Serialize,
+    pretty: bool,
+    out: impl std::io::Write,
+) -> std::io::Result<()> {
+    match pretty {
+        true => serde_json::to_writer_pretty(out, value),
+        false => serde_json::to_writer(out, value),
+    }
+    .map_err(std::io::Error::from)
+}
+
+/// The length of `value`'s JSON text ([`write_text`]), counted: no text is made.
+pub(crate) fn text_len(value: &impl serde::Serialize, pretty: bool) -> usize {
+    let mut counted = Counted(0);
+    write_text(value, pretty, &mut counted).expect("JSON values serialize");
+    counted.0
+}
+
 /// `value` as JSON text (pretty-printed where `pretty`) after `room` zero bytes, in a vector
 /// allocated once for them and `tail` bytes more: a text of any size is never grown, which
 /// would copy it and, for a while, hold it twice over.
@@ -34,18 +54,9 @@ pub(crate) fn to_vec_exact(
     room: usize,
     tail: usize,
 ) -> Vec<u8> {
-    fn write(value: &impl serde::Serialize, pretty: bool, out: impl std::io::Write) {
-        match pretty {
-            true => serde_json::to_writer_pretty(out, value),
-            false => serde_json::to_writer(out, value),
-        }
-        .expect("JSON values serialize")
-    }
-    let mut counted = Counted(0);
-    write(value, pretty, &mut counted);
-    let mut text = Vec::with_capacity(room + counted.0 + tail);
+    let mut text = Vec::with_capacity(room + text_len(value, pretty) + tail);
     text.resize(room, 0);
-    write(value, pretty, &mut text);
+    write_text(value, pretty, &mut text).expect("JSON values serialize");
     text
 }
 

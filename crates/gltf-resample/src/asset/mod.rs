@@ -4,6 +4,7 @@
 //! Nothing here knows about interpolation methods: this stage reads and writes the format.
 
 pub(crate) mod accessor;
+pub(crate) mod additions;
 pub(crate) mod glb;
 pub(crate) mod inspect;
 pub(crate) mod json;

@@ -2,6 +2,35 @@
 
 use serde_json::Value;
 
+/// A document as its byte counts read it: a sampler's accessors and an accessor's bytes.
+/// The JSON document is one; the output as written, with its additions, another.
+pub(crate) trait Sizes {
+    /// The document's JSON.
+    fn json(&self) -> &Value;
+
+    /// The accessors (input, output) that sampler `s` of animation `a` reads.
+    fn sampler_accessors(&self, a: usize, s: usize) -> [Option<u64>; 2] {
+        sampler_accessors(self.json(), a, s)
+    }
+
+    /// The bytes of accessor `index`.
+    fn accessor_bytes(&self, index: usize) -> u64 {
+        accessor_bytes(self.json(), index)
+    }
+}
+
+impl Sizes for Value {
+    fn json(&self) -> &Value {
+        self
+    }
+}
+
+/// The accessors (input, output) that sampler `s` of animation `a` of `json` reads.
+pub(crate) fn sampler_accessors(json: &Value, a: usize, s: usize) -> [Option<u64>; 2] {
+    let sampler = &json["animations"][a]["samplers"][s];
+    [sampler["input"].as_u64(), sampler["output"].as_u64()]
+}
+
 /// The bytes of accessor `index` of `json`: its count times its element's size (its
 /// components times the size of its component type), as a player reads it.
 pub(crate) fn accessor_bytes(json: &Value, index: usize) -> u64 {
@@ -26,34 +55,37 @@ pub(crate) fn accessor_bytes(json: &Value, index: usize) -> u64 {
 
 /// The bytes of the accessors channel `c` of animation `a` reads (its sampler's input and
 /// output).
-pub(crate) fn channel_bytes(json: &Value, a: usize, c: usize) -> u64 {
-    let animation = &json["animations"][a];
-    let sampler = animation["channels"][c]["sampler"]
+pub(crate) fn channel_bytes(document: &impl Sizes, a: usize, c: usize) -> u64 {
+    let sampler = document.json()["animations"][a]["channels"][c]["sampler"]
         .as_u64()
         .unwrap_or(u64::MAX);
-    let sampler = &animation["samplers"][sampler as usize];
-    ["input", "output"]
-        .iter()
-        .filter_map(|k| sampler[k].as_u64())
-        .map(|i| accessor_bytes(json, i as usize))
+    let sampler = usize::try_from(sampler).unwrap_or(usize::MAX);
+    document
+        .sampler_accessors(a, sampler)
+        .into_iter()
+        .flatten()
+        .map(|i| document.accessor_bytes(i as usize))
         .sum()
 }
 
 /// The bytes of every accessor any animation sampler reads, each counted once (a time
 /// accessor shared by several samplers is stored once).
-pub(crate) fn animation_bytes(json: &Value) -> u64 {
-    let mut used: Vec<usize> = json["animations"]
-        .as_array()
+pub(crate) fn animation_bytes(document: &impl Sizes) -> u64 {
+    let animations = document.json()["animations"].as_array();
+    let mut used: Vec<usize> = animations
         .into_iter()
         .flatten()
-        .flat_map(|a| a["samplers"].as_array().into_iter().flatten())
-        .flat_map(|s| [s["input"].as_u64(), s["output"].as_u64()])
+        .enumerate()
+        .flat_map(|(a, animation)| {
+            let samplers = animation["samplers"].as_array().map_or(0, Vec::len);
+            (0..samplers).flat_map(move |s| document.sampler_accessors(a, s))
+        })
         .flatten()
         .map(|i| i as usize)
         .collect();
     used.sort_unstable();
     used.dedup();
-    used.into_iter().map(|i| accessor_bytes(json, i)).sum()
+    used.into_iter().map(|i| document.accessor_bytes(i)).sum()
 }
 
 #[cfg(test)]

@@ -24,6 +24,8 @@ use std::io::Write;
 
 use serde_json::{json, Map, Value};
 
+use crate::asset::additions::{Additions, NewAccessor, NewSampler, Written};
+use crate::asset::glb;
 use crate::asset::json::{self, object};
 use crate::asset::load::Asset;
 use crate::asset::meshopt;
@@ -44,8 +46,9 @@ pub(crate) struct BakedChannel {
 }
 
 /// The container to write.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub enum Container {
+    #[default]
     /// One `.glb` file; the buffer is its binary chunk.
     Glb,
     /// A `.gltf` file whose buffer is the sibling file `bin_uri`.
@@ -73,7 +76,13 @@ pub(crate) enum Piece {
 /// values, which [`Layout::write_bin`] asks for in order as it streams the buffer out.
 #[derive(Default)]
 pub(crate) struct Layout {
+    /// The document, with a `null` in the place of each new sampler.
     pub json: Value,
+    /// The length of its text ([`Layout::written`]).
+    pub json_len: usize,
+    pub container: Container,
+    /// The new samplers and accessors, written into the text in their places.
+    pub additions: Additions,
     /// (offset, piece), by increasing offset.
     pub pieces: Vec<(usize, Piece)>,
     /// The buffer's length, padded to 4.
@@ -81,24 +90,44 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
-    /// The bytes of the main file before the buffer: for `.glb` the header, the JSON chunk
-    /// and the binary chunk's header (the buffer follows in the same file); for `.gltf` the
-    /// whole JSON text (the buffer goes to the sibling file).
-    pub(crate) fn main_prefix(&self, container: &Container) -> Result<Vec<u8>> {
-        match container {
-            Container::Glb => {
-                use crate::asset::glb;
-                // Room for the header before, and for the padding and the binary chunk's
-                // header after.
-                let framed = json::to_vec_exact(&self.json, false, glb::HEADER_ROOM, 3 + 8);
-                glb::frame(framed, (self.bin_len > 0).then_some(self.bin_len))
-            }
-            Container::Gltf { .. } => {
-                let mut text = json::to_vec_exact(&self.json, true, 0, 1);
-                text.push(b'\n');
-                Ok(text)
-            }
+    /// The document as it is written.
+    pub(crate) fn written(&self) -> Written<'_> {
+        Written {
+            root: &self.json,
+            additions: &self.additions,
         }
+    }
+
+    /// The length of the main file before the buffer ([`Layout::write_prefix`]).
+    pub(crate) fn prefix_len(&self) -> usize {
+        match self.container {
+            Container::Glb => {
+                let bin = if self.bin_len > 0 { 8 } else { 0 };
+                glb::HEADER_ROOM + self.json_len.next_multiple_of(4) + bin
+            }
+            Container::Gltf { .. } => self.json_len + 1,
+        }
+    }
+
+    /// Writes the main file before the buffer into `out`: for `.glb` the header, the JSON
+    /// chunk and the binary chunk's header (the buffer follows in the same file); for
+    /// `.gltf` the whole JSON text (the buffer goes to the sibling file). The text is
+    /// written as it is made, never held whole.
+    pub(crate) fn write_prefix(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        let pretty = self.container != Container::Glb;
+        let (head, tail) = match self.container {
+            Container::Glb => {
+                let bin = (self.bin_len > 0).then_some(self.bin_len);
+                // Checked when laid out ([`build`]), for this length.
+                let (head, tail) = glb::frame(self.json_len, bin)
+                    .map_err(|e| std::io::Error::other(e.to_string()))?;
+                (head.to_vec(), tail)
+            }
+            Container::Gltf { .. } => (Vec::new(), b"\n".to_vec()),
+        };
+        out.write_all(&head)?;
+        json::write_text(&self.written(), pretty, &mut *out)?;
+        out.write_all(&tail)
     }
 
     /// Streams the buffer into `out`: `values(i, out)` writes baked channel i's values and
@@ -560,11 +589,8 @@ pub(crate) fn build(
         let samplers = anim["samplers"]
             .as_array_mut()
             .expect("validated: samplers array");
-        samplers.push(object([
-            ("input", Value::Null),
-            ("output", Value::Null),
-            ("interpolation", json!("LINEAR")),
-        ]));
+        // Its place held: the sampler is written from the layout's additions.
+        samplers.push(Value::Null);
         let index = samplers.len() - 1;
         anim["channels"][b.channel]["sampler"] = json!(index);
         new_samplers.push(index);
@@ -611,32 +637,35 @@ pub(crate) fn build(
     let new_count = baked.len() + times.len();
     let mut new_data = Vec::with_capacity(new_count);
     let mut new_len = 0;
-    let mut new_accessors = Vec::with_capacity(new_count);
-    let first_new = array_len(&root, "accessors");
+    let mut additions = Additions {
+        samplers: Vec::with_capacity(baked.len()),
+        accessors: Vec::with_capacity(new_count),
+        first_accessor: array_len(&root, "accessors"),
+        view: 0,
+    };
+    let first_new = additions.first_accessor;
     let mut times_accessor: Vec<Option<usize>> = vec![None; times.len()];
     for (i, (b, &sampler)) in baked.iter().zip(&new_samplers).enumerate() {
         let t = &times[b.times];
         let input = match times_accessor[b.times] {
             Some(index) => index,
             None => {
-                new_accessors.push(object([
-                    ("bufferView", Value::Null),
-                    ("byteOffset", json!(new_len)),
-                    ("componentType", json!(5126)),
-                    ("count", json!(t.len())),
-                    ("type", json!("SCALAR")),
-                    ("min", json!([t[0]])),
-                    ("max", json!([t[t.len() - 1]])),
-                ]));
+                additions.accessors.push(NewAccessor {
+                    byte_offset: new_len,
+                    component_type: 5126,
+                    count: t.len(),
+                    element: "SCALAR",
+                    bounds: Some((t[0], t[t.len() - 1])),
+                });
                 new_data.push((4 * t.len(), Piece::Times(b.times)));
                 new_len += 4 * t.len();
-                let index = first_new + new_accessors.len() - 1;
+                let index = first_new + additions.accessors.len() - 1;
                 times_accessor[b.times] = Some(index);
                 index
             }
         };
         // Weights are SCALAR, one element per morph target per key (spec 3.11).
-        let (ty, count) = match b.path {
+        let (element, count) = match b.path {
             TargetPath::Translation | TargetPath::Scale => ("VEC3", t.len()),
             TargetPath::Rotation => ("VEC4", t.len()),
             TargetPath::Weights => ("SCALAR", t.len() * b.dim),
@@ -648,28 +677,28 @@ pub(crate) fn build(
         };
         // A normalized signed short is what core glTF allows for rotations besides floats.
         let (component, size) = if b.quantized { (5122, 2) } else { (5126, 4) };
-        let normalized = b.quantized.then(|| ("normalized", json!(true)));
-        new_accessors.push(object(
-            [
-                ("bufferView", Value::Null),
-                ("byteOffset", json!(new_len)),
-                ("componentType", json!(component)),
-                ("count", json!(count)),
-                ("type", json!(ty)),
-            ]
-            .into_iter()
-            .chain(normalized),
-        ));
+        additions.accessors.push(NewAccessor {
+            byte_offset: new_len,
+            component_type: component,
+            count,
+            element,
+            bounds: None,
+        });
         // Kept a multiple of 4, so that the float accessors after it stay aligned: 16-bit
         // values are written with their padding.
         let bytes = (size * t.len() * b.dim).next_multiple_of(4);
         new_data.push((bytes, Piece::Values(i)));
         new_len += bytes;
-        let output = first_new + new_accessors.len() - 1;
-        let sampler = &mut root["animations"][b.animation]["samplers"][sampler];
-        sampler["input"] = json!(input);
-        sampler["output"] = json!(output);
+        additions.samplers.push(NewSampler {
+            animation: b.animation,
+            sampler,
+            input,
+            output: first_new + additions.accessors.len() - 1,
+        });
     }
+    additions
+        .samplers
+        .sort_unstable_by_key(|s| (s.animation, s.sampler));
 
     // 5. Drop the buffer views only dropped accessors used.
     let views_after = count_refs(&mut root, VIEW_REFS, views_before.len());
@@ -719,7 +748,7 @@ pub(crate) fn build(
         }
     }
     embed_external_images(asset, &mut root, &mut bin)?;
-    if !new_accessors.is_empty() {
+    if !additions.accessors.is_empty() {
         // One view over all the new data, its pieces back to back (f32s: 4-aligned).
         let view = top_level_array(&mut root, "bufferViews").len();
         bin.len = bin.len.next_multiple_of(16);
@@ -730,12 +759,10 @@ pub(crate) fn build(
             bin.len += len;
         }
         top_level_array(&mut root, "bufferViews").push(view_object(start, new_len));
-        let accessors = top_level_array(&mut root, "accessors");
-        accessors.reserve_exact(new_accessors.len());
-        for mut a in new_accessors {
-            a["bufferView"] = json!(view);
-            accessors.push(a);
-        }
+        // Where the document has no accessors yet, they are written where the values
+        // would have been put: a new last member.
+        top_level_array(&mut root, "accessors");
+        additions.view = view;
     }
     let mut bin_len = bin.len.next_multiple_of(4);
     if bin_len == 0 && !placeholders.input.is_empty() && *container == Container::Glb {
@@ -768,11 +795,20 @@ pub(crate) fn build(
         buffers.extend(placeholders.input.iter().map(|&b| buffers_in[b].clone()));
         object.insert("buffers".into(), Value::Array(buffers));
     }
-    Ok(Layout {
+    let mut layout = Layout {
         json: root,
+        json_len: 0,
+        container: container.clone(),
+        additions,
         pieces: bin.pieces,
         bin_len,
-    })
+    };
+    layout.json_len = json::text_len(&layout.written(), *container != Container::Glb);
+    if *container == Container::Glb {
+        // A file too large for a GLB fails here, before anything is written.
+        glb::frame(layout.json_len, (bin_len > 0).then_some(bin_len))?;
+    }
+    Ok(layout)
 }
 
 /// Moves images stored in external files into the buffer, as buffer views with a MIME type.

@@ -306,6 +306,22 @@ impl Staged {
         self.finish(target, writer)
     }
 
+    /// [`Staged::write`] of `value` as pretty-printed JSON with a final newline (as
+    /// [`OutputFile::json`] makes it), written as it is made: a text of any size is never
+    /// held whole.
+    pub(crate) fn write_json(
+        &mut self,
+        target: &Path,
+        value: &impl serde::Serialize,
+    ) -> Result<()> {
+        let len = crate::asset::json::text_len(value, true) + 1;
+        let mut writer = self.create_sized(target, len as u64)?;
+        crate::asset::json::write_text(value, true, &mut writer)
+            .and_then(|()| writer.write_all(b"\n"))
+            .map_err(|e| Error::io(target, e))?;
+        self.finish(target, writer)
+    }
+
     /// Syncs every finished file (unless [`Durability::Unsynced`]) and renames every file
     /// into place, holding a lock on each of their folders meanwhile (so that two runs
     /// writing the same files do not mix: one's renames all come after the other's); synced

@@ -79,19 +79,23 @@ impl Plan {
             .map(|p| staged.create_sized(p, bin_len))
             .transpose()?;
         let bin_out = bin.as_mut().map(|w| w as &mut dyn Write);
-        let rows = stream(&self.asset, &self.plan, &self.options, &mut main, bin_out)
-            .map_err(|e| e.in_file(&self.asset.path))?;
+        let rows = stream(
+            &self.asset,
+            &mut self.plan,
+            &self.options,
+            &mut main,
+            bin_out,
+        )
+        .map_err(|e| e.in_file(&self.asset.path))?;
         if let (Some(path), Some(writer)) = (&self.bin_path, bin) {
             staged.finish(path, writer)?;
         }
         staged.finish(&self.output, main)?;
-        // Written: its memory goes to the report.
-        self.plan.prefix = Vec::new();
         let report = self
             .plan
             .report(&self.asset, &self.output, &self.options, rows);
         if let Some(path) = report_path {
-            staged.write(path, &OutputFile::json(path, &report).bytes)?;
+            staged.write_json(path, &report)?;
         }
         Ok((staged, report))
     }
@@ -225,8 +229,8 @@ pub fn resample_asset_into(
             output.display()
         )));
     }
-    let plan = Schedule::new(asset, &container, options)?;
-    let rows = stream(asset, &plan, options, main, bin)?;
+    let mut plan = Schedule::new(asset, &container, options)?;
+    let rows = stream(asset, &mut plan, options, main, bin)?;
     Ok(plan.report(asset, output, options, rows))
 }
 
@@ -248,17 +252,16 @@ struct Schedule {
     untouched: usize,
     /// The distinct time series the baked channels are sampled at.
     times: Vec<Vec<f32>>,
+    /// The output's layout; its document is let go once its text is written.
     layout: Layout,
-    /// The main file's bytes before the buffer.
-    prefix: Vec<u8>,
-    /// Its length (the prefix itself is let go once written).
+    /// The length of the main file before the buffer ([`Layout::prefix_len`]).
     prefix_len: usize,
     /// Under `--tolerance world=D`: the options the channels are baked by (each channel's
     /// own tolerance found), and the world-space error measured under them.
     world: Option<(Box<Options>, WorldReport)>,
     /// The input's animation bytes, read before the layout takes the document over.
     bytes_in: AnimationBytes,
-    /// The output's, read before its document is dropped for its text ([`Schedule::prefix`]).
+    /// The output's, read when it is laid out.
     bytes_out: AnimationBytes,
 }
 
@@ -271,18 +274,18 @@ struct AnimationBytes {
 }
 
 impl AnimationBytes {
-    fn of(json: &Value, baked: &[Planned]) -> AnimationBytes {
+    fn of(document: &impl crate::asset::sizes::Sizes, baked: &[Planned]) -> AnimationBytes {
         use crate::asset::sizes::{animation_bytes, channel_bytes};
         let channels = baked
             .iter()
             .map(|p| {
                 let (a, c) = (p.location.animation, p.location.channel);
-                ((a, c), channel_bytes(json, a, c))
+                ((a, c), channel_bytes(document, a, c))
             })
             .collect();
         AnimationBytes {
             channels,
-            animations: animation_bytes(json),
+            animations: animation_bytes(document),
         }
     }
 
@@ -410,7 +413,6 @@ impl Schedule {
             untouched,
             times,
             layout: Layout::default(),
-            prefix: Vec::new(),
             prefix_len: 0,
             world: None,
             bytes_in,
@@ -432,12 +434,9 @@ impl Schedule {
                 quantized: p.quantized,
             })
             .collect();
-        let mut layout = write::build(asset, document, &channels, &self.times, container)?;
-        self.prefix = layout.main_prefix(container)?;
-        self.prefix_len = self.prefix.len();
-        // Its text is all that is written of the document now: it goes.
-        let document = std::mem::take(&mut layout.json);
-        self.bytes_out = AnimationBytes::of(&document, &self.baked);
+        let layout = write::build(asset, document, &channels, &self.times, container)?;
+        self.prefix_len = layout.prefix_len();
+        self.bytes_out = AnimationBytes::of(&layout.written(), &self.baked);
         self.layout = layout;
         Ok(())
     }
@@ -614,15 +613,20 @@ fn in_order<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
 /// returns the report's rows, in document order.
 fn stream(
     asset: &Asset,
-    plan: &Schedule,
+    plan: &mut Schedule,
     options: &Options,
     main: &mut dyn Write,
     bin: Option<&mut dyn Write>,
 ) -> Result<Vec<ChannelReport>> {
+    plan.layout
+        .write_prefix(main)
+        .map_err(|e| Error::io(&asset.path, e))?;
+    // Its text is written: the document goes.
+    drop(std::mem::take(&mut plan.layout.json));
+    drop(std::mem::take(&mut plan.layout.additions));
+    let plan: &Schedule = plan;
     // Under `world=D` the channels are baked by the options their tolerances were found by.
     let options = plan.world.as_ref().map_or(options, |(inner, _)| inner);
-    main.write_all(&plan.prefix)
-        .map_err(|e| Error::io(&asset.path, e))?;
     let out: &mut dyn Write = match bin {
         Some(bin) => bin,
         None => main,
