@@ -23,6 +23,8 @@ modes=(
   "--paths all --method centripetal --ends clamped"
   "--paths translation,weights --method linear --du 0.2"
   "--paths all --method cm --ends paper --fps 60 --steps bake"
+  "--paths all --method source --tolerance --quantize"
+  "--paths all --tolerance world=1 --quantize"
 )
 
 # One run of one build: the exit status, stdout, stderr and every file written, in DIR.
@@ -30,7 +32,8 @@ one() {
   local bin=$1 dir=$2 input=$3 ext=$4
   shift 4
   mkdir -p "$dir"
-  (cd "$dir" && "$bin" resample "$input" -o "out.$ext" --report report.json --no-sync "$@" \
+  # A run that hangs counts as one that differs, not as the end of the check.
+  (cd "$dir" && timeout 300 "$bin" resample "$input" -o "out.$ext" --report report.json --no-sync "$@" \
     >stdout 2>stderr; echo $? >status)
   # The file name of the input appears in messages: the same for both builds.
 }
