@@ -35,14 +35,9 @@ pub(crate) struct NewAccessor {
 impl NewAccessor {
     /// Its bytes as a player reads them: count × components × component size.
     pub(crate) fn bytes(&self) -> u64 {
-        let components = match self.element {
-            "SCALAR" => 1,
-            "VEC2" => 2,
-            "VEC3" => 3,
-            _ => 4,
-        };
-        let size = if self.component_type == 5122 { 2 } else { 4 };
-        (self.count * components * size) as u64
+        let element = Some(self.element);
+        let component_type = Some(u64::from(self.component_type));
+        self.count as u64 * crate::asset::sizes::element_bytes(element, component_type)
     }
 }
 
@@ -310,8 +305,8 @@ mod tests {
             additions: &additions,
         };
         for pretty in [false, true] {
-            let ours = crate::asset::json::to_vec_exact(&written, pretty, 0, 0);
-            let theirs = crate::asset::json::to_vec_exact(&expected, pretty, 0, 0);
+            let ours = crate::asset::json::to_vec_exact(&written, pretty, 0);
+            let theirs = crate::asset::json::to_vec_exact(&expected, pretty, 0);
             assert_eq!(
                 String::from_utf8(ours).unwrap(),
                 String::from_utf8(theirs).unwrap()

@@ -45,17 +45,11 @@ pub(crate) fn text_len(value: &impl serde::Serialize, pretty: bool) -> usize {
     counted.0
 }
 
-/// `value` as JSON text (pretty-printed where `pretty`) after `room` zero bytes, in a vector
-/// allocated once for them and `tail` bytes more: a text of any size is never grown, which
-/// would copy it and, for a while, hold it twice over.
-pub(crate) fn to_vec_exact(
-    value: &impl serde::Serialize,
-    pretty: bool,
-    room: usize,
-    tail: usize,
-) -> Vec<u8> {
-    let mut text = Vec::with_capacity(room + text_len(value, pretty) + tail);
-    text.resize(room, 0);
+/// `value` as JSON text (pretty-printed where `pretty`), in a vector allocated once for it
+/// and `tail` bytes more: a text of any size is never grown, which would copy it and, for a
+/// while, hold it twice over.
+pub(crate) fn to_vec_exact(value: &impl serde::Serialize, pretty: bool, tail: usize) -> Vec<u8> {
+    let mut text = Vec::with_capacity(text_len(value, pretty) + tail);
     write_text(value, pretty, &mut text).expect("JSON values serialize");
     text
 }
@@ -192,13 +186,13 @@ mod tests {
             r#"{"x":null,"y":1}"#
         );
         for pretty in [false, true] {
-            let text = to_vec_exact(&value, pretty, 3, 5);
+            let text = to_vec_exact(&value, pretty, 5);
             let plain = match pretty {
                 false => serde_json::to_vec(&value).unwrap(),
                 true => serde_json::to_vec_pretty(&value).unwrap(),
             };
-            assert_eq!((&text[..3], &text[3..]), (&[0u8; 3][..], &plain[..]));
-            assert_eq!(text.capacity(), plain.len() + 8);
+            assert_eq!(text, plain);
+            assert_eq!(text.capacity(), plain.len() + 5);
         }
     }
 }

@@ -31,11 +31,21 @@ pub(crate) fn sampler_accessors(json: &Value, a: usize, s: usize) -> [Option<u64
     [sampler["input"].as_u64(), sampler["output"].as_u64()]
 }
 
-/// The bytes of accessor `index` of `json`: its count times its element's size (its
-/// components times the size of its component type), as a player reads it.
+/// The bytes of accessor `index` of `json`: its count times its element's size, as a
+/// player reads it.
 pub(crate) fn accessor_bytes(json: &Value, index: usize) -> u64 {
     let accessor = &json["accessors"][index];
-    let components = match accessor["type"].as_str() {
+    let element = element_bytes(
+        accessor["type"].as_str(),
+        accessor["componentType"].as_u64(),
+    );
+    accessor["count"].as_u64().unwrap_or(0) * element
+}
+
+/// The bytes of one element of an accessor of `element` type (`SCALAR`, `VEC3`, ...) and
+/// `component_type`: its components times the size of one (0 for what is neither).
+pub(crate) fn element_bytes(element: Option<&str>, component_type: Option<u64>) -> u64 {
+    let components = match element {
         Some("SCALAR") => 1,
         Some("VEC2") => 2,
         Some("VEC3") => 3,
@@ -44,13 +54,13 @@ pub(crate) fn accessor_bytes(json: &Value, index: usize) -> u64 {
         Some("MAT4") => 16,
         _ => 0,
     };
-    let size = match accessor["componentType"].as_u64() {
+    let size = match component_type {
         Some(5120 | 5121) => 1,
         Some(5122 | 5123) => 2,
         Some(5125 | 5126) => 4,
         _ => 0,
     };
-    accessor["count"].as_u64().unwrap_or(0) * components * size
+    components * size
 }
 
 /// The bytes of the accessors channel `c` of animation `a` reads (its sampler's input and

@@ -46,9 +46,8 @@ pub(crate) struct BakedChannel {
 }
 
 /// The container to write.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Container {
-    #[default]
     /// One `.glb` file; the buffer is its binary chunk.
     Glb,
     /// A `.gltf` file whose buffer is the sibling file `bin_uri`.
@@ -74,12 +73,13 @@ pub(crate) enum Piece {
 
 /// The new document, and where each piece of its one buffer goes: everything but the baked
 /// values, which [`Layout::write_bin`] asks for in order as it streams the buffer out.
-#[derive(Default)]
 pub(crate) struct Layout {
     /// The document, with a `null` in the place of each new sampler.
     pub json: Value,
     /// The length of its text ([`Layout::written`]).
     pub json_len: usize,
+    /// The length of the main file before the buffer ([`Layout::write_prefix`]).
+    pub prefix_len: usize,
     pub container: Container,
     /// The new samplers and accessors, written into the text in their places.
     pub additions: Additions,
@@ -87,6 +87,21 @@ pub(crate) struct Layout {
     pub pieces: Vec<(usize, Piece)>,
     /// The buffer's length, padded to 4.
     pub bin_len: usize,
+}
+
+impl Default for Layout {
+    /// No layout yet: an empty `.glb`.
+    fn default() -> Self {
+        Layout {
+            json: Value::Null,
+            json_len: 0,
+            prefix_len: 0,
+            container: Container::Glb,
+            additions: Additions::default(),
+            pieces: Vec::new(),
+            bin_len: 0,
+        }
+    }
 }
 
 impl Layout {
@@ -98,35 +113,35 @@ impl Layout {
         }
     }
 
-    /// The length of the main file before the buffer ([`Layout::write_prefix`]).
-    pub(crate) fn prefix_len(&self) -> usize {
+    /// Whether the JSON text is pretty-printed: in a `.gltf`, which people read.
+    fn pretty(&self) -> bool {
+        self.container != Container::Glb
+    }
+
+    /// The bytes before and after the JSON text in the main file: a `.glb`'s header and
+    /// JSON chunk's, then the chunk's padding and the binary chunk's header (the buffer
+    /// follows in the same file); a `.gltf`'s final newline (its buffer goes to the sibling
+    /// file). Fails for a `.glb` too large for the format.
+    fn frame(&self) -> Result<(Vec<u8>, Vec<u8>)> {
         match self.container {
             Container::Glb => {
-                let bin = if self.bin_len > 0 { 8 } else { 0 };
-                glb::HEADER_ROOM + self.json_len.next_multiple_of(4) + bin
+                let bin = (self.bin_len > 0).then_some(self.bin_len);
+                let (head, tail) = glb::frame(self.json_len, bin)?;
+                Ok((head.to_vec(), tail))
             }
-            Container::Gltf { .. } => self.json_len + 1,
+            Container::Gltf { .. } => Ok((Vec::new(), b"\n".to_vec())),
         }
     }
 
-    /// Writes the main file before the buffer into `out`: for `.glb` the header, the JSON
-    /// chunk and the binary chunk's header (the buffer follows in the same file); for
-    /// `.gltf` the whole JSON text (the buffer goes to the sibling file). The text is
-    /// written as it is made, never held whole.
+    /// Writes the main file before the buffer into `out` ([`Layout::frame`] around the JSON
+    /// text), the text written as it is made, never held whole.
     pub(crate) fn write_prefix(&self, out: &mut dyn Write) -> std::io::Result<()> {
-        let pretty = self.container != Container::Glb;
-        let (head, tail) = match self.container {
-            Container::Glb => {
-                let bin = (self.bin_len > 0).then_some(self.bin_len);
-                // Checked when laid out ([`build`]), for this length.
-                let (head, tail) = glb::frame(self.json_len, bin)
-                    .map_err(|e| std::io::Error::other(e.to_string()))?;
-                (head.to_vec(), tail)
-            }
-            Container::Gltf { .. } => (Vec::new(), b"\n".to_vec()),
-        };
+        // It was framed when laid out ([`build`]), for this length.
+        let (head, tail) = self
+            .frame()
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
         out.write_all(&head)?;
-        json::write_text(&self.written(), pretty, &mut *out)?;
+        json::write_text(&self.written(), self.pretty(), &mut *out)?;
         out.write_all(&tail)
     }
 
@@ -797,17 +812,16 @@ pub(crate) fn build(
     }
     let mut layout = Layout {
         json: root,
-        json_len: 0,
         container: container.clone(),
         additions,
         pieces: bin.pieces,
         bin_len,
+        ..Layout::default()
     };
-    layout.json_len = json::text_len(&layout.written(), *container != Container::Glb);
-    if *container == Container::Glb {
-        // A file too large for a GLB fails here, before anything is written.
-        glb::frame(layout.json_len, (bin_len > 0).then_some(bin_len))?;
-    }
+    layout.json_len = json::text_len(&layout.written(), layout.pretty());
+    // A file too large for a GLB fails here, before anything is written.
+    let (head, tail) = layout.frame()?;
+    layout.prefix_len = head.len() + layout.json_len + tail.len();
     Ok(layout)
 }
 

@@ -21,7 +21,7 @@ pub struct OutputFile {
 impl OutputFile {
     /// `value` as pretty-printed JSON with a final newline.
     pub fn json(path: &Path, value: &impl serde::Serialize) -> OutputFile {
-        let mut bytes = crate::asset::json::to_vec_exact(value, true, 0, 1);
+        let mut bytes = crate::asset::json::to_vec_exact(value, true, 1);
         bytes.push(b'\n');
         OutputFile {
             path: path.to_path_buf(),

@@ -68,7 +68,7 @@ impl Plan {
         // buffer goes to its own file, a `.glb`'s follows the prefix.
         let bin_len = self.plan.layout.bin_len as u64;
         let main_len = if self.bin_path.is_some() {
-            self.plan.prefix_len as u64
+            self.plan.layout.prefix_len as u64
         } else {
             self.plan.output_bytes()
         };
@@ -254,8 +254,6 @@ struct Schedule {
     times: Vec<Vec<f32>>,
     /// The output's layout; its document is let go once its text is written.
     layout: Layout,
-    /// The length of the main file before the buffer ([`Layout::prefix_len`]).
-    prefix_len: usize,
     /// Under `--tolerance world=D`: the options the channels are baked by (each channel's
     /// own tolerance found), and the world-space error measured under them.
     world: Option<(Box<Options>, WorldReport)>,
@@ -413,7 +411,6 @@ impl Schedule {
             untouched,
             times,
             layout: Layout::default(),
-            prefix_len: 0,
             world: None,
             bytes_in,
             bytes_out: AnimationBytes::default(),
@@ -435,14 +432,13 @@ impl Schedule {
             })
             .collect();
         let layout = write::build(asset, document, &channels, &self.times, container)?;
-        self.prefix_len = layout.prefix_len();
         self.bytes_out = AnimationBytes::of(&layout.written(), &self.baked);
         self.layout = layout;
         Ok(())
     }
 
     fn output_bytes(&self) -> u64 {
-        (self.prefix_len + self.layout.bin_len) as u64
+        (self.layout.prefix_len + self.layout.bin_len) as u64
     }
 
     fn report(
