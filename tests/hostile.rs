@@ -39,6 +39,28 @@ fn binary() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gltf-resample"))
 }
 
+/// Runs the binary with `args`, failing the test (and killing the run) if it has not ended
+/// within `limit`: a guard against a run that never ends, not a measure of speed.
+fn run_within(args: &[&str], limit: Duration) -> std::process::Output {
+    let child = binary()
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id() as i32;
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || send.send(child.wait_with_output().unwrap()));
+    match receive.recv_timeout(limit) {
+        Ok(output) => output,
+        Err(_) => {
+            // SAFETY: signals our own child, not yet reaped: its waiter is still blocked.
+            unsafe { libc::kill(pid, libc::SIGKILL) };
+            panic!("{args:?} still ran after {limit:?}");
+        }
+    }
+}
+
 /// A big animated asset (1 MiB or more, so that it is mapped, and slow enough to interrupt
 /// in a debug build), made by `tools/make_big_anim.py`.
 fn big_asset(dir: &Path, keys: u32) -> PathBuf {
@@ -421,10 +443,11 @@ fn batch_mode_does_not_follow_symlinked_folders() {
     symlink(".", tree.join("x")).unwrap();
     symlink("..", tree.join("y")).unwrap();
     let out = dir.join("out");
-    let start = Instant::now();
-    let o = run(&["resample", s(&tree), "-o", s(&out), "-q"]);
+    let o = run_within(
+        &["resample", s(&tree), "-o", s(&out), "-q"],
+        Duration::from_secs(60),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(start.elapsed() < Duration::from_secs(60));
     assert_eq!(listing(&out), ["box.bin", "box.gltf"]);
 }
 
@@ -718,26 +741,8 @@ fn a_node_cycle_cannot_hang_the_world_space_error() {
         ],
         vec!["diff", s(&input), s(&input), "--shell", "1"],
     ] {
-        let mut child = binary()
-            .args(&args)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        // A liveness guard, not a measure of speed: the run takes milliseconds.
-        let deadline = Instant::now() + Duration::from_secs(60);
-        let status = loop {
-            if let Some(status) = child.try_wait().unwrap() {
-                break Some(status);
-            }
-            if Instant::now() > deadline {
-                child.kill().unwrap();
-                child.wait().unwrap();
-                break None;
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        };
-        let status = status.unwrap_or_else(|| panic!("{args:?} still ran after 60 s"));
-        assert!(status.success(), "{args:?}: {status}");
+        // The run takes milliseconds.
+        let o = run_within(&args, Duration::from_secs(60));
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     }
 }
