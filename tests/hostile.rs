@@ -717,8 +717,9 @@ fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
 #[test]
 fn a_node_cycle_cannot_hang_the_world_space_error() {
     // The spec forbids cycles in the node tree; a file with one (the animated node its own
-    // grandparent) once hung `--tolerance world=D` and `diff --shell`, which walk up the
-    // tree. Its nodes now count as roots: both runs end, and promptly.
+    // grandparent, and the validator corpus's two node loops) once hung
+    // `--tolerance world=D`, which walks up the tree (`diff --shell` does too). Its nodes
+    // now count as roots: the runs end, and promptly.
     let dir = out_dir("hostile_node_cycle");
     let input = dir.join("cycle.gltf");
     one_channel_gltf(&input);
@@ -729,20 +730,29 @@ fn a_node_cycle_cannot_hang_the_world_space_error() {
             .unwrap()
             .push(serde_json::json!({"children": [0], "translation": [1.0, 0.0, 0.0]}));
     });
+    let corpus = testdata("validator-tests/base/data/node");
     let out = dir.join("o.glb");
-    for args in [
-        vec![
-            "resample",
-            s(&input),
-            "-o",
-            s(&out),
-            "--tolerance",
-            "world=0.01",
-        ],
-        vec!["diff", s(&input), s(&input), "--shell", "1"],
+    for input in [
+        input,
+        corpus.join("node_loop.gltf"),
+        corpus.join("node_loop_scene.gltf"),
     ] {
-        // The run takes milliseconds.
-        let o = run_within(&args, Duration::from_secs(60));
-        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        for args in [
+            vec![
+                "resample",
+                s(&input),
+                "-o",
+                s(&out),
+                "--paths",
+                "all",
+                "--tolerance",
+                "world=0.01",
+            ],
+            vec!["diff", s(&input), s(&input), "--shell", "1"],
+        ] {
+            // The run takes milliseconds.
+            let o = run_within(&args, Duration::from_secs(60));
+            assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        }
     }
 }
