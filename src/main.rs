@@ -501,8 +501,8 @@ fn warn(report: &gltf_resample::Report, file: Option<&std::path::Path>) {
     warn_over_tolerance(report, &file);
 }
 
-/// One `warning:` line where the rule's grid kept a channel from meeting its tolerance:
-/// the keys could only lie on the grid.
+/// One `warning:` line where a channel missed its tolerance: the rule's grid kept its keys
+/// from lying where they must, or the tolerance is finer than its f32 values resolve.
 fn warn_over_tolerance(report: &gltf_resample::Report, file: &str) {
     let over: Vec<&gltf_resample::ChannelReport> = report
         .channels
@@ -516,7 +516,8 @@ fn warn_over_tolerance(report: &gltf_resample::Report, file: &str) {
         eprintln!(
             "warning: {file}{} channels exceed --tolerance (the largest error {:.3e} {} against \
              {:.3e}): on a grid too coarse for it, --keep-keys, or no --du or --fps, lets \
-             keys fall where they must",
+             keys fall where they must; no keys hold a tolerance finer than f32 rounds the \
+             values",
             over.len(),
             worst.baking_error.max,
             worst.units,

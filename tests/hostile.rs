@@ -39,28 +39,6 @@ fn binary() -> Command {
     Command::new(env!("CARGO_BIN_EXE_gltf-resample"))
 }
 
-/// Runs the binary with `args`, failing the test (and killing the run) if it has not ended
-/// within `limit`: a guard against a run that never ends, not a measure of speed.
-fn run_within(args: &[&str], limit: Duration) -> std::process::Output {
-    let child = binary()
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let pid = child.id() as i32;
-    let (send, receive) = std::sync::mpsc::channel();
-    std::thread::spawn(move || send.send(child.wait_with_output().unwrap()));
-    match receive.recv_timeout(limit) {
-        Ok(output) => output,
-        Err(_) => {
-            // SAFETY: signals our own child, not yet reaped: its waiter is still blocked.
-            unsafe { libc::kill(pid, libc::SIGKILL) };
-            panic!("{args:?} still ran after {limit:?}");
-        }
-    }
-}
-
 /// A big animated asset (1 MiB or more, so that it is mapped, and slow enough to interrupt
 /// in a debug build), made by `tools/make_big_anim.py`.
 fn big_asset(dir: &Path, keys: u32) -> PathBuf {

@@ -272,3 +272,114 @@ fn hard_curves_keep_their_keys_where_they_need_them() {
         );
     }
 }
+
+#[test]
+fn a_tolerance_below_16_bit_rounding_keeps_floats_and_holds() {
+    // 16-bit rounding alone turns a rotation by up to 0.0035°: at 0.001° no 16-bit keys
+    // can hold, and choosing them once halved every gap for ever (minutes, gigabytes).
+    // The rotations stay floats and meet the tolerance, the curve's keys anywhere.
+    let dir = out_dir("tolerance_below_rounding");
+    let out = dir.join("fox.glb");
+    let report_path = dir.join("fox.json");
+    let o = run_within(
+        &[
+            "resample",
+            s(&testdata("Fox.glb")),
+            "-o",
+            s(&out),
+            "--paths",
+            "all",
+            "--method",
+            "cm",
+            "--tolerance",
+            "rotation=0.001",
+            "--quantize",
+            "--report",
+            s(&report_path),
+            "-q",
+        ],
+        std::time::Duration::from_secs(120),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o),
+        "",
+        "every channel within its tolerance, no warning"
+    );
+    validate(&[&out]);
+    let report = report(&report_path);
+    assert_within_tolerances(&report, "Fox at 0.001°");
+    let doc = gltf_json(&out);
+    for sampler in doc["animations"][0]["samplers"].as_array().unwrap() {
+        let accessor = &doc["accessors"][sampler["output"].as_u64().unwrap() as usize];
+        assert_eq!(accessor["componentType"], 5126, "floats: {accessor}");
+    }
+    // At 0.1° they are 16-bit.
+    let loose = dir.join("loose.glb");
+    compact_bake(
+        &testdata("Fox.glb"),
+        &loose,
+        "rotation=0.1",
+        &["--quantize"],
+    );
+    let doc = gltf_json(&loose);
+    let rotation = doc["animations"][0]["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["target"]["path"] == "rotation")
+        .unwrap();
+    let sampler = &doc["animations"][0]["samplers"][rotation["sampler"].as_u64().unwrap() as usize];
+    assert_eq!(
+        doc["accessors"][sampler["output"].as_u64().unwrap() as usize]["componentType"],
+        5122
+    );
+}
+
+#[test]
+fn a_tolerance_finer_than_f32_ends_with_a_warning() {
+    // Positions near 10 000 are f32 values 0.001 apart: 1e-9 cannot be met by any keys.
+    // The run ends with the keys as near as f32 allows (not 4096 between every two, as
+    // halving chased the rounding before) and says so.
+    let dir = out_dir("tolerance_below_f32");
+    let input = dir.join("far.gltf");
+    let times: Vec<f32> = (0..200).map(|k| k as f32 / 30.0).collect();
+    let values: Vec<f32> = times
+        .iter()
+        .flat_map(|&t| [1e4 + (t * 3.0).sin(), 1e4 + (t * 2.0).cos(), 1e4])
+        .collect();
+    synthetic_gltf(&input, &[(times.clone(), values, "LINEAR")]);
+    let out = dir.join("far-out.glb");
+    let report_path = dir.join("far.json");
+    let o = run_within(
+        &[
+            "resample",
+            s(&input),
+            "-o",
+            s(&out),
+            "--method",
+            "cm",
+            "--tolerance",
+            "translation=1e-9",
+            "--report",
+            s(&report_path),
+            "-q",
+        ],
+        std::time::Duration::from_secs(60),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).starts_with("warning: ") && stderr(&o).contains("exceed --tolerance"),
+        "{}",
+        stderr(&o)
+    );
+    validate(&[&out]);
+    let row = &report(&report_path)["channels"][0];
+    let (keys, error) = (
+        row["keys_out"].as_u64().unwrap(),
+        row["baking_error"]["max"].as_f64().unwrap(),
+    );
+    assert!(keys <= 16 * times.len() as u64, "{keys} keys");
+    // Within a few of f32's steps there (2^-10 near 10 000).
+    assert!(error < 4.0 * 2f64.powi(-10), "{error}");
+}

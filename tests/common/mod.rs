@@ -29,6 +29,28 @@ pub(crate) fn run(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Runs the binary with `args`, failing the test (and killing the run) if it has not ended
+/// within `limit`: a guard against a run that never ends, not a measure of speed.
+pub(crate) fn run_within(args: &[&str], limit: std::time::Duration) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_gltf-resample"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id() as i32;
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || send.send(child.wait_with_output().unwrap()));
+    match receive.recv_timeout(limit) {
+        Ok(output) => output,
+        Err(_) => {
+            // SAFETY: signals our own child, not yet reaped: its waiter is still blocked.
+            unsafe { libc::kill(pid, libc::SIGKILL) };
+            panic!("{args:?} still ran after {limit:?}");
+        }
+    }
+}
+
 /// A path as an argument.
 pub(crate) fn s(p: &Path) -> &str {
     p.to_str().unwrap()

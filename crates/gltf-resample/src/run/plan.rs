@@ -739,16 +739,30 @@ impl Outcome {
 /// Whether the values of `channel` are written as normalized 16-bit integers, under
 /// `--quantize`: rotations (their components lie in [-1, 1]), and morph weights whose keys
 /// all lie in [-1, 1] (a curve that overshoots between them is clamped there, which the
-/// baking error measures).
+/// baking error measures). Not a channel whose tolerance is under twice the most rounding
+/// moves a value ([`ROUNDING_DEGREES`], [`ROUNDING_WEIGHT`]): the rounding would leave too
+/// little of it to the curve, and more keys would be needed than the integers save.
 fn quantizes(options: &Options, channel: &CheckedChannel) -> bool {
     use track::TargetPath::{Rotation, Weights};
+    let roomy = |rounding: f64| {
+        options
+            .tolerance_of(&channel.location)
+            .is_none_or(|t| t >= 2.0 * rounding)
+    };
     options.quantize
         && match channel.location.path {
-            Rotation => true,
-            Weights => channel.within_unit,
+            Rotation => roomy(ROUNDING_DEGREES),
+            Weights => channel.within_unit && roomy(ROUNDING_WEIGHT),
             _ => false,
         }
 }
+
+/// The most [`quantize`] turns a unit quaternion, in degrees: each component moves by at
+/// most half a step, 0.5/32767, so the quaternion by e ≤ 1/32767, and the angle
+/// `2·atan2(|q∧r|, |q·r|)` by at most 2·atan(e / (1 - e)) = 0.003497°, plus f32 rounding.
+const ROUNDING_DEGREES: f64 = 0.0035;
+/// The most [`quantize`] moves a weight: half a step, 0.5/32767, plus f32 rounding.
+const ROUNDING_WEIGHT: f64 = 1.53e-5;
 
 /// `values` rounded as [`write::write_i16s`] writes them: what a player reads back.
 fn quantize(values: &mut [f32]) {
@@ -785,15 +799,41 @@ fn chosen_times(
         };
         let mut probed = probed_at(&candidates);
         let margin = margin(curve, path);
-        if options.keys_anywhere {
-            // Every gap too long for the tolerance halved, at most 12 times (4096 pieces).
+        // Keys anywhere: every gap too long for `share` of the tolerance halved, at most 12
+        // times (4096 pieces). Not one whose ends' written values are themselves off the
+        // curve (by f32 or 16-bit rounding) by half the tolerance or more: halving it
+        // cannot take the playback any nearer than they are, so it is held to the
+        // tolerance plus their rounding.
+        let rounding = |times: &[f32], values: &[f32], k: usize| {
+            let mut exact = vec![0.0; track.dim];
+            curve.eval(f64::from(times[k]), &mut exact);
+            let written: Vec<f64> = values[k * track.dim..(k + 1) * track.dim]
+                .iter()
+                .map(|&v| f64::from(v))
+                .collect();
+            measure::difference(path, &written, &exact)
+        };
+        let refine = |candidates: &mut Vec<f32>,
+                      values: &mut Vec<f32>,
+                      probed: &mut (Vec<f64>, Vec<f64>),
+                      share: f64| {
             for _ in 0..12 {
-                let checked =
-                    Candidates::new(path, track.dim, &candidates, &values, &probed, margin);
+                let checked = Candidates::new(path, track.dim, candidates, values, probed, share);
+                let fits = |k: usize| {
+                    checked.piece_fits(k, k + 1, tolerance) || {
+                        let off = rounding(candidates, values, k).max(rounding(
+                            candidates,
+                            values,
+                            k + 1,
+                        ));
+                        off >= 0.5 * share * tolerance
+                            && checked.piece_fits(k, k + 1, tolerance + off / share)
+                    }
+                };
                 let mut finer = Vec::with_capacity(candidates.len());
                 for k in 0..candidates.len() - 1 {
                     finer.push(candidates[k]);
-                    if !checked.piece_fits(k, k + 1, tolerance) {
+                    if !fits(k) {
                         let mid = (f64::from(candidates[k]) + f64::from(candidates[k + 1])) / 2.0;
                         let mid = mid as f32;
                         if mid > candidates[k] && mid < candidates[k + 1] {
@@ -803,28 +843,32 @@ fn chosen_times(
                 }
                 finer.push(candidates[candidates.len() - 1]);
                 if finer.len() == candidates.len() {
-                    break;
+                    return;
                 }
-                candidates = finer;
-                values = values_at(&candidates, given);
-                probed = probed_at(&candidates);
+                *candidates = finer;
+                *values = values_at(candidates, given);
+                *probed = probed_at(candidates);
             }
-        }
-        // The original keys among the candidates: kept with `--keep-keys`, and, where no
-        // probes are needed, the points that bound every piece's error
-        // (`Candidates::with_corners`).
-        let keys = keys_among(&candidates, &track.times);
-        let mut required = vec![false; candidates.len()];
-        if options.keeps_every_key() {
-            for &k in &keys {
-                required[k] = true;
-            }
-        }
+        };
         // The keys chosen are measured as the report measures them; where the checks (at
         // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
-        // they are chosen again with less of it to use.
+        // they are chosen again with less of it to use (of candidates refined for it, where
+        // keys may lie anywhere).
         let mut share = margin;
         for attempt in 1.. {
+            if options.keys_anywhere {
+                refine(&mut candidates, &mut values, &mut probed, share);
+            }
+            // The original keys among the candidates: kept with `--keep-keys`, and, where no
+            // probes are needed, the points that bound every piece's error
+            // (`Candidates::with_corners`).
+            let keys = keys_among(&candidates, &track.times);
+            let mut required = vec![false; candidates.len()];
+            if options.keeps_every_key() {
+                for &k in &keys {
+                    required[k] = true;
+                }
+            }
             let mut checked =
                 Candidates::new(path, track.dim, &candidates, &values, &probed, share);
             if !needs_probes {
