@@ -784,8 +784,15 @@ fn chosen_times(
     let path = track.location.path;
     let quantized = quantizes(options, channel);
     with_curve(&track, options, |curve, _| {
-        let values_at =
-            |times: &[f32], rule: Rule| written_values(curve, &track, times, rule, quantized);
+        let values_at = |times: &[f32], rule: Rule| {
+            let plain = written_values(curve, &track, times, rule, false);
+            let rounded = quantized.then(|| {
+                let mut rounded = plain.clone();
+                quantize(&mut rounded);
+                rounded
+            });
+            CandidateValues { plain, rounded }
+        };
         let mut candidates = bake::sample_times(&track.times, options.rule);
         // (By the frame-rate walk over the times as given, as the keys will be baked: the
         // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
@@ -804,21 +811,21 @@ fn chosen_times(
         // curve (by f32 or 16-bit rounding) by half the tolerance or more: halving it
         // cannot take the playback any nearer than they are, so it is held to the
         // tolerance plus their rounding.
-        let rounding = |times: &[f32], values: &[f32], k: usize| {
+        let rounding = |times: &[f32], values: &CandidateValues, k: usize| {
             let mut exact = vec![0.0; track.dim];
             curve.eval(f64::from(times[k]), &mut exact);
-            let written: Vec<f64> = values[k * track.dim..(k + 1) * track.dim]
+            let written: Vec<f64> = values.written()[k * track.dim..(k + 1) * track.dim]
                 .iter()
                 .map(|&v| f64::from(v))
                 .collect();
             measure::difference(path, &written, &exact)
         };
         let refine = |candidates: &mut Vec<f32>,
-                      values: &mut Vec<f32>,
+                      values: &mut CandidateValues,
                       probed: &mut (Vec<f64>, Vec<f64>),
                       share: f64| {
             for _ in 0..12 {
-                let checked = Candidates::new(path, track.dim, candidates, values, probed, share);
+                let checked = values.check(path, track.dim, candidates, probed, share);
                 let fits = |k: usize| {
                     checked.piece_fits(k, k + 1, tolerance) || {
                         let off = rounding(candidates, values, k).max(rounding(
@@ -869,8 +876,7 @@ fn chosen_times(
                     required[k] = true;
                 }
             }
-            let mut checked =
-                Candidates::new(path, track.dim, &candidates, &values, &probed, share);
+            let mut checked = values.check(path, track.dim, &candidates, &probed, share);
             if !needs_probes {
                 checked = checked.with_corners(&keys);
             }
@@ -885,6 +891,38 @@ fn chosen_times(
         }
         unreachable!("the last try returns")
     })
+}
+
+/// The curve's values at a channel's candidates, as [`chosen_times`] checks them: `plain`
+/// as f32 values are written, and, where the channel is quantized, `rounded` to 16 bits.
+struct CandidateValues {
+    plain: Vec<f32>,
+    rounded: Option<Vec<f32>>,
+}
+
+impl CandidateValues {
+    /// The values as written: the ends of every piece.
+    fn written(&self) -> &[f32] {
+        self.rounded.as_deref().unwrap_or(&self.plain)
+    }
+
+    /// The candidates at `times` with these values and `probed`, each piece held to
+    /// `share` of the tolerance: its ends as written, the points it passes over as the
+    /// curve's.
+    fn check<'a>(
+        &'a self,
+        path: track::TargetPath,
+        dim: usize,
+        times: &'a [f32],
+        probed: &'a (Vec<f64>, Vec<f64>),
+        share: f64,
+    ) -> Candidates<'a> {
+        let checked = Candidates::new(path, dim, times, self.written(), probed, share);
+        match self.rounded {
+            Some(_) => checked.with_reference(&self.plain),
+            None => checked,
+        }
+    }
 }
 
 /// How many times [`chosen_times`] chooses a channel's keys at most, until the measure

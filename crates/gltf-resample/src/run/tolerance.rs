@@ -183,8 +183,14 @@ pub(crate) struct Candidates<'a> {
     pub path: TargetPath,
     pub dim: usize,
     pub times: &'a [f32],
-    /// `dim` values a candidate: the curve's, as they will be written.
+    /// `dim` values a candidate: the curve's, as they will be written (the ends of a
+    /// piece).
     pub values: &'a [f32],
+    /// Where set, the curve's own values at the candidates, that a piece's playback is
+    /// held to inside it, where `values` are rounded further (to 16 bits): the rounding of
+    /// a point the piece passes over is not the playback's error.
+    /// ([`Candidates::with_reference`]; else `values` are both.)
+    pub reference: Option<&'a [f32]>,
     /// [`probes`] of the curve; none where the candidates' own points bound the error
     /// ([`probes_needed`]).
     pub probe_times: &'a [f64],
@@ -215,7 +221,17 @@ impl<'a> Candidates<'a> {
             probe_times: &probes.0,
             probe_values: &probes.1,
             margin,
+            reference: None,
             corners: None,
+        }
+    }
+
+    /// These candidates with the playback inside a piece held to `reference`, the curve's
+    /// values at the candidates before `values` were rounded to 16 bits.
+    pub(crate) fn with_reference(self, reference: &'a [f32]) -> Self {
+        Candidates {
+            reference: Some(reference),
+            ..self
         }
     }
 
@@ -267,10 +283,12 @@ impl<'a> Candidates<'a> {
         let part = |values: &[f64], k: usize| -> [f64; D] {
             std::array::from_fn(|c| values[k * dim + first + c])
         };
-        let at = |k: usize| -> [f64; D] {
-            std::array::from_fn(|c| f64::from(self.values[k * dim + first + c]))
+        let value = |values: &[f32], k: usize| -> [f64; D] {
+            std::array::from_fn(|c| f64::from(values[k * dim + first + c]))
         };
-        let (a, b) = (at(i), at(j));
+        let reference = self.reference.unwrap_or(self.values);
+        let at = |k: usize| value(reference, k);
+        let (a, b) = (value(self.values, i), value(self.values, j));
         let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
         // `slerp` is this arc's `eval`: the arc found once for the piece.
         let arc = (self.path == TargetPath::Rotation).then(|| SlerpArc::between(&a, &b));
@@ -551,6 +569,7 @@ mod tests {
             probe_times: &probe_times,
             probe_values: &probe_values,
             margin: margin(&curve, TargetPath::Weights),
+            reference: None,
             corners: None,
         };
         let kept = choose_keys(&candidates, &vec![false; n], tolerance);
@@ -585,6 +604,22 @@ mod tests {
         required[777] = true;
         let kept = choose_keys(&candidates, &required, tolerance);
         assert!(kept.contains(&777));
+    }
+
+    #[test]
+    fn a_piece_is_held_to_the_curve_not_to_the_rounding_of_points_it_passes() {
+        // A straight curve through three candidates, the middle one's written value rounded
+        // 0.01 off it: the piece over it plays the curve exactly, and fits within 0.005
+        // when held to the curve's value there, not when held to the rounded one.
+        let times = [0.0, 1.0, 2.0];
+        let (rounded, plain) = ([0.0, 0.51, 1.0], [0.0, 0.5, 1.0]);
+        let none = (Vec::new(), Vec::new());
+        let rounded_only = Candidates::new(TargetPath::Weights, 1, &times, &rounded, &none, 1.0);
+        assert!(!rounded_only.piece_fits(0, 2, 0.005));
+        let held_to_the_curve =
+            Candidates::new(TargetPath::Weights, 1, &times, &rounded, &none, 1.0)
+                .with_reference(&plain);
+        assert!(held_to_the_curve.piece_fits(0, 2, 0.005));
     }
 
     #[test]
