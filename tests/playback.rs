@@ -86,11 +86,14 @@ fn compact_and_quantized_bakes_play_in_three_js_within_their_tolerance() {
     // `--tolerance` keys, rotations as normalized 16-bit integers: three.js decodes them
     // and plays the output within the reported baking error, which the tolerance bounds.
     let dir = out_dir("playback_compact");
+    // BoxAnimated turns half a turn between two keys whose dot is -4.5e-11: rounded to
+    // 16 bits without care, the dot became 0 and slerp went the other way round (180° off).
     for asset in [
         "Fox.glb",
         "cubic_jitter.glb",
         "linear_jitter.glb",
         "MorphStressTest.gltf",
+        "BoxAnimated.gltf",
     ] {
         let stem = asset.split('.').next().unwrap();
         let output = dir.join(format!("{stem}-compact.glb"));

@@ -764,10 +764,47 @@ const ROUNDING_DEGREES: f64 = 0.0035;
 /// The most [`quantize`] moves a weight: half a step, 0.5/32767, plus f32 rounding.
 const ROUNDING_WEIGHT: f64 = 1.53e-5;
 
-/// `values` rounded as [`write::write_i16s`] writes them: what a player reads back.
-fn quantize(values: &mut [f32]) {
-    for v in values {
-        *v = write::from_i16(write::to_i16(*v));
+/// `values` (of `path`, `dim` components each) rounded as [`write::write_i16s`] writes
+/// them: what a player reads back. Rotations keep the sign of each two consecutive keys'
+/// dot product, by which slerp chooses the way round (glTF 2.0, Appendix C): a half turn
+/// whose dot is -5e-11 goes the other way at 0 after rounding. Where it would flip, the
+/// component of the later key that is the earlier key's largest moves a step at a time
+/// towards the right sign (beyond the nearest code, so by more than [`ROUNDING_DEGREES`]
+/// in such a rare key: the baking error measures it).
+fn quantize(values: &mut [f32], dim: usize, path: track::TargetPath) {
+    let round = |v: f32| write::from_i16(write::to_i16(v));
+    if path != track::TargetPath::Rotation || dim != 4 {
+        for v in values {
+            *v = round(*v);
+        }
+        return;
+    }
+    let dot = |a: &[f32], b: &[f32]| -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| f64::from(*x) * f64::from(*y))
+            .sum()
+    };
+    let mut previous: Option<([f32; 4], [f32; 4])> = None;
+    for key in values.chunks_exact_mut(4) {
+        let plain: [f32; 4] = [key[0], key[1], key[2], key[3]];
+        let mut rounded = plain.map(round);
+        if let Some((plain_before, rounded_before)) = previous {
+            let behind = dot(&plain_before, &plain) < 0.0;
+            let c = (0..4)
+                .max_by(|&a, &b| rounded_before[a].abs().total_cmp(&rounded_before[b].abs()))
+                .expect("four components");
+            let step = if behind { -1 } else { 1 } * if rounded_before[c] < 0.0 { -1 } else { 1 };
+            for _ in 0..8 {
+                if (dot(&rounded_before, &rounded) < 0.0) == behind {
+                    break;
+                }
+                let code = i32::from(write::to_i16(rounded[c])) + step;
+                rounded[c] = write::from_i16(code.clamp(-32767, 32767) as i16);
+            }
+        }
+        key.copy_from_slice(&rounded);
+        previous = Some((plain, rounded));
     }
 }
 
@@ -788,7 +825,7 @@ fn chosen_times(
             let plain = written_values(curve, &track, times, rule, false);
             let rounded = quantized.then(|| {
                 let mut rounded = plain.clone();
-                quantize(&mut rounded);
+                quantize(&mut rounded, track.dim, path);
                 rounded
             });
             CandidateValues { plain, rounded }
@@ -859,11 +896,16 @@ fn chosen_times(
         };
         // The keys chosen are measured as the report measures them; where the checks (at
         // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
-        // they are chosen again with less of it to use (of candidates refined for it, where
-        // keys may lie anywhere).
+        // they are chosen again with less of it to use. Where keys may lie anywhere and
+        // that was not enough, the candidates are then refined for the smaller share too
+        // (which adds probes, and keys), for as many tries again.
         let mut share = margin;
+        let last = match options.keys_anywhere {
+            true => 2 * GUARD_TRIES,
+            false => GUARD_TRIES,
+        };
         for attempt in 1.. {
-            if options.keys_anywhere {
+            if options.keys_anywhere && (attempt == 1 || attempt > GUARD_TRIES) {
                 refine(&mut candidates, &mut values, &mut probed, share);
             }
             // The original keys among the candidates: kept with `--keep-keys`, and, where no
@@ -883,7 +925,7 @@ fn chosen_times(
             let kept = choose_keys(&checked, &required, tolerance);
             let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
             let error = measured_max(curve, &track, &chosen, quantized);
-            if attempt == GUARD_TRIES || error <= tolerance {
+            if attempt == last || error <= tolerance {
                 return Ok(chosen);
             }
             // As much less as the error was over, and a little more.
@@ -927,7 +969,8 @@ impl CandidateValues {
 
 /// How many times [`chosen_times`] chooses a channel's keys at most, until the measure
 /// finds them within the tolerance, each time with the share of the tolerance before
-/// shrunk by the error's overshoot and by [`GUARD_SHRINK`] (the last choice stands either
+/// shrunk by the error's overshoot and by [`GUARD_SHRINK`] (twice as many where keys lie
+/// anywhere, the candidates refined in the second half; the last choice stands either
 /// way: a grid too coarse for the tolerance is warned of).
 const GUARD_TRIES: usize = 4;
 const GUARD_SHRINK: f64 = 0.99;
@@ -972,7 +1015,7 @@ fn written_values(
     let mut values = vec![0.0; times.len() * track.dim];
     bake::bake_values(curve, rule, &track.values, times, &mut values);
     if quantized {
-        quantize(&mut values);
+        quantize(&mut values, track.dim, track.location.path);
     }
     values
 }
@@ -1251,7 +1294,7 @@ fn bake_channel(
         debug_assert_eq!(samples.times, times);
         if planned.quantized {
             // Measured against the values as a player reads them back.
-            quantize(&mut samples.values);
+            quantize(&mut samples.values, track.dim, track.location.path);
         }
         let curve = Curve::new(input.keys, Shape::Step);
         let name = SourceInterpolation.name();
@@ -1284,7 +1327,7 @@ fn bake_channel(
         let baking_error = if planned.quantized {
             // Measured against the values as a player reads them back.
             crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
-            quantize(&mut values);
+            quantize(&mut values, track.dim, path);
             let samples = SampleView {
                 times,
                 values: &values,
