@@ -275,9 +275,9 @@ fn hard_curves_keep_their_keys_where_they_need_them() {
 
 #[test]
 fn a_tolerance_below_16_bit_rounding_keeps_floats_and_holds() {
-    // 16-bit rounding alone turns a rotation by up to 0.0035°: at 0.001° no 16-bit keys
-    // can hold, and choosing them once halved every gap for ever (minutes, gigabytes).
-    // The rotations stay floats and meet the tolerance, the curve's keys anywhere.
+    // 16-bit rounding turns a rotation by up to 0.0035°: at 0.001° most 16-bit keys
+    // cannot hold, and choosing them once halved every gap for ever (minutes, gigabytes).
+    // Most rotations stay floats, and all meet the tolerance, the curve's keys anywhere.
     let dir = out_dir("tolerance_below_rounding");
     let out = dir.join("fox.glb");
     let report_path = dir.join("fox.json");
@@ -309,11 +309,21 @@ fn a_tolerance_below_16_bit_rounding_keeps_floats_and_holds() {
     validate(&[&out]);
     let report = report(&report_path);
     assert_within_tolerances(&report, "Fox at 0.001°");
+    // Floats where the rounding cannot hold it (16 bits only where a channel's values
+    // round within it: a still pose of round numbers).
     let doc = gltf_json(&out);
-    for sampler in doc["animations"][0]["samplers"].as_array().unwrap() {
-        let accessor = &doc["accessors"][sampler["output"].as_u64().unwrap() as usize];
-        assert_eq!(accessor["componentType"], 5126, "floats: {accessor}");
-    }
+    let types: Vec<u64> = doc["animations"][0]["samplers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            doc["accessors"][s["output"].as_u64().unwrap() as usize]["componentType"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
+    let floats = types.iter().filter(|&&t| t == 5126).count();
+    assert!(floats * 4 > types.len() * 3, "{types:?}");
     // At 0.1° they are 16-bit.
     let loose = dir.join("loose.glb");
     compact_bake(
@@ -382,4 +392,33 @@ fn a_tolerance_finer_than_f32_ends_with_a_warning() {
     assert!(keys <= 16 * times.len() as u64, "{keys} keys");
     // Within a few of f32's steps there (2^-10 near 10 000).
     assert!(error < 4.0 * 2f64.powi(-10), "{error}");
+}
+
+#[test]
+fn a_weight_curve_beyond_one_is_not_clamped_past_its_tolerance() {
+    // MorphStressTest's weights lie in [0, 1]; the centripetal curve through them
+    // overshoots 1 by more than the tolerance, 0.001, where 16 bits clamp it to 1 (that
+    // channel was 1.0135e-3 off). Where 16 bits cannot meet the tolerance, floats do.
+    let dir = out_dir("tolerance_overshoot");
+    let out = dir.join("morph.glb");
+    let report_path = dir.join("morph.json");
+    let o = run(&[
+        "resample",
+        s(&testdata("MorphStressTest.gltf")),
+        "-o",
+        s(&out),
+        "--paths",
+        "all",
+        "--method",
+        "centripetal",
+        "--tolerance",
+        "--quantize",
+        "--report",
+        s(&report_path),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "no channel over its tolerance");
+    validate(&[&out]);
+    assert_within_tolerances(&report(&report_path), "MorphStressTest, centripetal");
 }

@@ -364,7 +364,7 @@ impl Schedule {
             .enumerate()
             .map(|(i, p)| *first_of.entry(key_of(i, p)).or_insert(i))
             .collect();
-        let computed: Vec<Option<Vec<f32>>> = in_order(
+        let chosen: Vec<Option<ChosenKeys>> = in_order(
             prepared
                 .par_iter()
                 .enumerate()
@@ -375,9 +375,21 @@ impl Schedule {
                 })
                 .collect(),
         )?;
-        let mut computed = computed;
+        // Whether each channel is written in 16 bits (one that shares a series has no
+        // tolerance: its path decides).
+        let quantized: Vec<bool> = chosen
+            .iter()
+            .zip(&prepared)
+            .map(|(c, p)| match (c, p) {
+                (Some(c), _) => c.quantized,
+                (None, Outcome::Ready(channel)) => quantizes(options, channel),
+                (None, _) => false,
+            })
+            .collect();
+        let mut computed: Vec<Option<Vec<f32>>> =
+            chosen.into_iter().map(|c| c.map(|c| c.times)).collect();
         if options.tolerance.is_some() {
-            share_chosen_times(asset, &prepared, &mut computed, options)?;
+            share_chosen_times(asset, &prepared, &mut computed, &quantized, options)?;
         }
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
         let mut times: Vec<Vec<f32>> = Vec::new();
@@ -397,7 +409,7 @@ impl Schedule {
                     baked.push(Planned {
                         keys: channel.keys,
                         dim: channel.dim,
-                        quantized: quantizes(options, &channel),
+                        quantized: quantized[i],
                         location: channel.location,
                         times: index,
                     });
@@ -710,18 +722,21 @@ impl Outcome {
         }
     }
 
-    /// The times baking this channel will write.
-    fn sample_times(&self, asset: &Asset, options: &Options) -> Result<Vec<f32>> {
+    /// The times baking this channel will write, and whether in 16 bits.
+    fn sample_times(&self, asset: &Asset, options: &Options) -> Result<ChosenKeys> {
         let rule = options.rule;
         let Outcome::Ready(channel) = self else {
-            return Ok(Vec::new());
+            return Ok(ChosenKeys {
+                times: Vec::new(),
+                quantized: false,
+            });
         };
         if let Some(tolerance) = options.tolerance_of(&channel.location) {
             if channel.interpolation != Interpolation::Step {
                 return chosen_times(asset, channel, options, tolerance);
             }
         }
-        Ok(match (&channel.track, rule) {
+        let times = match (&channel.track, rule) {
             (Some(track), _) if track.interpolation == Interpolation::Step => {
                 bake::bake_step(&Input::from_track(track, Ends::Paper).keys).times
             }
@@ -732,29 +747,46 @@ impl Outcome {
                     .expect("planning keeps the key times under ΔU");
                 bake::sample_times(&track.times, rule)
             }
+        };
+        Ok(ChosenKeys {
+            times,
+            quantized: quantizes(options, channel),
         })
     }
 }
 
-/// Whether the values of `channel` are written as normalized 16-bit integers, under
+/// Whether the values of `channel` may be written as normalized 16-bit integers, under
 /// `--quantize`: rotations (their components lie in [-1, 1]), and morph weights whose keys
 /// all lie in [-1, 1] (a curve that overshoots between them is clamped there, which the
-/// baking error measures). Not a channel whose tolerance is under twice the most rounding
-/// moves a value ([`ROUNDING_DEGREES`], [`ROUNDING_WEIGHT`]): the rounding would leave too
-/// little of it to the curve, and more keys would be needed than the integers save.
-fn quantizes(options: &Options, channel: &CheckedChannel) -> bool {
+/// baking error measures).
+fn quantizable(options: &Options, channel: &CheckedChannel) -> bool {
     use track::TargetPath::{Rotation, Weights};
-    let roomy = |rounding: f64| {
-        options
-            .tolerance_of(&channel.location)
-            .is_none_or(|t| t >= 2.0 * rounding)
-    };
     options.quantize
         && match channel.location.path {
-            Rotation => roomy(ROUNDING_DEGREES),
-            Weights => channel.within_unit && roomy(ROUNDING_WEIGHT),
+            Rotation => true,
+            Weights => channel.within_unit,
             _ => false,
         }
+}
+
+/// Whether [`quantizable`] `channel`'s tolerance leaves room for its rounding: at least
+/// twice the most rounding moves a value ([`ROUNDING_DEGREES`], [`ROUNDING_WEIGHT`]).
+/// Below that, the rounding may leave too little of it to the curve, and more keys be
+/// needed than the integers save.
+fn roomy(options: &Options, channel: &CheckedChannel) -> bool {
+    let rounding = match channel.location.path {
+        track::TargetPath::Rotation => ROUNDING_DEGREES,
+        _ => ROUNDING_WEIGHT,
+    };
+    options
+        .tolerance_of(&channel.location)
+        .is_none_or(|t| t >= 2.0 * rounding)
+}
+
+/// Whether a channel whose keys are not chosen by [`chosen_times`] (which decides for
+/// its own) is written in 16 bits: [`quantizable`] and [`roomy`].
+fn quantizes(options: &Options, channel: &CheckedChannel) -> bool {
+    quantizable(options, channel) && roomy(options, channel)
 }
 
 /// The most [`quantize`] turns a unit quaternion, in degrees: each component moves by at
@@ -808,130 +840,186 @@ fn quantize(values: &mut [f32], dim: usize, path: track::TargetPath) {
     }
 }
 
+/// The times a channel is baked at, and whether its values are written in 16 bits.
+struct ChosenKeys {
+    times: Vec<f32>,
+    quantized: bool,
+}
+
 /// The times of the keys `--tolerance` keeps of `channel`: of the samples the rule takes,
 /// those [`choose_keys`] chooses against the method's curve (every original key among them
-/// with `--keep-keys`).
+/// with `--keep-keys`); in 16 bits where [`quantizable`] and that meets the tolerance in
+/// the fewest bytes.
 fn chosen_times(
     asset: &Asset,
     channel: &CheckedChannel,
     options: &Options,
     tolerance: f64,
-) -> Result<Vec<f32>> {
+) -> Result<ChosenKeys> {
     let track = track::read_checked(asset, channel.location.clone())?;
     let path = track.location.path;
-    let quantized = quantizes(options, channel);
     with_curve(&track, options, |curve, _| {
-        let values_at = |times: &[f32], rule: Rule| {
-            let plain = written_values(curve, &track, times, rule, false);
-            let rounded = quantized.then(|| {
-                let mut rounded = plain.clone();
-                quantize(&mut rounded, track.dim, path);
-                rounded
-            });
-            CandidateValues { plain, rounded }
-        };
-        let mut candidates = bake::sample_times(&track.times, options.rule);
-        // (By the frame-rate walk over the times as given, as the keys will be baked: the
-        // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
-        let given = Rule::FpsAndKeys(1.0);
-        let mut values = values_at(&candidates, given);
-        let every_key = matches!(options.rule, Rule::Du(_) | Rule::FpsAndKeys(_));
-        let needs_probes = probes_needed(curve, path, every_key);
-        let probed_at = |times: &[f32]| match needs_probes {
-            true => probes(curve, times),
-            false => (Vec::new(), Vec::new()),
-        };
-        let mut probed = probed_at(&candidates);
-        let margin = margin(curve, path);
-        // Keys anywhere: every gap too long for `share` of the tolerance halved, at most 12
-        // times (4096 pieces). Not one whose ends' written values are themselves off the
-        // curve (by f32 or 16-bit rounding) by half the tolerance or more: halving it
-        // cannot take the playback any nearer than they are, so it is held to the
-        // tolerance plus their rounding.
-        let rounding = |times: &[f32], values: &CandidateValues, k: usize| {
-            let mut exact = vec![0.0; track.dim];
-            curve.eval(f64::from(times[k]), &mut exact);
-            let written: Vec<f64> = values.written()[k * track.dim..(k + 1) * track.dim]
-                .iter()
-                .map(|&v| f64::from(v))
-                .collect();
-            measure::difference(path, &written, &exact)
-        };
-        let refine = |candidates: &mut Vec<f32>,
-                      values: &mut CandidateValues,
-                      probed: &mut (Vec<f64>, Vec<f64>),
-                      share: f64| {
-            for _ in 0..12 {
-                let checked = values.check(path, track.dim, candidates, probed, share);
-                let fits = |k: usize| {
-                    checked.piece_fits(k, k + 1, tolerance) || {
-                        let off = rounding(candidates, values, k).max(rounding(
-                            candidates,
-                            values,
-                            k + 1,
-                        ));
-                        off >= 0.5 * share * tolerance
-                            && checked.piece_fits(k, k + 1, tolerance + off / share)
-                    }
-                };
-                let mut finer = Vec::with_capacity(candidates.len());
-                for k in 0..candidates.len() - 1 {
-                    finer.push(candidates[k]);
-                    if !fits(k) {
-                        let mid = (f64::from(candidates[k]) + f64::from(candidates[k + 1])) / 2.0;
-                        let mid = mid as f32;
-                        if mid > candidates[k] && mid < candidates[k + 1] {
-                            finer.push(mid);
+        // The keys chosen with values `quantized` or not, and their measured error.
+        let choose = |quantized: bool| -> (Vec<f32>, f64) {
+            let values_at = |times: &[f32], rule: Rule| {
+                let plain = written_values(curve, &track, times, rule, false);
+                let rounded = quantized.then(|| {
+                    let mut rounded = plain.clone();
+                    quantize(&mut rounded, track.dim, path);
+                    rounded
+                });
+                CandidateValues { plain, rounded }
+            };
+            let mut candidates = bake::sample_times(&track.times, options.rule);
+            // (By the frame-rate walk over the times as given, as the keys will be baked: the
+            // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
+            let given = Rule::FpsAndKeys(1.0);
+            let mut values = values_at(&candidates, given);
+            let every_key = matches!(options.rule, Rule::Du(_) | Rule::FpsAndKeys(_));
+            let needs_probes = probes_needed(curve, path, every_key);
+            let probed_at = |times: &[f32]| match needs_probes {
+                true => probes(curve, times),
+                false => (Vec::new(), Vec::new()),
+            };
+            let mut probed = probed_at(&candidates);
+            let margin = margin(curve, path);
+            // Keys anywhere: every gap too long for `share` of the tolerance halved, at most 12
+            // times (4096 pieces). Not one whose ends' written values are themselves off the
+            // curve (by f32 or 16-bit rounding) by half the tolerance or more: halving it
+            // cannot take the playback any nearer than they are, so it is held to the
+            // tolerance plus their rounding.
+            let rounding = |times: &[f32], values: &CandidateValues, k: usize| {
+                let mut exact = vec![0.0; track.dim];
+                curve.eval(f64::from(times[k]), &mut exact);
+                let written: Vec<f64> = values.written()[k * track.dim..(k + 1) * track.dim]
+                    .iter()
+                    .map(|&v| f64::from(v))
+                    .collect();
+                measure::difference(path, &written, &exact)
+            };
+            let refine = |candidates: &mut Vec<f32>,
+                          values: &mut CandidateValues,
+                          probed: &mut (Vec<f64>, Vec<f64>),
+                          share: f64| {
+                for _ in 0..12 {
+                    let checked = values.check(path, track.dim, candidates, probed, share);
+                    let fits = |k: usize| {
+                        checked.piece_fits(k, k + 1, tolerance) || {
+                            let off = rounding(candidates, values, k).max(rounding(
+                                candidates,
+                                values,
+                                k + 1,
+                            ));
+                            off >= 0.5 * share * tolerance
+                                && checked.piece_fits(k, k + 1, tolerance + off / share)
+                        }
+                    };
+                    let mut finer = Vec::with_capacity(candidates.len());
+                    for k in 0..candidates.len() - 1 {
+                        finer.push(candidates[k]);
+                        if !fits(k) {
+                            let mid =
+                                (f64::from(candidates[k]) + f64::from(candidates[k + 1])) / 2.0;
+                            let mid = mid as f32;
+                            if mid > candidates[k] && mid < candidates[k + 1] {
+                                finer.push(mid);
+                            }
                         }
                     }
+                    finer.push(candidates[candidates.len() - 1]);
+                    if finer.len() == candidates.len() {
+                        return;
+                    }
+                    *candidates = finer;
+                    *values = values_at(candidates, given);
+                    *probed = probed_at(candidates);
                 }
-                finer.push(candidates[candidates.len() - 1]);
-                if finer.len() == candidates.len() {
-                    return;
+            };
+            // The keys chosen are measured as the report measures them; where the checks (at
+            // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
+            // they are chosen again with less of it to use. Where keys may lie anywhere and
+            // that was not enough, the candidates are then refined for the smaller share too
+            // (which adds probes, and keys), for as many tries again.
+            let mut share = margin;
+            let last = match options.keys_anywhere {
+                true => 2 * GUARD_TRIES,
+                false => GUARD_TRIES,
+            };
+            for attempt in 1.. {
+                if options.keys_anywhere && (attempt == 1 || attempt > GUARD_TRIES) {
+                    refine(&mut candidates, &mut values, &mut probed, share);
                 }
-                *candidates = finer;
-                *values = values_at(candidates, given);
-                *probed = probed_at(candidates);
+                // The original keys among the candidates: kept with `--keep-keys`, and, where no
+                // probes are needed, the points that bound every piece's error
+                // (`Candidates::with_corners`).
+                let keys = keys_among(&candidates, &track.times);
+                let mut required = vec![false; candidates.len()];
+                if options.keeps_every_key() {
+                    for &k in &keys {
+                        required[k] = true;
+                    }
+                }
+                let mut checked = values.check(path, track.dim, &candidates, &probed, share);
+                if !needs_probes {
+                    checked = checked.with_corners(&keys);
+                }
+                let kept = choose_keys(&checked, &required, tolerance);
+                let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
+                let error = measured_max(curve, &track, &chosen, quantized);
+                if attempt == last || error <= tolerance {
+                    return (chosen, error);
+                }
+                // As much less as the error was over, and a little more.
+                share *= GUARD_SHRINK * tolerance / error;
             }
+            unreachable!("the last try returns")
         };
-        // The keys chosen are measured as the report measures them; where the checks (at
-        // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
-        // they are chosen again with less of it to use. Where keys may lie anywhere and
-        // that was not enough, the candidates are then refined for the smaller share too
-        // (which adds probes, and keys), for as many tries again.
-        let mut share = margin;
-        let last = match options.keys_anywhere {
-            true => 2 * GUARD_TRIES,
-            false => GUARD_TRIES,
+        // In 16 bits where that meets the tolerance; where it does not, or where the
+        // tolerance is tight for the rounding, floats where they meet it in fewer bytes.
+        // (Not tried where the rounding of a candidate alone is beyond the tolerance.)
+        let rounds_within = || {
+            let times = bake::sample_times(&track.times, options.rule);
+            let plain = written_values(curve, &track, &times, Rule::FpsAndKeys(1.0), false);
+            let mut rounded = plain.clone();
+            quantize(&mut rounded, track.dim, path);
+            let widened = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
+            plain
+                .chunks_exact(track.dim)
+                .zip(rounded.chunks_exact(track.dim))
+                .all(|(p, r)| measure::difference(path, &widened(r), &widened(p)) < tolerance)
         };
-        for attempt in 1.. {
-            if options.keys_anywhere && (attempt == 1 || attempt > GUARD_TRIES) {
-                refine(&mut candidates, &mut values, &mut probed, share);
-            }
-            // The original keys among the candidates: kept with `--keep-keys`, and, where no
-            // probes are needed, the points that bound every piece's error
-            // (`Candidates::with_corners`).
-            let keys = keys_among(&candidates, &track.times);
-            let mut required = vec![false; candidates.len()];
-            if options.keeps_every_key() {
-                for &k in &keys {
-                    required[k] = true;
-                }
-            }
-            let mut checked = values.check(path, track.dim, &candidates, &probed, share);
-            if !needs_probes {
-                checked = checked.with_corners(&keys);
-            }
-            let kept = choose_keys(&checked, &required, tolerance);
-            let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
-            let error = measured_max(curve, &track, &chosen, quantized);
-            if attempt == last || error <= tolerance {
-                return Ok(chosen);
-            }
-            // As much less as the error was over, and a little more.
-            share *= GUARD_SHRINK * tolerance / error;
+        if !quantizable(options, channel) || !rounds_within() {
+            let (times, _) = choose(false);
+            return Ok(ChosenKeys {
+                times,
+                quantized: false,
+            });
         }
-        unreachable!("the last try returns")
+        let (times, error) = choose(true);
+        if error <= tolerance && roomy(options, channel) {
+            return Ok(ChosenKeys {
+                times,
+                quantized: true,
+            });
+        }
+        let (float_times, float_error) = choose(false);
+        let bytes = |keys: usize, per: usize| keys * (4 + track.dim * per);
+        let floats = match (error <= tolerance, float_error <= tolerance) {
+            (true, true) => bytes(float_times.len(), 4) < bytes(times.len(), 2),
+            (false, true) => true,
+            (true, false) => false,
+            (false, false) => float_error < error,
+        };
+        Ok(match floats {
+            true => ChosenKeys {
+                times: float_times,
+                quantized: false,
+            },
+            false => ChosenKeys {
+                times,
+                quantized: true,
+            },
+        })
     })
 }
 
@@ -1027,6 +1115,7 @@ fn share_chosen_times(
     asset: &Asset,
     prepared: &[Outcome],
     computed: &mut [Option<Vec<f32>>],
+    quantized: &[bool],
     options: &Options,
 ) -> Result<()> {
     let mut groups: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
@@ -1055,8 +1144,7 @@ fn share_chosen_times(
                     .iter()
                     .map(|&i| Chosen {
                         times: computed[i].as_deref().unwrap_or_default(),
-                        value_bytes: channel(i).dim
-                            * if quantizes(options, channel(i)) { 2 } else { 4 },
+                        value_bytes: channel(i).dim * if quantized[i] { 2 } else { 4 },
                     })
                     .collect();
                 // The accessor's own times, where the rule lets keys lie there.
@@ -1074,7 +1162,7 @@ fn share_chosen_times(
                 for k in takers {
                     let c = channel(group[k]);
                     let tolerance = options.tolerance_of(&c.location).unwrap_or(0.0);
-                    if fits_at(asset, c, options, tolerance, &union)? {
+                    if fits_at(asset, c, options, tolerance, quantized[group[k]], &union)? {
                         fitting.push(k);
                     }
                 }
@@ -1092,17 +1180,17 @@ fn share_chosen_times(
     Ok(())
 }
 
-/// Whether `channel`'s playback keyed at `times` stays within `tolerance` of its curve
-/// between every two of them, as the report measures it.
+/// Whether `channel`'s playback keyed at `times` (in 16 bits where `quantized`) stays
+/// within `tolerance` of its curve between every two of them, as the report measures it.
 fn fits_at(
     asset: &Asset,
     channel: &CheckedChannel,
     options: &Options,
     tolerance: f64,
+    quantized: bool,
     times: &[f32],
 ) -> Result<bool> {
     let track = track::read_checked(asset, channel.location.clone())?;
-    let quantized = quantizes(options, channel);
     with_curve(&track, options, |curve, _| {
         Ok(measured_max(curve, &track, times, quantized) <= tolerance)
     })
@@ -1582,7 +1670,7 @@ mod tests {
                     bake::sample_times(&whole.times, rule)
                 };
                 assert_eq!(
-                    outcome.sample_times(&asset, &options).unwrap(),
+                    outcome.sample_times(&asset, &options).unwrap().times,
                     expected,
                     "{file}"
                 );
