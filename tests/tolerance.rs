@@ -422,3 +422,28 @@ fn a_weight_curve_beyond_one_is_not_clamped_past_its_tolerance() {
     validate(&[&out]);
     assert_within_tolerances(&report(&report_path), "MorphStressTest, centripetal");
 }
+
+#[test]
+fn sixteen_bit_codes_are_chosen_for_the_playback_not_only_the_keys() {
+    // SimpleSkin's one channel: 12 LINEAR keys, of which glTF-Transform drops 4 at a cost
+    // of 0.0318°. In floats, 8 keys meet that; in 16 bits with each component's nearest
+    // code, the slerp between the kept keys leans off by 0.0321° (their norms change), so
+    // all 12 stayed. Codes a step from the nearest bring the 8 within it: 96 bytes.
+    let dir = out_dir("tolerance_codes");
+    let out = dir.join("skin.glb");
+    let tolerance = 0.0318064;
+    let report = compact_bake(
+        &testdata("SimpleSkin.gltf"),
+        &out,
+        &format!("rotation={tolerance}"),
+        &["--quantize"],
+    );
+    assert_within_tolerances(&report, "SimpleSkin");
+    let row = &report["channels"][0];
+    assert_eq!(row["keys_out"], 8, "{row}");
+    assert_eq!(report["totals"]["animation_bytes_out"], 96);
+    // Independently: the written keys, read back, against the source's own.
+    for (_, worst) in largest_errors(&testdata("SimpleSkin.gltf"), &out) {
+        assert!(worst <= tolerance * 1.001, "{worst}");
+    }
+}

@@ -6,6 +6,7 @@ pub(crate) mod diff;
 pub(crate) mod files;
 pub(crate) mod options;
 pub(crate) mod plan;
+pub(crate) mod quantize;
 pub(crate) mod report;
 pub(crate) mod tolerance;
 pub(crate) mod world;

@@ -26,11 +26,12 @@ use crate::measure;
 use crate::measure::ErrorStats;
 use crate::run::files::{check_outputs, OutputFile, Staged};
 use crate::run::options::{Options, Steps};
+use crate::run::quantize::{quantizable, quantize, quantizes, round_keys};
 use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
 use crate::run::tolerance::{
-    choose_keys, margin, probes, probes_needed, saving, shared_times, Candidates, Chosen, Tolerance,
+    choose_keys, probes, probes_needed, saving, shared_times, Candidates, Chosen, Tolerance,
 };
 use crate::run::world::{world_tolerances, WorldReport};
 
@@ -755,91 +756,6 @@ impl Outcome {
     }
 }
 
-/// Whether the values of `channel` may be written as normalized 16-bit integers, under
-/// `--quantize`: rotations (their components lie in [-1, 1]), and morph weights whose keys
-/// all lie in [-1, 1] (a curve that overshoots between them is clamped there, which the
-/// baking error measures).
-fn quantizable(options: &Options, channel: &CheckedChannel) -> bool {
-    use track::TargetPath::{Rotation, Weights};
-    options.quantize
-        && match channel.location.path {
-            Rotation => true,
-            Weights => channel.within_unit,
-            _ => false,
-        }
-}
-
-/// Whether [`quantizable`] `channel`'s tolerance leaves room for its rounding: at least
-/// twice the most rounding moves a value ([`ROUNDING_DEGREES`], [`ROUNDING_WEIGHT`]).
-/// Below that, the rounding may leave too little of it to the curve, and more keys be
-/// needed than the integers save.
-fn roomy(options: &Options, channel: &CheckedChannel) -> bool {
-    let rounding = match channel.location.path {
-        track::TargetPath::Rotation => ROUNDING_DEGREES,
-        _ => ROUNDING_WEIGHT,
-    };
-    options
-        .tolerance_of(&channel.location)
-        .is_none_or(|t| t >= 2.0 * rounding)
-}
-
-/// Whether a channel whose keys are not chosen by [`chosen_times`] (which decides for
-/// its own) is written in 16 bits: [`quantizable`] and [`roomy`].
-fn quantizes(options: &Options, channel: &CheckedChannel) -> bool {
-    quantizable(options, channel) && roomy(options, channel)
-}
-
-/// The most [`quantize`] turns a unit quaternion, in degrees: each component moves by at
-/// most half a step, 0.5/32767, so the quaternion by e ≤ 1/32767, and the angle
-/// `2·atan2(|q∧r|, |q·r|)` by at most 2·atan(e / (1 - e)) = 0.003497°, plus f32 rounding.
-const ROUNDING_DEGREES: f64 = 0.0035;
-/// The most [`quantize`] moves a weight: half a step, 0.5/32767, plus f32 rounding.
-const ROUNDING_WEIGHT: f64 = 1.53e-5;
-
-/// `values` (of `path`, `dim` components each) rounded as [`write::write_i16s`] writes
-/// them: what a player reads back. Rotations keep the sign of each two consecutive keys'
-/// dot product, by which slerp chooses the way round (glTF 2.0, Appendix C): a half turn
-/// whose dot is -5e-11 goes the other way at 0 after rounding. Where it would flip, the
-/// component of the later key that is the earlier key's largest moves a step at a time
-/// towards the right sign (beyond the nearest code, so by more than [`ROUNDING_DEGREES`]
-/// in such a rare key: the baking error measures it).
-fn quantize(values: &mut [f32], dim: usize, path: track::TargetPath) {
-    let round = |v: f32| write::from_i16(write::to_i16(v));
-    if path != track::TargetPath::Rotation || dim != 4 {
-        for v in values {
-            *v = round(*v);
-        }
-        return;
-    }
-    let dot = |a: &[f32], b: &[f32]| -> f64 {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| f64::from(*x) * f64::from(*y))
-            .sum()
-    };
-    let mut previous: Option<([f32; 4], [f32; 4])> = None;
-    for key in values.chunks_exact_mut(4) {
-        let plain: [f32; 4] = [key[0], key[1], key[2], key[3]];
-        let mut rounded = plain.map(round);
-        if let Some((plain_before, rounded_before)) = previous {
-            let behind = dot(&plain_before, &plain) < 0.0;
-            let c = (0..4)
-                .max_by(|&a, &b| rounded_before[a].abs().total_cmp(&rounded_before[b].abs()))
-                .expect("four components");
-            let step = if behind { -1 } else { 1 } * if rounded_before[c] < 0.0 { -1 } else { 1 };
-            for _ in 0..8 {
-                if (dot(&rounded_before, &rounded) < 0.0) == behind {
-                    break;
-                }
-                let code = i32::from(write::to_i16(rounded[c])) + step;
-                rounded[c] = write::from_i16(code.clamp(-32767, 32767) as i16);
-            }
-        }
-        key.copy_from_slice(&rounded);
-        previous = Some((plain, rounded));
-    }
-}
-
 /// The times a channel is baked at, and whether its values are written in 16 bits.
 struct ChosenKeys {
     times: Vec<f32>,
@@ -862,7 +778,7 @@ fn chosen_times(
         // The keys chosen with values `quantized` or not, and their measured error.
         let choose = |quantized: bool| -> (Vec<f32>, f64) {
             let values_at = |times: &[f32], rule: Rule| {
-                let plain = written_values(curve, &track, times, rule, false);
+                let plain = written_values(curve, &track, times, rule);
                 let rounded = quantized.then(|| {
                     let mut rounded = plain.clone();
                     quantize(&mut rounded, track.dim, path);
@@ -882,7 +798,6 @@ fn chosen_times(
                 false => (Vec::new(), Vec::new()),
             };
             let mut probed = probed_at(&candidates);
-            let margin = margin(curve, path);
             // Keys anywhere: every gap too long for `share` of the tolerance halved, at most 12
             // times (4096 pieces). Not one whose ends' written values are themselves off the
             // curve (by f32 or 16-bit rounding) by half the tolerance or more: halving it
@@ -940,7 +855,7 @@ fn chosen_times(
             // they are chosen again with less of it to use. Where keys may lie anywhere and
             // that was not enough, the candidates are then refined for the smaller share too
             // (which adds probes, and keys), for as many tries again.
-            let mut share = margin;
+            let mut share = 1.0;
             let last = match options.keys_anywhere {
                 true => 2 * GUARD_TRIES,
                 false => GUARD_TRIES,
@@ -965,7 +880,7 @@ fn chosen_times(
                 }
                 let kept = choose_keys(&checked, &required, tolerance);
                 let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
-                let error = measured_max(curve, &track, &chosen, quantized);
+                let error = measured_max(curve, &track, &chosen, quantized, tolerance);
                 if attempt == last || error <= tolerance {
                     return (chosen, error);
                 }
@@ -979,7 +894,7 @@ fn chosen_times(
         // (Not tried where the rounding of a candidate alone is beyond the tolerance.)
         let rounds_within = || {
             let times = bake::sample_times(&track.times, options.rule);
-            let plain = written_values(curve, &track, &times, Rule::FpsAndKeys(1.0), false);
+            let plain = written_values(curve, &track, &times, Rule::FpsAndKeys(1.0));
             let mut rounded = plain.clone();
             quantize(&mut rounded, track.dim, path);
             let widened = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
@@ -995,30 +910,35 @@ fn chosen_times(
                 quantized: false,
             });
         }
-        let (times, error) = choose(true);
-        if error <= tolerance && roomy(options, channel) {
+        // Three ways: keys chosen in floats and written in 16 bits by `round_keys`, where
+        // its codes bring them within the tolerance (as few keys as floats need, in half
+        // their value bytes); else keys chosen in 16 bits, or in floats and written so,
+        // the lighter that meets the tolerance (the first, at equal bytes), or else the
+        // nearest.
+        let (float_times, float_error) = choose(false);
+        let rounded_error = measured_max(curve, &track, &float_times, true, tolerance);
+        if rounded_error <= tolerance {
             return Ok(ChosenKeys {
-                times,
+                times: float_times,
                 quantized: true,
             });
         }
-        let (float_times, float_error) = choose(false);
-        let bytes = |keys: usize, per: usize| keys * (4 + track.dim * per);
-        let floats = match (error <= tolerance, float_error <= tolerance) {
-            (true, true) => bytes(float_times.len(), 4) < bytes(times.len(), 2),
-            (false, true) => true,
-            (true, false) => false,
-            (false, false) => float_error < error,
-        };
-        Ok(match floats {
-            true => ChosenKeys {
-                times: float_times,
-                quantized: false,
-            },
-            false => ChosenKeys {
-                times,
-                quantized: true,
-            },
+        let (times, error) = choose(true);
+        let bytes = |keys: &[f32], per: usize| keys.len() * (4 + track.dim * per);
+        let ways = [
+            (bytes(&times, 2), error, &times, true),
+            (bytes(&float_times, 4), float_error, &float_times, false),
+            (bytes(&float_times, 2), rounded_error, &float_times, true),
+        ];
+        let meeting = ways.iter().filter(|w| w.1 <= tolerance).min_by_key(|w| w.0);
+        let (_, _, times, quantized) = meeting.unwrap_or_else(|| {
+            ways.iter()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("three ways")
+        });
+        Ok(ChosenKeys {
+            times: times.to_vec(),
+            quantized: *quantized,
         })
     })
 }
@@ -1063,10 +983,27 @@ impl CandidateValues {
 const GUARD_TRIES: usize = 4;
 const GUARD_SHRINK: f64 = 0.99;
 
-/// The largest error of `track`'s curve played from keys at `times`, as the report
-/// measures the written keys ([`measure::baking_error`]).
-fn measured_max(curve: &Curve<'_>, track: &Track, times: &[f32], quantized: bool) -> f64 {
-    let values = written_values(curve, track, times, Rule::FpsAndKeys(1.0), quantized);
+/// The largest error of `track`'s curve played from keys at `times` (in 16 bits where
+/// `quantized`, rounded by [`round_keys`] for `tolerance`), as the report measures the
+/// written keys ([`measure::baking_error`]).
+fn measured_max(
+    curve: &Curve<'_>,
+    track: &Track,
+    times: &[f32],
+    quantized: bool,
+    tolerance: f64,
+) -> f64 {
+    let mut values = written_values(curve, track, times, Rule::FpsAndKeys(1.0));
+    if quantized {
+        round_keys(
+            curve,
+            track.location.path,
+            track.dim,
+            times,
+            &mut values,
+            tolerance,
+        );
+    }
     let samples = SampleView {
         times,
         values: &values,
@@ -1091,20 +1028,10 @@ fn keys_among(candidates: &[f32], keys: &[f64]) -> Vec<usize> {
     at
 }
 
-/// The values of `curve` at `times` as they will be written: baked by `rule`, and rounded
-/// as written where `quantized`.
-fn written_values(
-    curve: &Curve<'_>,
-    track: &Track,
-    times: &[f32],
-    rule: Rule,
-    quantized: bool,
-) -> Vec<f32> {
+/// The values of `curve` at `times` as they will be written in floats: baked by `rule`.
+fn written_values(curve: &Curve<'_>, track: &Track, times: &[f32], rule: Rule) -> Vec<f32> {
     let mut values = vec![0.0; times.len() * track.dim];
     bake::bake_values(curve, rule, &track.values, times, &mut values);
-    if quantized {
-        quantize(&mut values, track.dim, track.location.path);
-    }
     values
 }
 
@@ -1192,7 +1119,7 @@ fn fits_at(
 ) -> Result<bool> {
     let track = track::read_checked(asset, channel.location.clone())?;
     with_curve(&track, options, |curve, _| {
-        Ok(measured_max(curve, &track, times, quantized) <= tolerance)
+        Ok(measured_max(curve, &track, times, quantized, tolerance) <= tolerance)
     })
 }
 
@@ -1415,7 +1342,13 @@ fn bake_channel(
         let baking_error = if planned.quantized {
             // Measured against the values as a player reads them back.
             crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
-            quantize(&mut values, track.dim, path);
+            match options.tolerance_of(&track.location) {
+                // The keys were chosen with their codes so rounded.
+                Some(tolerance) => {
+                    round_keys(curve, path, track.dim, times, &mut values, tolerance)
+                }
+                None => quantize(&mut values, track.dim, path),
+            }
             let samples = SampleView {
                 times,
                 values: &values,

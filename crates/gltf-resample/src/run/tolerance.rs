@@ -7,38 +7,16 @@
 //! halving the gap to the first that does not, so that a channel of m candidates costs
 //! O(m log m) checks of pieces whose lengths sum to O(m log m) candidates. Each check compares
 //! the playback with the curve at every candidate inside the piece and at [`PROBES`] points
-//! of the curve inside every gap between candidates (computed once), held to [`MARGIN`] of
-//! the tolerance so that the values the bake then writes, within a few f32 ulps of those
-//! checked, stay within it; the report's `baking_error` then measures the written keys as
-//! it measures any bake, exactly where the curve is LINEAR.
+//! of the curve inside every gap between candidates (computed once), against the values
+//! the bake then writes, to the bit. The report's `baking_error` then measures the written
+//! keys as it measures any bake, exactly where the curve is LINEAR; where it finds a piece
+//! over (its largest error between the points checked), the keys are chosen again with a
+//! share of the tolerance.
 
 use serde::Serialize;
 
 use crate::asset::track::TargetPath;
 use crate::curve::{Curve, SlerpArc};
-
-/// The share of the tolerance a piece may use when keys are chosen, where the curve bends
-/// between candidates: the probes see it at [`PROBES`] points a gap, and its largest
-/// error may fall between them. (The keys chosen are then measured, and chosen again with
-/// less where they are over; a share near 1 costs a few such choices, one well below it
-/// costs keys.)
-pub(crate) const MARGIN: f64 = 0.995;
-
-/// The same share where the curve is LINEAR and the playback a lerp (every path but
-/// rotation): between two candidates playback and curve are then single straight pieces,
-/// whose distance is largest at their ends, which the check sees. (A slerp's is not: a
-/// rotation keeps [`MARGIN`].)
-pub(crate) const LERP_MARGIN: f64 = 0.999;
-
-/// The share of the tolerance that pieces of `curve`, a channel of `path`, may use.
-pub(crate) fn margin(curve: &Curve<'_>, path: TargetPath) -> f64 {
-    let lerp = path != TargetPath::Rotation;
-    if lerp && matches!(curve.shape, crate::curve::Shape::Linear) {
-        LERP_MARGIN
-    } else {
-        MARGIN
-    }
-}
 
 /// The largest error allowed per path, in each path's report units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -195,7 +173,8 @@ pub(crate) struct Candidates<'a> {
     /// ([`probes_needed`]).
     pub probe_times: &'a [f64],
     pub probe_values: &'a [f64],
-    /// The share of the tolerance a piece may use ([`margin`]).
+    /// The share of the tolerance a piece may use: 1 at first, less where a choice is
+    /// made again.
     pub margin: f64,
     /// Where set, the only candidates a piece is checked at (and no probes): the keys of
     /// a curve that is a straight line between them ([`Candidates::with_corners`]).
@@ -204,7 +183,7 @@ pub(crate) struct Candidates<'a> {
 
 impl<'a> Candidates<'a> {
     /// The candidates of a channel of `path`, `dim` values each, with the curve's `probes`
-    /// and [`margin`].
+    /// and `margin`, the share of the tolerance its pieces may use.
     pub(crate) fn new(
         path: TargetPath,
         dim: usize,
@@ -568,7 +547,7 @@ mod tests {
             values: &values,
             probe_times: &probe_times,
             probe_values: &probe_values,
-            margin: margin(&curve, TargetPath::Weights),
+            margin: 1.0,
             reference: None,
             corners: None,
         };
@@ -671,7 +650,7 @@ mod tests {
         }
         let probed = probes(&curve, &times);
         let none = (Vec::new(), Vec::new());
-        let margin = margin(&curve, TargetPath::Translation);
+        let margin = 1.0;
         for (path, tolerance) in [
             (TargetPath::Translation, 0.05),
             (TargetPath::Translation, 0.2),
