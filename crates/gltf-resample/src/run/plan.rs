@@ -31,7 +31,7 @@ use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
 use crate::run::tolerance::{
-    choose_keys, probes, probes_needed, saving, shared_times, Candidates, Chosen, Tolerance,
+    choose_keys, margin, probes, probes_needed, saving, shared_times, Candidates, Chosen, Tolerance,
 };
 use crate::run::world::{world_tolerances, WorldReport};
 
@@ -855,7 +855,7 @@ fn chosen_times(
             // they are chosen again with less of it to use. Where keys may lie anywhere and
             // that was not enough, the candidates are then refined for the smaller share too
             // (which adds probes, and keys), for as many tries again.
-            let mut share = 1.0;
+            let mut share = margin(curve);
             let last = match options.keys_anywhere {
                 true => 2 * GUARD_TRIES,
                 false => GUARD_TRIES,

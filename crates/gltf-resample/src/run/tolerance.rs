@@ -18,6 +18,23 @@ use serde::Serialize;
 use crate::asset::track::TargetPath;
 use crate::curve::{Curve, SlerpArc};
 
+/// The share of the tolerance a piece may use when keys are chosen, where the curve bends
+/// between candidates: the probes see it at [`PROBES`] points a gap, and its largest
+/// error may fall between them. (The keys chosen are then measured, and chosen again with
+/// a share lowered for the whole channel where they are over: a share a little under 1
+/// spares most such channels that, and the keys it costs.)
+pub(crate) const MARGIN: f64 = 0.995;
+
+/// The share of the tolerance that pieces of `curve` may use: all of it where the curve is
+/// LINEAR (between candidates the playback and the curve are then single lerps or slerp
+/// arcs, whose difference is largest, or all but, at the points checked), else [`MARGIN`].
+pub(crate) fn margin(curve: &Curve<'_>) -> f64 {
+    match curve.shape {
+        crate::curve::Shape::Linear => 1.0,
+        _ => MARGIN,
+    }
+}
+
 /// The largest error allowed per path, in each path's report units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Tolerance {
@@ -173,8 +190,8 @@ pub(crate) struct Candidates<'a> {
     /// ([`probes_needed`]).
     pub probe_times: &'a [f64],
     pub probe_values: &'a [f64],
-    /// The share of the tolerance a piece may use: 1 at first, less where a choice is
-    /// made again.
+    /// The share of the tolerance a piece may use ([`margin`] at first, less where a
+    /// choice is made again).
     pub margin: f64,
     /// Where set, the only candidates a piece is checked at (and no probes): the keys of
     /// a curve that is a straight line between them ([`Candidates::with_corners`]).
