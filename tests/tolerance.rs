@@ -280,13 +280,10 @@ fn a_tolerance_below_16_bit_rounding_keeps_floats_and_holds() {
     // Most rotations stay floats, and all meet the tolerance, the curve's keys anywhere.
     let dir = out_dir("tolerance_below_rounding");
     let out = dir.join("fox.glb");
-    let report_path = dir.join("fox.json");
-    let o = run_within(
+    let (o, report) = resample_reported_within(
+        &testdata("Fox.glb"),
+        &out,
         &[
-            "resample",
-            s(&testdata("Fox.glb")),
-            "-o",
-            s(&out),
             "--paths",
             "all",
             "--method",
@@ -294,20 +291,16 @@ fn a_tolerance_below_16_bit_rounding_keeps_floats_and_holds() {
             "--tolerance",
             "rotation=0.001",
             "--quantize",
-            "--report",
-            s(&report_path),
             "-q",
         ],
         std::time::Duration::from_secs(120),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(
         stderr(&o),
         "",
         "every channel within its tolerance, no warning"
     );
     validate(&[&out]);
-    let report = report(&report_path);
     assert_within_tolerances(&report, "Fox at 0.001°");
     // Floats where the rounding cannot hold it (16 bits only where a channel's values
     // round within it: a still pose of round numbers).
@@ -360,31 +353,19 @@ fn a_tolerance_finer_than_f32_ends_with_a_warning() {
         .collect();
     synthetic_gltf(&input, &[(times.clone(), values, "LINEAR")]);
     let out = dir.join("far-out.glb");
-    let report_path = dir.join("far.json");
-    let o = run_within(
-        &[
-            "resample",
-            s(&input),
-            "-o",
-            s(&out),
-            "--method",
-            "cm",
-            "--tolerance",
-            "translation=1e-9",
-            "--report",
-            s(&report_path),
-            "-q",
-        ],
+    let (o, report) = resample_reported_within(
+        &input,
+        &out,
+        &["--method", "cm", "--tolerance", "translation=1e-9", "-q"],
         std::time::Duration::from_secs(60),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         stderr(&o).starts_with("warning: ") && stderr(&o).contains("exceed --tolerance"),
         "{}",
         stderr(&o)
     );
     validate(&[&out]);
-    let row = &report(&report_path)["channels"][0];
+    let row = &report["channels"][0];
     let (keys, error) = (
         row["keys_out"].as_u64().unwrap(),
         row["baking_error"]["max"].as_f64().unwrap(),
@@ -401,26 +382,22 @@ fn a_weight_curve_beyond_one_is_not_clamped_past_its_tolerance() {
     // channel was 1.0135e-3 off). Where 16 bits cannot meet the tolerance, floats do.
     let dir = out_dir("tolerance_overshoot");
     let out = dir.join("morph.glb");
-    let report_path = dir.join("morph.json");
-    let o = run(&[
-        "resample",
-        s(&testdata("MorphStressTest.gltf")),
-        "-o",
-        s(&out),
-        "--paths",
-        "all",
-        "--method",
-        "centripetal",
-        "--tolerance",
-        "--quantize",
-        "--report",
-        s(&report_path),
-        "-q",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let (o, report) = resample_reported(
+        &testdata("MorphStressTest.gltf"),
+        &out,
+        &[
+            "--paths",
+            "all",
+            "--method",
+            "centripetal",
+            "--tolerance",
+            "--quantize",
+            "-q",
+        ],
+    );
     assert_eq!(stderr(&o), "", "no channel over its tolerance");
     validate(&[&out]);
-    assert_within_tolerances(&report(&report_path), "MorphStressTest, centripetal");
+    assert_within_tolerances(&report, "MorphStressTest, centripetal");
 }
 
 #[test]

@@ -90,6 +90,17 @@ pub(crate) fn resample_reported(
     output: &Path,
     extra: &[&str],
 ) -> (Output, serde_json::Value) {
+    resample_reported_within(input, output, extra, std::time::Duration::from_secs(600))
+}
+
+/// [`resample_reported`], the run failing the test if it has not ended within `limit`
+/// ([`run_within`]).
+pub(crate) fn resample_reported_within(
+    input: &Path,
+    output: &Path,
+    extra: &[&str],
+    limit: std::time::Duration,
+) -> (Output, serde_json::Value) {
     let report_path = PathBuf::from(format!("{}.report.json", output.display()));
     let mut args = vec![
         "resample",
@@ -100,7 +111,7 @@ pub(crate) fn resample_reported(
         report_path.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let o = run(&args);
+    let o = run_within(&args, limit);
     assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     (o, report(&report_path))
 }
