@@ -119,9 +119,9 @@ pub(crate) trait Visit {
 }
 
 /// Visits every sample `rule` takes over keys at `times`, in order. The one place that
-/// decides where samples go, shared by [`sample_times`] and the kernels
+/// decides where samples go, shared by [`crate::bake::sample_times`] and the kernels
 /// ([`crate::bake::bake_values`]); by frame rate, [`frame_grid`] decides, and
-/// [`sample_times`] runs it alone.
+/// [`crate::bake::sample_times`] runs it alone.
 pub(crate) fn walk(times: &[f64], rule: Rule, visit: &mut impl Visit) {
     let n = times.len();
     match rule {
@@ -199,7 +199,7 @@ pub(super) fn frame_grid(first: f64, end: f64, fps: f64, mut keep: impl FnMut(f3
     }
 }
 
-/// [`sample_times_into`] by frame rate: [`frame_grid`] and the last key, with nothing else
+/// [`crate::bake::sample_times_into`] by frame rate: [`frame_grid`] and the last key, with nothing else
 /// to work out a sample (a walk would also find each sample's segment, which the times do
 /// not need). The room for them is reserved first, up to the bound a bake is refused above.
 pub(super) fn fps_times(first: f64, end: f64, fps: f64, out: &mut Vec<f32>) {
@@ -210,7 +210,7 @@ pub(super) fn fps_times(first: f64, end: f64, fps: f64, out: &mut Vec<f32>) {
     out.push(end as f32);
 }
 
-/// [`sample_times`] by frame rate `fps` over keys from `first` to `last` (seconds): the
+/// [`crate::bake::sample_times`] by frame rate `fps` over keys from `first` to `last` (seconds): the
 /// frame grid depends on those two times alone, so planning a run need not hold every key
 /// time of a channel to know its samples.
 pub(crate) fn frame_times(first: f64, last: f64, fps: f64) -> Vec<f32> {

@@ -462,7 +462,7 @@ pub fn baking_error(
 /// samples, so each point of the dense measure is a few multiply-adds rather than a call
 /// of the curve's evaluator.
 struct HermitePiece<const D: usize> {
-    /// Σ_i curve[c][i]·sⁱ, component c.
+    /// Σ_i `curve[c][i]`·sⁱ, component c.
     curve: [[f64; 4]; D],
     /// The samples at either end of the playback, and the fractions of it at which the
     /// piece starts and ends.

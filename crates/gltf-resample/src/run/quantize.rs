@@ -37,8 +37,8 @@ fn roomy(options: &Options, channel: &CheckedChannel) -> bool {
         .is_none_or(|t| t >= 2.0 * rounding)
 }
 
-/// Whether a channel whose keys are not chosen by [`chosen_times`] (which decides for
-/// its own) is written in 16 bits: [`quantizable`] and [`roomy`].
+/// Whether a channel whose keys are not chosen by `--tolerance` (`plan::chosen_times`
+/// decides for its own) is written in 16 bits: [`quantizable`] and [`roomy`].
 pub(crate) fn quantizes(options: &Options, channel: &CheckedChannel) -> bool {
     quantizable(options, channel) && roomy(options, channel)
 }
@@ -95,15 +95,15 @@ pub(crate) fn quantize(values: &mut [f32], dim: usize, path: TargetPath) {
 }
 
 /// Rotation keys at `times`, whose f32 `values` (4 each) are the curve's, rounded to 16
-/// bits as [`quantize`] rounds them, then each key one of whose two pieces strays beyond
-/// the `tolerance`, given the codes of its neighbours, moved to the one of its 16 neighbouring
-/// codes (each component's floor or ceiling) whose pieces stray least from `curve`,
-/// where slerp's way round is kept. Slerp between quaternions of unequal norms leans
-/// towards the longer one, so a code a step from the nearest can bring a piece nearer the
-/// curve than the nearest. Each move lowers the larger error of the two pieces it changes
-/// (at the points [`Piece`] looks at) and changes no other, so the largest of all never
-/// grows. Other paths are rounded by [`quantize`] alone. Deterministic: the bake and the
-/// key choice round alike.
+/// bits as [`quantize`] rounds them; then each key one of whose two pieces strays beyond
+/// the `tolerance`, given its neighbours' codes, moved to the one of its 16 neighbouring
+/// codes (each component's floor or ceiling) whose pieces stray least from `curve`, where
+/// slerp's way round is kept. Slerp between quaternions of unequal norms leans towards
+/// the longer one, so a code a step from the nearest can bring a piece nearer the curve.
+/// Each move lowers the larger error of the two pieces it changes (at the points
+/// [`Piece`] looks at) and changes no other, so the largest of all never grows. Other
+/// paths are rounded by [`quantize`] alone. Deterministic: the bake and the key choice
+/// round alike.
 pub(crate) fn round_keys(
     curve: &Curve<'_>,
     path: TargetPath,

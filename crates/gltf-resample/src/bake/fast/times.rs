@@ -1,6 +1,6 @@
-//! The sample times of [`super::rule`] computed fast: ΔU segments as blocks where f32
+//! The sample times of [`crate::bake::rule`] computed fast: ΔU segments as blocks where f32
 //! resolves every sample, and a walk over times already taken. The same samples as
-//! [`super::rule::walk`], which the tests check.
+//! [`crate::bake::rule::walk`], which the tests check.
 
 use crate::bake::rule::{du_interior, walk, FramePlace, Rule, Visit};
 use crate::curve::Basis;
@@ -66,7 +66,7 @@ pub(crate) fn du_times(key_times: &[f64], bases: &[Basis], out: &mut Vec<f32>) {
 }
 
 /// [`walk`] over sample times already taken by the same rule over the same keys
-/// ([`sample_times`]), as a bake is given them: the same visits in the same order, without
+/// ([`crate::bake::sample_times`]), as a bake is given them: the same visits in the same order, without
 /// working out the frame grid again (a division and its checks a sample) when the rule is
 /// a frame rate.
 ///
