@@ -435,6 +435,35 @@ fn fuzz_regressions_end_cleanly() {
 }
 
 #[test]
+fn world_tolerance_leaves_invalid_channels_to_skip_invalid() {
+    // slow-85abc088.glb: a mutated Fox (libFuzzer) whose first two clips have key times
+    // that are not finite or do not increase. `--skip-invalid` carries those 42 channels
+    // over; the world-space measure then read them as it read the resampled ones, and the
+    // run failed on the first. It must bake the other 21 within D.
+    let dir = out_dir("fuzz_world_skip");
+    let out = dir.join("out.glb");
+    let (_, report) = resample_reported_within(
+        &testdata("fuzz-regressions/slow-85abc088.glb"),
+        &out,
+        &[
+            "--paths",
+            "all",
+            "--method",
+            "source",
+            "--tolerance",
+            "world=0.01",
+            "--skip-invalid",
+            "-q",
+        ],
+        std::time::Duration::from_secs(120),
+    );
+    assert_eq!(report["skipped"].as_array().unwrap().len(), 42);
+    assert_eq!(report["channels"].as_array().unwrap().len(), 21);
+    assert_within_tolerances(&report, "slow-85abc088.glb");
+    assert!(report["world"]["error"]["max"].as_f64().unwrap() <= 0.01);
+}
+
+#[test]
 fn a_small_file_cannot_ask_for_unbounded_output() {
     // 40 channels of 2 keys 10⁷ s apart: at 1 fps each is within the per-channel bound,
     // but together they would be 4·10⁸ samples. Refused before anything is sampled.

@@ -852,16 +852,19 @@ fn chosen_times(
             };
             // The keys chosen are measured as the report measures them; where the checks (at
             // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
-            // they are chosen again with less of it to use. Where keys may lie anywhere and
-            // that was not enough, the candidates are then refined for the smaller share too
-            // (which adds probes, and keys), for as many tries again.
+            // they are chosen again with less of it to use, at most half as much a time.
+            // Where keys may lie anywhere, the candidates are refined for the smaller share
+            // too (which adds probes, and keys) where the error was more than twice the
+            // tolerance (the points checked missed more than a share can make up) and in
+            // the second half of the tries.
             let mut share = margin(curve);
             let last = match options.keys_anywhere {
                 true => 2 * GUARD_TRIES,
                 false => GUARD_TRIES,
             };
+            let mut refines = true;
             for attempt in 1.. {
-                if options.keys_anywhere && (attempt == 1 || attempt > GUARD_TRIES) {
+                if options.keys_anywhere && refines {
                     refine(&mut candidates, &mut values, &mut probed, share);
                 }
                 // The original keys among the candidates: kept with `--keep-keys`, and, where no
@@ -884,8 +887,9 @@ fn chosen_times(
                 if attempt == last || error <= tolerance {
                     return (chosen, error);
                 }
-                // As much less as the error was over, and a little more.
-                share *= GUARD_SHRINK * tolerance / error;
+                // As much less as the error was over, and a little more; half at the least.
+                share *= (GUARD_SHRINK * tolerance / error).max(0.5);
+                refines = error > 2.0 * tolerance || attempt >= GUARD_TRIES;
             }
             unreachable!("the last try returns")
         };
@@ -977,9 +981,9 @@ impl CandidateValues {
 
 /// How many times [`chosen_times`] chooses a channel's keys at most, until the measure
 /// finds them within the tolerance, each time with the share of the tolerance before
-/// shrunk by the error's overshoot and by [`GUARD_SHRINK`] (twice as many where keys lie
-/// anywhere, the candidates refined in the second half; the last choice stands either
-/// way: a grid too coarse for the tolerance is warned of).
+/// shrunk by the error's overshoot and by [`GUARD_SHRINK`], to half at the least (twice as
+/// many where keys lie anywhere; the last choice stands either way: a grid too coarse for
+/// the tolerance is warned of).
 const GUARD_TRIES: usize = 4;
 const GUARD_SHRINK: f64 = 0.99;
 

@@ -113,9 +113,16 @@ fn world_report(
         let mut tracks_a: Vec<(Track, Played<'_>)> = Vec::new();
         let mut tracks_b: Vec<Track> = Vec::new();
         for l in &locations {
-            let t = track::read(a, l.clone()).map_err(|e| e.in_file(&a.path))?;
+            let resampled = by_method.0.contains(&(l.animation, l.channel));
+            let t = match track::read(a, l.clone()) {
+                Ok(t) => t,
+                // A bake's channel carried over because its data is invalid
+                // (`--skip-invalid`): neither side can play it.
+                Err(_) if by_method.1.is_some() && !resampled => continue,
+                Err(e) => return Err(e.in_file(&a.path)),
+            };
             let played = match by_method.1 {
-                Some((method, ends)) if by_method.0.contains(&(l.animation, l.channel)) => (
+                Some((method, ends)) if resampled => (
                     fitted_track(method, &t).into_owned(),
                     Played::Method(method, ends),
                 ),
