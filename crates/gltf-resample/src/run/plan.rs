@@ -775,10 +775,16 @@ fn chosen_times(
     let track = track::read_checked(asset, channel.location.clone())?;
     let path = track.location.path;
     with_curve(&track, options, |curve, _| {
-        // The keys chosen with values `quantized` or not, and their measured error.
-        let choose = |quantized: bool| -> (Vec<f32>, f64) {
-            let values_at = |times: &[f32], rule: Rule| {
-                let plain = written_values(curve, &track, times, rule);
+        // The samples the rule takes, and the curve's values there as written in floats:
+        // by the frame-rate walk over the times as given, as the keys will be baked (the
+        // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise).
+        let given = Rule::FpsAndKeys(1.0);
+        let first = bake::sample_times(&track.times, options.rule);
+        let first_plain = written_values(curve, &track, &first, given);
+        // The keys chosen from `candidates` (whose float values are `plain`) with values
+        // `quantized` or not, and their measured error.
+        let choose = |quantized: bool, mut candidates: Vec<f32>, plain: Vec<f32>| {
+            let with_rounding = |plain: Vec<f32>| {
                 let rounded = quantized.then(|| {
                     let mut rounded = plain.clone();
                     quantize(&mut rounded, track.dim, path);
@@ -786,11 +792,9 @@ fn chosen_times(
                 });
                 CandidateValues { plain, rounded }
             };
-            let mut candidates = bake::sample_times(&track.times, options.rule);
-            // (By the frame-rate walk over the times as given, as the keys will be baked: the
-            // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise.)
-            let given = Rule::FpsAndKeys(1.0);
-            let mut values = values_at(&candidates, given);
+            let values_at =
+                |times: &[f32]| with_rounding(written_values(curve, &track, times, given));
+            let mut values = with_rounding(plain);
             let every_key = matches!(options.rule, Rule::Du(_) | Rule::FpsAndKeys(_));
             let needs_probes = probes_needed(curve, path, every_key);
             let probed_at = |times: &[f32]| match needs_probes {
@@ -846,7 +850,7 @@ fn chosen_times(
                         return;
                     }
                     *candidates = finer;
-                    *values = values_at(candidates, given);
+                    *values = values_at(candidates);
                     *probed = probed_at(candidates);
                 }
             };
@@ -893,22 +897,19 @@ fn chosen_times(
             }
             unreachable!("the last try returns")
         };
-        // In 16 bits where that meets the tolerance; where it does not, or where the
-        // tolerance is tight for the rounding, floats where they meet it in fewer bytes.
-        // (Not tried where the rounding of a candidate alone is beyond the tolerance.)
+        // Floats alone where 16 bits may not be written, or where the rounding of a
+        // candidate alone is beyond the tolerance.
         let rounds_within = || {
-            let times = bake::sample_times(&track.times, options.rule);
-            let plain = written_values(curve, &track, &times, Rule::FpsAndKeys(1.0));
-            let mut rounded = plain.clone();
+            let mut rounded = first_plain.clone();
             quantize(&mut rounded, track.dim, path);
             let widened = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
-            plain
+            first_plain
                 .chunks_exact(track.dim)
                 .zip(rounded.chunks_exact(track.dim))
                 .all(|(p, r)| measure::difference(path, &widened(r), &widened(p)) < tolerance)
         };
         if !quantizable(options, channel) || !rounds_within() {
-            let (times, _) = choose(false);
+            let (times, _) = choose(false, first, first_plain);
             return Ok(ChosenKeys {
                 times,
                 quantized: false,
@@ -919,7 +920,7 @@ fn chosen_times(
         // their value bytes); else keys chosen in 16 bits, or in floats and written so,
         // the lighter that meets the tolerance (the first, at equal bytes), or else the
         // nearest.
-        let (float_times, float_error) = choose(false);
+        let (float_times, float_error) = choose(false, first.clone(), first_plain.clone());
         let rounded_error = measured_max(curve, &track, &float_times, true, tolerance);
         if rounded_error <= tolerance {
             return Ok(ChosenKeys {
@@ -927,7 +928,7 @@ fn chosen_times(
                 quantized: true,
             });
         }
-        let (times, error) = choose(true);
+        let (times, error) = choose(true, first, first_plain);
         let bytes = |keys: &[f32], per: usize| keys.len() * (4 + track.dim * per);
         let ways = [
             (bytes(&times, 2), error, &times, true),

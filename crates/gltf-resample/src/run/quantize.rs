@@ -112,11 +112,12 @@ pub(crate) fn round_keys(
     values: &mut [f32],
     tolerance: f64,
 ) {
-    let plain = values.to_vec();
-    quantize(values, dim, path);
     if path != TargetPath::Rotation || dim != 4 || times.len() < 2 {
+        quantize(values, dim, path);
         return;
     }
+    let plain = values.to_vec();
+    quantize(values, dim, path);
     let pieces: Vec<Piece> = times
         .windows(2)
         .map(|w| Piece::new(curve, f64::from(w[0]), f64::from(w[1])))
