@@ -658,10 +658,12 @@ fn peak_memory(args: &[&str]) -> (u64, bool) {
 
 #[test]
 fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
-    // One node named with 20 MB, resampled with a report (which names it): the peak memory
-    // beyond that of the same file with a short name is at most 3.5 times the name's size
-    // (the file's text while it is read, the document, the name shared by the report's
-    // rows; the output's and the report's texts are written as they are made). It was 6.
+    // One node named with 20 MB, resampled with a report (which names it) and the summary
+    // table: the peak memory beyond that of the same file with a short name is at most 2.5
+    // times the name's size (the file's text while it is read and the document, then the
+    // document and the name shared by the report's rows; the output's and the report's
+    // texts are written as they are made, the table shows a few characters). It was 6, then
+    // 3.3 while the table copied the name to cut it.
     let dir = out_dir("hostile_huge_name");
     let size = 20_000_000;
     let mut peaks = Vec::new();
@@ -686,7 +688,7 @@ fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
     }
     let beyond = peaks[1].saturating_sub(peaks[0]);
     assert!(
-        beyond as f64 <= 3.5 * size as f64,
+        beyond as f64 <= 2.5 * size as f64,
         "{beyond} bytes more for a {size}-byte name ({:.1} times)",
         beyond as f64 / size as f64
     );

@@ -113,6 +113,16 @@ impl ChannelId {
             (None, None) => String::new(),
         }
     }
+
+    /// [`ChannelId::target`] as a table cell of `width` characters, made from no more of
+    /// the name or pointer than the cell can show.
+    fn target_cell(&self, width: usize) -> String {
+        match (self.node, &self.pointer) {
+            (Some(node), _) => name_cell(node, self.node_name.as_deref(), width),
+            (None, Some(pointer)) => truncate(head(pointer, width), width),
+            (None, None) => String::new(),
+        }
+    }
 }
 
 /// One resampled channel.
@@ -284,6 +294,20 @@ fn name_of(index: usize, name: Option<&str>) -> String {
     }
 }
 
+/// [`name_of`] as a table cell of `width` characters ([`truncate`]), made from no more of
+/// the name than the cell can show: a name of any length costs the table nothing more.
+fn name_cell(index: usize, name: Option<&str>, width: usize) -> String {
+    truncate(&name_of(index, name.map(|n| head(n, width))), width)
+}
+
+/// The first `width` characters of `text` and one more (enough for [`truncate`] to tell
+/// that it goes on), or all of it.
+fn head(text: &str, width: usize) -> &str {
+    text.char_indices()
+        .nth(width + 1)
+        .map_or(text, |(at, _)| &text[..at])
+}
+
 impl Report {
     /// The short table printed on stderr: channels (the worst ones when there are many),
     /// skips, and totals per path.
@@ -339,9 +363,9 @@ impl Report {
             let _ = writeln!(
                 s,
                 "  {:<18} {:>3} {:<22} {:<11} {:<11} {:>13} {:>10.3e} {:>10.3e}",
-                truncate(&name_of(c.id.animation, c.id.animation_name.as_deref()), 18),
+                name_cell(c.id.animation, c.id.animation_name.as_deref(), 18),
                 c.id.channel,
-                truncate(&c.id.target(), 22),
+                c.id.target_cell(22),
                 c.id.path.name(),
                 c.id.source_interpolation.name(),
                 format!("{}>{}", c.keys_in, c.keys_out),
@@ -402,5 +426,35 @@ fn truncate(s: &str, width: usize) -> String {
         let mut t: String = s.chars().take(width - 1).collect();
         t.push('…');
         t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cell_shows_what_cutting_the_whole_name_shows() {
+        // Names around the cell's width, with wide and control characters, and one longer
+        // than a message quotes in full.
+        let names = [
+            String::new(),
+            "hip".into(),
+            "é".repeat(15),
+            "é".repeat(16),
+            "é".repeat(17),
+            "ab\u{1b}[31mcd\n".repeat(3),
+            "x".repeat(5000),
+        ];
+        for name in &names {
+            for width in [1, 5, 18, 22] {
+                assert_eq!(
+                    name_cell(7, Some(name), width),
+                    truncate(&name_of(7, Some(name)), width),
+                    "{name:?} in {width}"
+                );
+            }
+        }
+        assert_eq!(name_cell(12, None, 18), "12");
     }
 }
