@@ -284,6 +284,13 @@ impl<'a> Candidates<'a> {
         };
         let reference = self.reference.unwrap_or(self.values);
         let at = |k: usize| value(reference, k);
+        // Checked at corners alone, a piece with none inside fits: no arc to find.
+        let inside = self.corners.map(|corners| {
+            &corners[corners.partition_point(|&c| c <= i)..corners.partition_point(|&c| c < j)]
+        });
+        if inside.is_some_and(<[usize]>::is_empty) {
+            return true;
+        }
         let (a, b) = (value(self.values, i), value(self.values, j));
         let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
         // `slerp` is this arc's `eval`: the arc found once for the piece.
@@ -300,9 +307,7 @@ impl<'a> Candidates<'a> {
         let off = |played: [f64; D], on: [f64; D]| {
             crate::measure::difference_squared(self.path, &played, &on) > limit
         };
-        if let Some(corners) = self.corners {
-            let inside =
-                &corners[corners.partition_point(|&c| c <= i)..corners.partition_point(|&c| c < j)];
+        if let Some(inside) = inside {
             return !inside
                 .iter()
                 .rev()
