@@ -5,13 +5,14 @@ mod common;
 
 use common::*;
 use gltf_resample::internals::Asset;
-use serde_json::{json, Value};
+use gltf_resample::Json;
+use serde_json::json;
 
 /// The bytes an accessor reads: its buffer view from the accessor's offset on, and its sparse
 /// index and value bytes. Equal bytes mean equal content, whatever the indices.
 fn accessor_bytes(asset: &Asset, index: usize) -> Vec<u8> {
     let a = &asset.json["accessors"][index];
-    let view_bytes = |view: &Value, offset: u64| -> Vec<u8> {
+    let view_bytes = |view: &Json, offset: u64| -> Vec<u8> {
         let v = &asset.json["bufferViews"][view.as_u64().unwrap() as usize];
         // A compressed view: its stream as stored, what it says of itself, and where in the
         // decoded view the accessor starts.
@@ -49,7 +50,7 @@ fn accessor_bytes(asset: &Asset, index: usize) -> Vec<u8> {
 }
 
 /// An accessor's description without its (renumberable) buffer view.
-fn accessor_meta(asset: &Asset, index: usize) -> Value {
+fn accessor_meta(asset: &Asset, index: usize) -> Json {
     let mut a = asset.json["accessors"][index].clone();
     let o = a.as_object_mut().unwrap();
     o.remove("bufferView");
@@ -66,7 +67,7 @@ fn accessor_meta(asset: &Asset, index: usize) -> Value {
 /// An image's bytes, from a data URI or a buffer view.
 fn image_bytes(asset: &Asset, index: usize) -> Vec<u8> {
     let image = &asset.json["images"][index];
-    match image.get("uri").and_then(Value::as_str) {
+    match image.get("uri").and_then(Json::as_str) {
         Some(uri) => asset.read_uri(uri).unwrap().0,
         None => {
             let v = &asset.json["bufferViews"][image["bufferView"].as_u64().unwrap() as usize];
@@ -78,9 +79,9 @@ fn image_bytes(asset: &Asset, index: usize) -> Vec<u8> {
     }
 }
 
-fn without(mut v: Value, keys: &[&str]) -> Value {
+fn without(mut v: Json, keys: &[&str]) -> Json {
     for k in keys {
-        v.as_object_mut().unwrap().remove(*k);
+        v.as_object_mut().unwrap().remove(k);
     }
     v
 }
@@ -99,12 +100,12 @@ fn assert_lossless(input: &std::path::Path, output: &std::path::Path) {
             "skins",
             "images",
         ]
-        .contains(&key.as_str())
+        .contains(&key)
         {
             continue;
         }
         // The one extension the run may retire: meshopt, once no view is compressed.
-        let compressed = |doc: &Value| {
+        let compressed = |doc: &Json| {
             doc["bufferViews"].as_array().is_some_and(|v| {
                 v.iter()
                     .any(|v| v["extensions"].get("EXT_meshopt_compression").is_some())
@@ -113,7 +114,7 @@ fn assert_lossless(input: &std::path::Path, output: &std::path::Path) {
         if key.starts_with("extensions") && key != "extensions" && !compressed(&b.json) {
             let mut names = value.as_array().unwrap().clone();
             names.retain(|n| n != "EXT_meshopt_compression");
-            let expected = (!names.is_empty()).then_some(Value::Array(names));
+            let expected = (!names.is_empty()).then_some(Json::Array(names));
             assert_eq!(expected.as_ref(), b.json.get(key), "{name}: {key}");
             continue;
         }
@@ -131,7 +132,7 @@ fn assert_lossless(input: &std::path::Path, output: &std::path::Path) {
         for (p, prim) in mesh["primitives"].as_array().unwrap().iter().enumerate() {
             let out_prim = &out_mesh["primitives"][p];
             // A Draco primitive: the same compressed bytes, wherever their view went.
-            let draco = |asset: &Asset, prim: &Value| {
+            let draco = |asset: &Asset, prim: &Json| {
                 let view =
                     prim["extensions"]["KHR_draco_mesh_compression"]["bufferView"].as_u64()?;
                 let v = &asset.json["bufferViews"][view as usize];
@@ -144,9 +145,12 @@ fn assert_lossless(input: &std::path::Path, output: &std::path::Path) {
                 draco(&b, out_prim),
                 "{name}: mesh {m} Draco bytes"
             );
-            let layout = |prim: &Value| {
+            let layout = |prim: &Json| {
                 let mut prim = without(prim.clone(), &["attributes", "indices", "targets"]);
-                if let Some(d) = prim.pointer_mut("/extensions/KHR_draco_mesh_compression") {
+                if let Some(d) = prim
+                    .get_mut("extensions")
+                    .and_then(|e| e.get_mut("KHR_draco_mesh_compression"))
+                {
                     d.as_object_mut().unwrap().remove("bufferView");
                 }
                 prim
@@ -270,7 +274,8 @@ fn extensions_known_and_unknown_and_extras_survive() {
     let dir = out_dir("lossless_extensions");
     let input = dir.join("ext.gltf");
     one_channel_gltf(&input);
-    let mut doc: Value = serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
+    let mut doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&input).unwrap()).unwrap();
     doc["extensionsUsed"] = json!([
         "KHR_lights_punctual",
         "KHR_materials_emissive_strength",

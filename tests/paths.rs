@@ -96,7 +96,7 @@ fn normalized_short_rotations_decode_as_the_spec_says() {
     }
 }
 
-fn ch_index(anim: &serde_json::Value, ch: &serde_json::Value) -> usize {
+fn ch_index(anim: &gltf_resample::Json, ch: &gltf_resample::Json) -> usize {
     anim["channels"]
         .as_array()
         .unwrap()

@@ -56,6 +56,7 @@ fn testdata() -> std::path::PathBuf {
 }
 
 pub use asset::inspect::listing as inspect;
+pub use asset::json::{Json, Members};
 pub use asset::load::Asset;
 pub use asset::mapped::truncated_file_message;
 pub use asset::track::{Interpolation, TargetPath};

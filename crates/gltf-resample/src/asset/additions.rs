@@ -1,15 +1,15 @@
 //! The samplers and accessors a layout adds, held as a few numbers each and written into
 //! the document's text where they belong.
 //!
-//! As JSON values, every baked channel's new sampler and accessor would hold well over a
-//! kilobyte (an object's map, its hash table, a string per key), more than the animation it
-//! replaces takes in the input; a million channels would hold gigabytes of them. Here a
+//! As JSON values, every baked channel's new sampler and accessor would hold hundreds of
+//! bytes (two objects, a member and a number each), more than the animation it replaces
+//! takes in the input; a million channels would hold gigabytes of them. Here a
 //! new sampler is a `null` in its animation's `samplers` and a row in [`Additions`], and
 //! the new accessors follow the document's own when the text is written, member for member
 //! as the values would have been.
 
+use crate::asset::json::Json;
 use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
-use serde_json::Value;
 
 /// A new LINEAR sampler: `null` at `sampler` in the `samplers` of animation `animation`,
 /// written over accessors `input` and `output`.
@@ -66,12 +66,12 @@ impl Additions {
 
 /// The document as it is written: `root` with its [`Additions`] in place.
 pub(crate) struct Written<'a> {
-    pub root: &'a Value,
+    pub root: &'a Json,
     pub additions: &'a Additions,
 }
 
 impl crate::asset::sizes::Sizes for Written<'_> {
-    fn json(&self) -> &Value {
+    fn json(&self) -> &Json {
         self.root
     }
 
@@ -93,16 +93,16 @@ impl crate::asset::sizes::Sizes for Written<'_> {
 
 impl Serialize for Written<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let Value::Object(members) = self.root else {
+        let Json::Object(members) = self.root else {
             return self.root.serialize(serializer);
         };
         let mut map = serializer.serialize_map(Some(members.len()))?;
         for (key, value) in members {
-            match (key.as_str(), value) {
-                ("animations", Value::Array(list)) => {
+            match (key, value) {
+                ("animations", Json::Array(list)) => {
                     map.serialize_entry(key, &Animations(list, &self.additions.samplers))?
                 }
-                ("accessors", Value::Array(list)) => {
+                ("accessors", Json::Array(list)) => {
                     map.serialize_entry(key, &Accessors(list, self.additions))?
                 }
                 _ => map.serialize_entry(key, value)?,
@@ -113,7 +113,7 @@ impl Serialize for Written<'_> {
 }
 
 /// The document's animations, with the new samplers (sorted as [`Additions`] keeps them).
-struct Animations<'a>(&'a [Value], &'a [NewSampler]);
+struct Animations<'a>(&'a [Json], &'a [NewSampler]);
 
 impl Serialize for Animations<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -123,7 +123,7 @@ impl Serialize for Animations<'_> {
             let (own, after) = rest.split_at(rest.partition_point(|s| s.animation == a));
             rest = after;
             match animation {
-                Value::Object(members) if !own.is_empty() => {
+                Json::Object(members) if !own.is_empty() => {
                     seq.serialize_element(&Animation(members, own))?
                 }
                 _ => seq.serialize_element(animation)?,
@@ -134,14 +134,14 @@ impl Serialize for Animations<'_> {
 }
 
 /// An animation's members, its new samplers in their places.
-struct Animation<'a>(&'a serde_json::Map<String, Value>, &'a [NewSampler]);
+struct Animation<'a>(&'a crate::asset::json::Members, &'a [NewSampler]);
 
 impl Serialize for Animation<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut map = serializer.serialize_map(Some(self.0.len()))?;
         for (key, value) in self.0 {
-            match (key.as_str(), value) {
-                ("samplers", Value::Array(list)) => {
+            match (key, value) {
+                ("samplers", Json::Array(list)) => {
                     map.serialize_entry(key, &Samplers(list, self.1))?
                 }
                 _ => map.serialize_entry(key, value)?,
@@ -152,7 +152,7 @@ impl Serialize for Animation<'_> {
 }
 
 /// An animation's samplers: each `null` is the next new one.
-struct Samplers<'a>(&'a [Value], &'a [NewSampler]);
+struct Samplers<'a>(&'a [Json], &'a [NewSampler]);
 
 impl Serialize for Samplers<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -160,7 +160,7 @@ impl Serialize for Samplers<'_> {
         let mut new = self.1.iter();
         for (s, sampler) in self.0.iter().enumerate() {
             match (sampler, new.as_slice().first()) {
-                (Value::Null, Some(next)) if next.sampler == s => {
+                (Json::Null, Some(next)) if next.sampler == s => {
                     new.next();
                     seq.serialize_element(&SamplerText(next))?
                 }
@@ -184,7 +184,7 @@ impl Serialize for SamplerText<'_> {
 }
 
 /// The document's accessors, then the new ones.
-struct Accessors<'a>(&'a [Value], &'a Additions);
+struct Accessors<'a>(&'a [Json], &'a Additions);
 
 impl Serialize for Accessors<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
@@ -232,7 +232,7 @@ mod tests {
 
     #[test]
     fn the_text_is_that_of_the_values_it_stands_for() {
-        let root = json!({
+        let root = crate::asset::json::json_doc!({
             "accessors": [{"count": 1}],
             "animations": [
                 {"samplers": [{"input": 0}], "channels": []},

@@ -1,15 +1,15 @@
 //! Loading a glTF 2.0 asset (`.gltf` with external or data-URI resources, or `.glb`).
 //!
-//! The document is kept twice: as a `serde_json::Value`, so that everything the run does not
+//! The document is kept twice: as [`Json`] values, so that everything the run does not
 //! change is written back exactly as it came (unknown extensions, extras, key order), and as
 //! the `gltf` crate's typed, validated [`Root`], which the later stages read.
 
 use std::path::{Path, PathBuf};
 
+use crate::asset::json::Json;
 use base64::Engine as _;
 use gltf::json::validation::{Error as RuleError, Validate};
 use gltf::json::Root;
-use serde_json::Value;
 
 use crate::asset::glb;
 use crate::asset::mapped::Mapped;
@@ -23,7 +23,7 @@ pub struct Asset {
     /// The folder that relative URIs resolve against.
     pub base_dir: PathBuf,
     /// The document as written, for lossless carry-over.
-    pub json: Value,
+    pub json: Json,
     /// The same document, typed and validated (without names, which the asset holds once,
     /// shared).
     pub root: Root,
@@ -102,7 +102,7 @@ impl Asset {
         // left out (`typed_view`).
         let root: Root = match root {
             Ok(root) => root,
-            Err(_) => serde_json::from_value(typed_view(&json))
+            Err(_) => serde_json::from_value(typed_view(&json).to_value())
                 .map_err(|e| Error::format(format!("not a glTF 2.0 document: {e}")))?,
         };
         check_index_widths(&json)?;
@@ -505,7 +505,7 @@ fn strip_bom(bytes: &[u8]) -> &[u8] {
 
 /// Runs the `gltf` crate's validation. Unknown entries of `extensionsRequired` are not an
 /// error here: this tool carries extensions over untouched, so it need not understand them.
-fn validate(root: &Root, json: &Value) -> Result<()> {
+fn validate(root: &Root, json: &Json) -> Result<()> {
     // The gltf crate's primitive check indexes the POSITION accessor before the index itself
     // is checked (gltf-json 1.4, mesh.rs), so check that one first.
     for (m, mesh) in root.meshes.iter().enumerate() {
@@ -558,7 +558,7 @@ fn validate(root: &Root, json: &Value) -> Result<()> {
 }
 
 /// Whether channel `c` of animation `a` targets a `KHR_animation_pointer` (it has no node).
-pub(crate) fn is_pointer_channel(json: &Value, a: usize, c: usize) -> bool {
+pub(crate) fn is_pointer_channel(json: &Json, a: usize, c: usize) -> bool {
     let target = &json["animations"][a]["channels"][c]["target"];
     target.get("node").is_none() || target["path"] == "pointer"
 }
@@ -567,7 +567,7 @@ pub(crate) fn is_pointer_channel(json: &Value, a: usize, c: usize) -> bool {
 /// node's `translation`, `rotation`, `scale` or `weights` (`/nodes/3/rotation`): such a
 /// channel is resampled as a node channel. `None` for any other pointer.
 pub(crate) fn node_pointer(
-    json: &Value,
+    json: &Json,
     a: usize,
     c: usize,
 ) -> Option<(usize, &'static str, String)> {
@@ -593,7 +593,7 @@ pub(crate) fn node_pointer(
 /// Whether the typed validation's complaint at `path` is about something the specification
 /// allows and the typed reading does not know: a pointer channel's target (no node, path
 /// `pointer`), or an application-specific attribute (a name starting with `_`).
-fn allowed_by_the_spec(json: &Value, path: &str) -> bool {
+fn allowed_by_the_spec(json: &Json, path: &str) -> bool {
     let index = |after: &str| -> Option<usize> {
         let rest = path.split_once(after)?.1;
         rest.split(']').next()?.parse().ok()
@@ -640,7 +640,7 @@ fn allowed_by_the_spec(json: &Value, path: &str) -> bool {
                 .chain(primitive["targets"].as_array().into_iter().flatten());
             // Every attribute the typed reading does not know is an application's own.
             return named
-                .filter_map(Value::as_object)
+                .filter_map(Json::as_object)
                 .flat_map(|a| a.keys())
                 .all(|name| name.starts_with('_') || is_core_semantic(name));
         }
@@ -667,32 +667,32 @@ fn is_core_semantic(name: &str) -> bool {
 /// is added if there is none), so that the channels keep their indices; such channels are
 /// never read as node channels ([`is_pointer_channel`]). Only this copy changes: the
 /// document written out is `json`, as it was.
-fn typed_view(json: &Value) -> Value {
-    fn drop_extras(value: &mut Value) {
+fn typed_view(json: &Json) -> Json {
+    fn drop_extras(value: &mut Json) {
         match value {
-            Value::Object(members) => {
+            Json::Object(members) => {
                 members.shift_remove("extras");
                 members.values_mut().for_each(drop_extras);
             }
-            Value::Array(items) => items.iter_mut().for_each(drop_extras),
+            Json::Array(items) => items.iter_mut().for_each(drop_extras),
             _ => {}
         }
     }
     // Integers written as floats (`"count": 1.0`, which the validator accepts with a
     // warning) as the integers they are.
-    fn integers_as_integers(value: &mut Value) {
+    fn integers_as_integers(value: &mut Json) {
         match value {
-            Value::Number(n) if n.as_u64().is_none() && n.as_i64().is_none() => {
+            Json::Number(n) if n.as_u64().is_none() && n.as_i64().is_none() => {
                 if let Some(f) = whole_number(n) {
                     *value = if f < 0.0 {
-                        Value::from(f as i64)
+                        Json::from(f as i64)
                     } else {
-                        Value::from(f as u64)
+                        Json::from(f as u64)
                     };
                 }
             }
-            Value::Object(members) => members.values_mut().for_each(integers_as_integers),
-            Value::Array(items) => items.iter_mut().for_each(integers_as_integers),
+            Json::Object(members) => members.values_mut().for_each(integers_as_integers),
+            Json::Array(items) => items.iter_mut().for_each(integers_as_integers),
             _ => {}
         }
     }
@@ -700,33 +700,27 @@ fn typed_view(json: &Value) -> Value {
     drop_extras(&mut view);
     integers_as_integers(&mut view);
     // (`get_mut`, not indexing, which would add the member as `null` where it is absent.)
-    let scenes = view.get_mut("scenes").and_then(Value::as_array_mut);
-    for scene in scenes
-        .into_iter()
-        .flatten()
-        .filter_map(Value::as_object_mut)
-    {
-        scene
-            .entry("nodes")
-            .or_insert_with(|| Value::Array(Vec::new()));
+    let scenes = view.get_mut("scenes").and_then(Json::as_array_mut);
+    for scene in scenes.into_iter().flatten().filter_map(Json::as_object_mut) {
+        scene.get_or_insert_with("nodes", || Json::Array(Vec::new()));
     }
     let mut pointers = false;
-    let animations = view.get_mut("animations").and_then(Value::as_array_mut);
+    let animations = view.get_mut("animations").and_then(Json::as_array_mut);
     for (a, animation) in animations.into_iter().flatten().enumerate() {
-        let channels = animation.get_mut("channels").and_then(Value::as_array_mut);
+        let channels = animation.get_mut("channels").and_then(Json::as_array_mut);
         for (c, channel) in channels.into_iter().flatten().enumerate() {
-            let target = channel.get_mut("target").and_then(Value::as_object_mut);
+            let target = channel.get_mut("target").and_then(Json::as_object_mut);
             let Some(target) = target.filter(|t| !t.contains_key("node")) else {
                 continue;
             };
             // A node's property by pointer: that node and property; any other, node 0.
             match node_pointer(json, a, c) {
                 Some((node, path, _)) => {
-                    target.insert("node".into(), Value::from(node));
-                    target.insert("path".into(), Value::from(path));
+                    target.insert("node", Json::from(node));
+                    target.insert("path", Json::from(path));
                 }
                 None => {
-                    target.insert("node".into(), Value::from(0));
+                    target.insert("node", Json::from(0));
                 }
             }
             pointers = true;
@@ -734,12 +728,10 @@ fn typed_view(json: &Value) -> Value {
     }
     if pointers {
         if let Some(doc) = view.as_object_mut() {
-            let nodes = doc
-                .entry("nodes")
-                .or_insert_with(|| Value::Array(Vec::new()));
+            let nodes = doc.get_or_insert_with("nodes", || Json::Array(Vec::new()));
             if let Some(nodes) = nodes.as_array_mut() {
                 if nodes.is_empty() {
-                    nodes.push(Value::Object(Default::default()));
+                    nodes.push(Json::Object(Default::default()));
                 }
             }
         }
@@ -829,16 +821,16 @@ fn holds_indices(name: &str) -> bool {
 }
 
 /// Whether `v` is an index of 2^32 or more.
-fn too_wide(v: &Value) -> bool {
+fn too_wide(v: &Json) -> bool {
     v.as_u64().is_some_and(|n| n > u64::from(u32::MAX))
 }
 
 /// Where in `member` (the value of an index-holding member) an index is too wide: "" for
 /// the member itself, `[i]` or `.key` for an element.
-fn wide_in(member: &Value) -> Option<String> {
+fn wide_in(member: &Json) -> Option<String> {
     match member {
-        Value::Array(items) => items.iter().position(too_wide).map(|i| format!("[{i}]")),
-        Value::Object(entries) => entries
+        Json::Array(items) => items.iter().position(too_wide).map(|i| format!("[{i}]")),
+        Json::Object(entries) => entries
             .iter()
             .find(|(_, v)| too_wide(v))
             .map(|(k, _)| format!(".{k}")),
@@ -850,7 +842,7 @@ fn wide_in(member: &Value) -> Option<String> {
 /// would cut such a number to its low bits, turning an index past every array into a valid
 /// one (4294967296 into 0); every index below that is checked against its array later.
 /// `extras` are any JSON and are not looked into.
-fn check_index_widths(root: &Value) -> Result<()> {
+fn check_index_widths(root: &Json) -> Result<()> {
     match find_wide_index(root, &mut Vec::new()) {
         None => Ok(()),
         Some(place) => Err(Error::invalid(format!(
@@ -861,9 +853,9 @@ fn check_index_widths(root: &Value) -> Result<()> {
 
 /// The place of the first index of 2^32 or more in `value`, below the members and elements
 /// `at` leads to (named only once one is found).
-fn find_wide_index<'a>(value: &'a Value, at: &mut Vec<PathStep<'a>>) -> Option<String> {
+fn find_wide_index<'a>(value: &'a Json, at: &mut Vec<PathStep<'a>>) -> Option<String> {
     // Into `child` by `step`, where it may hold indices deeper down.
-    let descend = |step: PathStep<'a>, child: &'a Value, at: &mut Vec<PathStep<'a>>| {
+    let descend = |step: PathStep<'a>, child: &'a Json, at: &mut Vec<PathStep<'a>>| {
         if !(child.is_object() || child.is_array()) {
             return None;
         }
@@ -873,7 +865,7 @@ fn find_wide_index<'a>(value: &'a Value, at: &mut Vec<PathStep<'a>>) -> Option<S
         found
     };
     match value {
-        Value::Object(members) => members
+        Json::Object(members) => members
             .iter()
             .filter(|(name, _)| *name != "extras")
             .find_map(|(name, member)| {
@@ -885,7 +877,7 @@ fn find_wide_index<'a>(value: &'a Value, at: &mut Vec<PathStep<'a>>) -> Option<S
                 }
                 descend(PathStep::Member(name), member, at)
             }),
-        Value::Array(items) => items
+        Json::Array(items) => items
             .iter()
             .enumerate()
             .find_map(|(i, item)| descend(PathStep::Element(i), item, at)),

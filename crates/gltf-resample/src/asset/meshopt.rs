@@ -8,7 +8,7 @@
 //! (the `meshopt` crate): the attribute codec with its octahedral, quaternion, exponential
 //! and colour filters, and the two index codecs.
 
-use serde_json::Value;
+use crate::asset::json::Json;
 
 use crate::error::{Error, Result};
 
@@ -16,18 +16,16 @@ use crate::error::{Error, Result};
 pub(crate) const NAMES: [&str; 2] = ["EXT_meshopt_compression", "KHR_meshopt_compression"];
 
 /// The extension object of `object` (a buffer or buffer view), under either name.
-pub(crate) fn extension_of(object: &Value) -> Option<&Value> {
-    NAMES
-        .iter()
-        .find_map(|name| object["extensions"].get(*name))
+pub(crate) fn extension_of(object: &Json) -> Option<&Json> {
+    NAMES.iter().find_map(|name| object["extensions"].get(name))
 }
 
 /// [`extension_of`], to edit.
-pub(crate) fn extension_of_mut(object: &mut Value) -> Option<&mut Value> {
+pub(crate) fn extension_of_mut(object: &mut Json) -> Option<&mut Json> {
     let name = NAMES
         .iter()
-        .find(|name| object["extensions"].get(**name).is_some())?;
-    object["extensions"].get_mut(*name)
+        .find(|name| object["extensions"].get(name).is_some())?;
+    object["extensions"].get_mut(name)
 }
 
 /// How a compressed stream is laid out (the extension's `mode`).
@@ -70,19 +68,19 @@ impl Compressed {
     /// The extension of buffer view `index` of document `json`, checked against the rules
     /// the extension sets (stride and count against the view's length, filters against
     /// strides); `None` where the view is not compressed.
-    pub(crate) fn of_view(json: &Value, index: usize) -> Result<Option<Compressed>> {
+    pub(crate) fn of_view(json: &Json, index: usize) -> Result<Option<Compressed>> {
         Self::of(&json["bufferViews"][index], index)
     }
 
     /// [`Compressed::of_view`] of the buffer view `view` (index `index`, for messages).
-    pub(crate) fn of(view: &Value, index: usize) -> Result<Option<Compressed>> {
+    pub(crate) fn of(view: &Json, index: usize) -> Result<Option<Compressed>> {
         let Some(ext) = extension_of(view) else {
             return Ok(None);
         };
         let place = || format!("buffer view {index}: its meshopt compression");
         let number = |key: &str, default: Option<u64>| {
             ext.get(key)
-                .map_or(default, Value::as_u64)
+                .map_or(default, Json::as_u64)
                 .ok_or_else(|| Error::invalid(format!("has no valid `{key}`")).at(place()))
         };
         let (buffer, byte_offset, byte_length) = (
@@ -97,7 +95,7 @@ impl Compressed {
             Some("INDICES") => Mode::Indices,
             _ => return Err(Error::invalid("has an unknown `mode`").at(place())),
         };
-        let filter = match ext.get("filter").map(Value::as_str) {
+        let filter = match ext.get("filter").map(Json::as_str) {
             None | Some(Some("NONE")) => Filter::None,
             Some(Some("OCTAHEDRAL")) => Filter::Octahedral,
             Some(Some("QUATERNION")) => Filter::Quaternion,
@@ -236,10 +234,10 @@ fn zeroed(len: usize) -> Option<Vec<u8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::json;
+    use crate::asset::json::json_doc;
 
-    fn view(ext: Value, byte_length: u64) -> Value {
-        json!({"bufferViews": [{
+    fn view(ext: Json, byte_length: u64) -> Json {
+        json_doc!({"bufferViews": [{
             "buffer": 1, "byteLength": byte_length,
             "extensions": {"EXT_meshopt_compression": ext},
         }]})
@@ -247,7 +245,7 @@ mod tests {
 
     #[test]
     fn the_extensions_rules_are_checked() {
-        let ok = json!({"buffer": 0, "byteLength": 40, "byteStride": 8, "count": 3,
+        let ok = json_doc!({"buffer": 0, "byteLength": 40, "byteStride": 8, "count": 3,
             "mode": "ATTRIBUTES", "filter": "QUATERNION"});
         assert!(Compressed::of_view(&view(ok.clone(), 24), 0)
             .unwrap()
@@ -255,19 +253,19 @@ mod tests {
         // The view's length must be stride × count.
         assert!(Compressed::of_view(&view(ok.clone(), 25), 0).is_err());
         let mut bad = ok.clone();
-        bad["byteStride"] = json!(12);
-        bad["count"] = json!(2);
+        bad["byteStride"] = json_doc!(12);
+        bad["count"] = json_doc!(2);
         assert!(
             Compressed::of_view(&view(bad, 24), 0).is_err(),
             "QUATERNION is 8 bytes"
         );
         let mut bad = ok.clone();
-        bad["mode"] = json!("TRIANGLES");
+        bad["mode"] = json_doc!("TRIANGLES");
         assert!(
             Compressed::of_view(&view(bad, 24), 0).is_err(),
             "no filter on indices"
         );
-        let plain = json!({"bufferViews": [{"buffer": 0, "byteLength": 4}]});
+        let plain = json_doc!({"bufferViews": [{"buffer": 0, "byteLength": 4}]});
         assert!(Compressed::of_view(&plain, 0).unwrap().is_none());
     }
 

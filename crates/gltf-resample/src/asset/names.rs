@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use serde_json::Value;
+use crate::asset::json::Json;
 
 /// The names of an asset's animations and nodes, by index.
 #[derive(Default)]
@@ -15,7 +15,7 @@ pub(crate) struct Names {
 
 impl Names {
     /// The names in `json`, a glTF document (a name that is not a string is none).
-    pub(crate) fn of(json: &Value) -> Names {
+    pub(crate) fn of(json: &Json) -> Names {
         let names = |key: &str| -> Vec<Option<Arc<str>>> {
             json[key]
                 .as_array()
@@ -44,10 +44,11 @@ impl Names {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::asset::json::json_doc;
 
     #[test]
     fn names_are_read_by_index() {
-        let json: Value = serde_json::json!({
+        let json: Json = json_doc!({
             "animations": [{"name": "walk"}, {}],
             "nodes": [{}, {"name": "hip"}, {"name": 3}],
         });

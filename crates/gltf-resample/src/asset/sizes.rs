@@ -1,12 +1,12 @@
 //! How many bytes a document's animations hold: the accessors their samplers read.
 
-use serde_json::Value;
+use crate::asset::json::Json;
 
 /// A document as its byte counts read it: a sampler's accessors and an accessor's bytes.
 /// The JSON document is one; the output as written, with its additions, another.
 pub(crate) trait Sizes {
     /// The document's JSON.
-    fn json(&self) -> &Value;
+    fn json(&self) -> &Json;
 
     /// The accessors (input, output) that sampler `s` of animation `a` reads.
     fn sampler_accessors(&self, a: usize, s: usize) -> [Option<u64>; 2] {
@@ -19,21 +19,21 @@ pub(crate) trait Sizes {
     }
 }
 
-impl Sizes for Value {
-    fn json(&self) -> &Value {
+impl Sizes for Json {
+    fn json(&self) -> &Json {
         self
     }
 }
 
 /// The accessors (input, output) that sampler `s` of animation `a` of `json` reads.
-pub(crate) fn sampler_accessors(json: &Value, a: usize, s: usize) -> [Option<u64>; 2] {
+pub(crate) fn sampler_accessors(json: &Json, a: usize, s: usize) -> [Option<u64>; 2] {
     let sampler = &json["animations"][a]["samplers"][s];
     [sampler["input"].as_u64(), sampler["output"].as_u64()]
 }
 
 /// The bytes of accessor `index` of `json`: its count times its element's size, as a
 /// player reads it.
-pub(crate) fn accessor_bytes(json: &Value, index: usize) -> u64 {
+pub(crate) fn accessor_bytes(json: &Json, index: usize) -> u64 {
     let accessor = &json["accessors"][index];
     let element = element_bytes(
         accessor["type"].as_str(),
@@ -104,7 +104,7 @@ mod tests {
 
     #[test]
     fn bytes_are_counts_times_element_sizes_each_accessor_once() {
-        let json = serde_json::json!({
+        let json = crate::asset::json::json_doc!({
             "accessors": [
                 {"count": 10, "type": "SCALAR", "componentType": 5126},
                 {"count": 10, "type": "VEC4", "componentType": 5122},

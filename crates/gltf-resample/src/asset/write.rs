@@ -22,7 +22,7 @@
 
 use std::io::Write;
 
-use serde_json::{json, Map, Value};
+use crate::asset::json::{Json, Members};
 
 use crate::asset::additions::{Additions, NewAccessor, NewSampler, Written};
 use crate::asset::glb;
@@ -75,7 +75,7 @@ pub(crate) enum Piece {
 /// values, which [`Layout::write_bin`] asks for in order as it streams the buffer out.
 pub(crate) struct Layout {
     /// The document, with a `null` in the place of each new sampler.
-    pub json: Value,
+    pub json: Json,
     /// The length of its text ([`Layout::written`]).
     pub json_len: usize,
     /// The length of the main file before the buffer ([`Layout::write_prefix`]).
@@ -93,7 +93,7 @@ impl Default for Layout {
     /// No layout yet: an empty `.glb`.
     fn default() -> Self {
         Layout {
-            json: Value::Null,
+            json: Json::Null,
             json_len: 0,
             prefix_len: 0,
             container: Container::Glb,
@@ -276,7 +276,7 @@ impl Placeholders {
 /// Takes the meshopt extensions out of `extensionsUsed` and `extensionsRequired` once no
 /// buffer view is compressed any more (the run replaced every one animations read, and
 /// nothing else was compressed).
-fn drop_unused_meshopt(root: &mut Value) {
+fn drop_unused_meshopt(root: &mut Json) {
     let still_used = root["bufferViews"]
         .as_array()
         .is_some_and(|views| views.iter().any(|v| meshopt::extension_of(v).is_some()));
@@ -287,7 +287,7 @@ fn drop_unused_meshopt(root: &mut Value) {
         return;
     };
     for key in ["extensionsUsed", "extensionsRequired"] {
-        if let Some(Value::Array(names)) = object.get_mut(key) {
+        if let Some(Json::Array(names)) = object.get_mut(key) {
             names.retain(|n| !n.as_str().is_some_and(|n| meshopt::NAMES.contains(&n)));
             if names.is_empty() {
                 object.remove(key);
@@ -442,30 +442,30 @@ const VIEW_REFS: &[&[Step]] = &[
     ],
 ];
 
-fn visit(value: &mut Value, path: &[Step], f: &mut dyn FnMut(&mut Value)) {
+fn visit(value: &mut Json, path: &[Step], f: &mut dyn FnMut(&mut Json)) {
     match path.split_first() {
         None => f(value),
         Some((Key(k), rest)) => {
-            if let Some(v) = value.get_mut(*k) {
+            if let Some(v) = value.get_mut(k) {
                 visit(v, rest, f);
             }
         }
         Some((Each, rest)) => match value {
-            Value::Array(items) => items.iter_mut().for_each(|v| visit(v, rest, f)),
-            Value::Object(members) => members.values_mut().for_each(|v| visit(v, rest, f)),
+            Json::Array(items) => items.iter_mut().for_each(|v| visit(v, rest, f)),
+            Json::Object(members) => members.values_mut().for_each(|v| visit(v, rest, f)),
             _ => {}
         },
     }
 }
 
-fn for_each_index(root: &mut Value, refs: &[&[Step]], f: &mut dyn FnMut(&mut Value)) {
+fn for_each_index(root: &mut Json, refs: &[&[Step]], f: &mut dyn FnMut(&mut Json)) {
     for path in refs {
         visit(root, path, f);
     }
 }
 
 /// How often each of `len` objects is referenced from `refs`.
-fn count_refs(root: &mut Value, refs: &[&[Step]], len: usize) -> Vec<usize> {
+fn count_refs(root: &mut Json, refs: &[&[Step]], len: usize) -> Vec<usize> {
     let mut counts = vec![0; len];
     for_each_index(root, refs, &mut |v| {
         if let Some(i) = index_value(v) {
@@ -479,8 +479,8 @@ fn count_refs(root: &mut Value, refs: &[&[Step]], len: usize) -> Vec<usize> {
 
 /// The index a JSON number holds: an integer, or one written as a float (`1.0`), which the
 /// validator accepts (with a warning).
-fn index_value(v: &Value) -> Option<u64> {
-    let Value::Number(n) = v else {
+fn index_value(v: &Json) -> Option<u64> {
+    let Json::Number(n) = v else {
         return None;
     };
     n.as_u64().or_else(|| {
@@ -492,7 +492,7 @@ fn index_value(v: &Value) -> Option<u64> {
 
 /// Keeps the elements of the array `root[key]` whose `keep` is true and renumbers the
 /// references in `refs`. Returns the new index of each old one.
-fn compact(root: &mut Value, key: &str, refs: &[&[Step]], keep: &[bool]) -> Vec<Option<usize>> {
+fn compact(root: &mut Json, key: &str, refs: &[&[Step]], keep: &[bool]) -> Vec<Option<usize>> {
     let mut next = 0;
     let remap: Vec<Option<usize>> = keep
         .iter()
@@ -503,7 +503,7 @@ fn compact(root: &mut Value, key: &str, refs: &[&[Step]], keep: &[bool]) -> Vec<
             })
         })
         .collect();
-    if let Some(Value::Array(items)) = root.get_mut(key) {
+    if let Some(Json::Array(items)) = root.get_mut(key) {
         let mut i = 0;
         items.retain(|_| {
             i += 1;
@@ -512,38 +512,37 @@ fn compact(root: &mut Value, key: &str, refs: &[&[Step]], keep: &[bool]) -> Vec<
     }
     for_each_index(root, refs, &mut |v| {
         if let Some(Some(new)) = index_value(v).and_then(|i| remap.get(i as usize)) {
-            *v = json!(new);
+            *v = Json::from(*new);
         }
     });
     remap
 }
 
-fn array_len(root: &Value, key: &str) -> usize {
-    root.get(key).and_then(Value::as_array).map_or(0, Vec::len)
+fn array_len(root: &Json, key: &str) -> usize {
+    root.get(key).and_then(Json::as_array).map_or(0, Vec::len)
 }
 
 /// The top-level array `key`, created if absent.
-fn top_level_array<'a>(root: &'a mut Value, key: &str) -> &'a mut Vec<Value> {
+fn top_level_array<'a>(root: &'a mut Json, key: &str) -> &'a mut Vec<Json> {
     root.as_object_mut()
         .expect("validated: the document is an object")
-        .entry(key)
-        .or_insert_with(|| json!([]))
+        .get_or_insert_with(key, || Json::Array(Vec::new()))
         .as_array_mut()
         .expect("validated: top-level members are arrays")
 }
 
 /// A buffer view of `len` bytes from `at` in buffer 0.
-fn view_object(at: usize, len: usize) -> Value {
+fn view_object(at: usize, len: usize) -> Json {
     object([
-        ("buffer", json!(0)),
-        ("byteOffset", json!(at)),
-        ("byteLength", json!(len)),
+        ("buffer", Json::from(0)),
+        ("byteOffset", Json::from(at)),
+        ("byteLength", Json::from(len)),
     ])
 }
 
 /// Places a piece of `len` bytes in the output buffer as a new buffer view; returns its
 /// index.
-fn push_view(root: &mut Value, bin: &mut BinLayout, len: usize, piece: Piece) -> usize {
+fn push_view(root: &mut Json, bin: &mut BinLayout, len: usize, piece: Piece) -> usize {
     let at = bin.place(len, 0, piece);
     let views = top_level_array(root, "bufferViews");
     views.push(view_object(at, len));
@@ -574,14 +573,14 @@ fn sniff_image_mime(bytes: &[u8], uri: &str) -> Option<&'static str> {
 /// channels point into.
 pub(crate) fn build(
     asset: &Asset,
-    mut root: Value,
+    mut root: Json,
     baked: &[BakedChannel],
     times: &[Vec<f32>],
     container: &Container,
 ) -> Result<Layout> {
     let extensions_used: Vec<String> = root
         .get("extensionsUsed")
-        .and_then(Value::as_array)
+        .and_then(Json::as_array)
         .map(|a| {
             a.iter()
                 .filter_map(|v| v.as_str().map(String::from))
@@ -605,9 +604,9 @@ pub(crate) fn build(
             .as_array_mut()
             .expect("validated: samplers array");
         // Its place held: the sampler is written from the layout's additions.
-        samplers.push(Value::Null);
+        samplers.push(Json::Null);
         let index = samplers.len() - 1;
-        anim["channels"][b.channel]["sampler"] = json!(index);
+        anim["channels"][b.channel]["sampler"] = Json::from(index);
         new_samplers.push(index);
     }
 
@@ -731,8 +730,8 @@ pub(crate) fn build(
     let kept_views: Vec<usize> = (0..keep_view.len()).filter(|&i| keep_view[i]).collect();
     let mut placeholders = Placeholders::default();
     // The input's buffers, read here (the output's replace them below).
-    let buffers_in = root.get_mut("buffers").map(Value::take).unwrap_or_default();
-    if let Some(Value::Array(views)) = root.get_mut("bufferViews") {
+    let buffers_in = root.get_mut("buffers").map(Json::take).unwrap_or_default();
+    if let Some(Json::Array(views)) = root.get_mut("bufferViews") {
         for (view_index, (view, &old)) in views.iter_mut().zip(&kept_views).enumerate() {
             let source = &asset.root.buffer_views[old];
             let buffer = source.buffer.value();
@@ -747,8 +746,8 @@ pub(crate) fn build(
                     .place_input(asset, c.buffer, stream_start, stream_end)
                     .map_err(|e| e.at(format!("buffer view {old}: its compressed stream")))?;
                 let ext = meshopt::extension_of_mut(view).expect("a compressed view");
-                ext["buffer"] = json!(0);
-                ext["byteOffset"] = json!(at);
+                ext["buffer"] = Json::from(0);
+                ext["byteOffset"] = Json::from(at);
             }
             if asset.buffers.has_no_bytes(buffer) {
                 // Its place in a buffer of no bytes, kept: the buffer is carried over.
@@ -758,8 +757,8 @@ pub(crate) fn build(
             let at = bin
                 .place_input(asset, buffer, start, end)
                 .map_err(|e| e.at(format!("buffer view {old}")))?;
-            view["buffer"] = json!(0);
-            view["byteOffset"] = json!(at);
+            view["buffer"] = Json::from(0);
+            view["byteOffset"] = Json::from(at);
         }
     }
     embed_external_images(asset, &mut root, &mut bin)?;
@@ -790,25 +789,25 @@ pub(crate) fn build(
     // The place holders follow the buffer of bytes, where there is one.
     let first = usize::from(bin_len > 0);
     for &(view, at) in &placeholders.views {
-        root["bufferViews"][view]["buffer"] = json!(first + at);
+        root["bufferViews"][view]["buffer"] = Json::from(first + at);
     }
     let object = root.as_object_mut().expect("validated: object");
     if bin_len == 0 && placeholders.input.is_empty() {
         object.remove("buffers");
         object.remove("bufferViews");
     } else {
-        let mut buffer = Map::new();
-        buffer.insert("byteLength".into(), json!(bin_len));
+        let mut buffer = Members::new();
+        buffer.insert("byteLength", Json::from(bin_len));
         if let Container::Gltf { bin_uri } = container {
-            buffer.insert("uri".into(), json!(bin_uri));
+            buffer.insert("uri", Json::from(bin_uri.as_str()));
         }
         let mut buffers = Vec::new();
         if bin_len > 0 {
-            buffers.push(Value::Object(buffer));
+            buffers.push(Json::Object(buffer));
         }
         // Each place holder a kept view still lies in, as it was.
         buffers.extend(placeholders.input.iter().map(|&b| buffers_in[b].clone()));
-        object.insert("buffers".into(), Value::Array(buffers));
+        object.insert("buffers", Json::Array(buffers));
     }
     let mut layout = Layout {
         json: root,
@@ -827,7 +826,7 @@ pub(crate) fn build(
 
 /// Moves images stored in external files into the buffer, as buffer views with a MIME type.
 /// An image file named by several images is read and embedded once, its view shared.
-fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -> Result<()> {
+fn embed_external_images(asset: &Asset, root: &mut Json, bin: &mut BinLayout) -> Result<()> {
     let count = array_len(root, "images");
     let mut embedded: std::collections::HashMap<String, (usize, String)> =
         std::collections::HashMap::new();
@@ -843,9 +842,9 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -
                 .as_object_mut()
                 .expect("validated: image object");
             image.remove("uri");
-            image.insert("bufferView".into(), json!(view));
+            image.insert("bufferView", Json::from(*view));
             if !image.contains_key("mimeType") {
-                image.insert("mimeType".into(), json!(mime));
+                image.insert("mimeType", Json::from(mime.as_str()));
             }
             continue;
         }
@@ -867,8 +866,8 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -
             .as_object_mut()
             .expect("validated: image object");
         image.remove("uri");
-        image.insert("bufferView".into(), json!(view));
-        image.insert("mimeType".into(), json!(mime));
+        image.insert("bufferView", Json::from(view));
+        image.insert("mimeType", Json::from(mime.as_str()));
         embedded.insert(uri, (view, mime));
     }
     Ok(())
@@ -877,10 +876,11 @@ fn embed_external_images(asset: &Asset, root: &mut Value, bin: &mut BinLayout) -
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::asset::json::json_doc;
 
     #[test]
     fn compaction_renumbers_every_reference() {
-        let mut root = json!({
+        let mut root = json_doc!({
             "accessors": [{"n": 0}, {"n": 1}, {"n": 2}],
             "meshes": [{"primitives": [{"attributes": {"POSITION": 2}, "indices": 0,
                                        "targets": [{"POSITION": 2}]}]}],
@@ -888,7 +888,7 @@ mod tests {
         });
         let remap = compact(&mut root, "accessors", ACCESSOR_REFS, &[true, false, true]);
         assert_eq!(remap, vec![Some(0), None, Some(1)]);
-        assert_eq!(root["accessors"], json!([{"n": 0}, {"n": 2}]));
+        assert_eq!(root["accessors"], json_doc!([{"n": 0}, {"n": 2}]));
         assert_eq!(
             root["meshes"][0]["primitives"][0]["attributes"]["POSITION"],
             1

@@ -11,8 +11,8 @@ use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path as FsPath, PathBuf};
 
+use crate::asset::json::Json;
 use rayon::prelude::*;
-use serde_json::Value;
 
 use crate::asset::load::Asset;
 use crate::asset::track::{self, CheckedChannel, Interpolation, Location, Track};
@@ -431,7 +431,7 @@ impl Schedule {
     }
 
     /// Lays out the output in `document` (the asset's, taken over, or a copy of it).
-    fn lay_out(&mut self, asset: &Asset, document: Value, container: &Container) -> Result<()> {
+    fn lay_out(&mut self, asset: &Asset, document: Json, container: &Container) -> Result<()> {
         let channels: Vec<BakedChannel> = self
             .baked
             .iter()
