@@ -268,20 +268,24 @@ struct Schedule {
 /// channel), and of all the accessors its animations read.
 #[derive(Default)]
 struct AnimationBytes {
-    channels: HashMap<(usize, usize), u64>,
+    /// Sorted by (animation, channel): a million channels are found by halving, with no
+    /// table to grow.
+    channels: Vec<((usize, usize), u64)>,
     animations: u64,
 }
 
 impl AnimationBytes {
     fn of(document: &impl crate::asset::sizes::Sizes, baked: &[Planned]) -> AnimationBytes {
         use crate::asset::sizes::{animation_bytes, channel_bytes};
-        let channels = baked
+        let mut channels: Vec<((usize, usize), u64)> = baked
             .iter()
             .map(|p| {
                 let (a, c) = (p.location.animation, p.location.channel);
                 ((a, c), channel_bytes(document, a, c))
             })
             .collect();
+        // In document order already; sorted in case.
+        channels.sort_unstable_by_key(|&(key, _)| key);
         AnimationBytes {
             channels,
             animations: animation_bytes(document),
@@ -290,7 +294,9 @@ impl AnimationBytes {
 
     fn of_channel(&self, id: &ChannelId) -> u64 {
         let key = (id.animation, id.channel);
-        self.channels.get(&key).copied().unwrap_or_default()
+        self.channels
+            .binary_search_by_key(&key, |&(k, _)| k)
+            .map_or(0, |i| self.channels[i].1)
     }
 }
 
