@@ -1,14 +1,10 @@
-//! The document's JSON values held at their size: [`Json`], a tree whose objects are
-//! their members in order and nothing more.
+//! The document's JSON values held at their size ([`Json`]), and JSON text written into
+//! buffers sized once.
 //!
 //! `serde_json`'s values keep each object in a hash map (a table of its own, a hash a
 //! member, room to grow), about 200 bytes for an object of two members; a file of a
 //! million small animations is then mostly maps. A [`Json`] object is the list of its
-//! members, found by a scan (glTF's objects hold a few), each object and array allocated
-//! for exactly what it holds, glTF's own member names not copied into each. It reads, compares, edits and writes as `serde_json`'s
-//! values do (with `preserve_order`): the same members in the same order, a repeated key
-//! in its first place with its last value, numbers as their digits were written, and the
-//! same text written back.
+//! members, found by a scan (glTF's objects hold a few).
 
 use std::borrow::Cow;
 
