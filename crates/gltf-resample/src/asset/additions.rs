@@ -8,8 +8,9 @@
 //! the new accessors follow the document's own when the text is written, member for member
 //! as the values would have been.
 
-use crate::asset::json::Json;
 use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
+
+use crate::asset::json::Json;
 
 /// A new LINEAR sampler: `null` at `sampler` in the `samplers` of animation `animation`,
 /// written over accessors `input` and `output`.

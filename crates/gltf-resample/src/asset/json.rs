@@ -284,12 +284,14 @@ const GLTF_KEYS: [&str; 123] = [
     "znear",
 ];
 
+/// glTF's own text for the name `key`, where it is one of [`GLTF_KEYS`].
+fn known_key(key: &str) -> Option<&'static str> {
+    GLTF_KEYS.binary_search(&key).ok().map(|i| GLTF_KEYS[i])
+}
+
 /// `key` as a [`Key`]: glTF's own name where it is one, else a copy.
 fn key_of(key: &str) -> Key {
-    match GLTF_KEYS.binary_search(&key) {
-        Ok(i) => Cow::Borrowed(GLTF_KEYS[i]),
-        Err(_) => Cow::Owned(key.to_owned()),
-    }
+    known_key(key).map_or_else(|| Cow::Owned(key.to_owned()), Cow::Borrowed)
 }
 
 impl PartialEq for Members {
@@ -394,16 +396,6 @@ impl Json {
     /// Whether it is an array.
     pub fn is_array(&self) -> bool {
         matches!(self, Json::Array(_))
-    }
-
-    /// Whether it is a string.
-    pub fn is_string(&self) -> bool {
-        matches!(self, Json::String(_))
-    }
-
-    /// Whether it is a number.
-    pub fn is_number(&self) -> bool {
-        matches!(self, Json::Number(_))
     }
 
     /// Whether it is `null`.
@@ -813,10 +805,7 @@ impl<'de> Visitor<'de> for KeySeed {
     }
 
     fn visit_string<E>(self, v: String) -> Result<Key, E> {
-        Ok(match GLTF_KEYS.binary_search(&v.as_str()) {
-            Ok(i) => Cow::Borrowed(GLTF_KEYS[i]),
-            Err(_) => Cow::Owned(v),
-        })
+        Ok(known_key(&v).map_or(Cow::Owned(v), Cow::Borrowed))
     }
 }
 
@@ -841,6 +830,23 @@ mod tests {
         assert_eq!(keys, ["x", "y"]);
         assert_eq!(ours["a"]["x"], "last");
         assert!(from_slice(b"[1, 2").is_err());
+    }
+
+    #[test]
+    fn a_long_object_keeps_repeated_keys_as_serde_json_does() {
+        // Past SCAN_UP_TO members, repeats are found by hash: the same members in the
+        // same order, each first place with its last value.
+        let members: Vec<String> = (0..40)
+            .map(|i| format!("\"k{}\": {i}", (i * 7) % 23))
+            .collect();
+        let text = format!("{{{}}}", members.join(", "));
+        let ours = from_slice(text.as_bytes()).unwrap();
+        let theirs: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(ours.as_object().unwrap().len(), 23);
+        assert_eq!(
+            serde_json::to_string(&ours).unwrap(),
+            serde_json::to_string(&theirs).unwrap()
+        );
     }
 
     #[test]

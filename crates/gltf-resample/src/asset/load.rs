@@ -6,12 +6,12 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::asset::json::Json;
 use base64::Engine as _;
 use gltf::json::validation::{Error as RuleError, Validate};
 use gltf::json::Root;
 
 use crate::asset::glb;
+use crate::asset::json::Json;
 use crate::asset::mapped::Mapped;
 use crate::asset::meshopt;
 use crate::error::{Context as _, Error, ErrorKind, Result};

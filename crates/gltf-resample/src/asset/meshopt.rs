@@ -9,7 +9,6 @@
 //! and colour filters, and the two index codecs.
 
 use crate::asset::json::Json;
-
 use crate::error::{Error, Result};
 
 /// The extensions' names: the ratified vendor one and its Khronos successor.

@@ -22,11 +22,9 @@
 
 use std::io::Write;
 
-use crate::asset::json::{Json, Members};
-
 use crate::asset::additions::{Additions, NewAccessor, NewSampler, Written};
 use crate::asset::glb;
-use crate::asset::json::{self, object};
+use crate::asset::json::{self, object, Json, Members};
 use crate::asset::load::Asset;
 use crate::asset::meshopt;
 use crate::asset::track::TargetPath;

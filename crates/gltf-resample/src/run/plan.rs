@@ -11,9 +11,9 @@ use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path as FsPath, PathBuf};
 
-use crate::asset::json::Json;
 use rayon::prelude::*;
 
+use crate::asset::json::Json;
 use crate::asset::load::Asset;
 use crate::asset::track::{self, CheckedChannel, Interpolation, Location, Track};
 use crate::asset::write::{self, BakedChannel, Container, Layout};
