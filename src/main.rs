@@ -5,7 +5,10 @@ use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// mimalloc: a file of many small JSON objects takes half the time to plan and write.
+/// mimalloc: a file of many small JSON objects takes half the time to plan and write. Built
+/// without transparent huge pages (`no_thp`): a fresh 2 MB page costs the kernel far more to
+/// hand out than the small pages a run touches, most of all on virtual machines that return
+/// freed memory to their host.
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
