@@ -31,7 +31,8 @@ use crate::run::report::{
     self, ChannelId, ChannelReport, FileSize, Report, Settings, SkippedChannel, Totals,
 };
 use crate::run::tolerance::{
-    choose_keys, margin, probes, probes_needed, saving, shared_times, Candidates, Chosen, Tolerance,
+    choose_keys, margin, probes, probes_needed, saving, shared_times, Candidates, Chosen, Corners,
+    Tolerance,
 };
 use crate::run::world::{world_tolerances, WorldReport};
 
@@ -887,9 +888,10 @@ fn chosen_times(
                         required[k] = true;
                     }
                 }
+                let corners = (!needs_probes).then(|| Corners::new(keys, candidates.len()));
                 let mut checked = values.check(path, track.dim, &candidates, &probed, share);
-                if !needs_probes {
-                    checked = checked.with_corners(&keys);
+                if let Some(corners) = &corners {
+                    checked = checked.with_corners(corners);
                 }
                 let kept = choose_keys(&checked, &required, tolerance);
                 let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();

@@ -195,7 +195,36 @@ pub(crate) struct Candidates<'a> {
     pub margin: f64,
     /// Where set, the only candidates a piece is checked at (and no probes): the keys of
     /// a curve that is a straight line between them ([`Candidates::with_corners`]).
-    pub corners: Option<&'a [usize]>,
+    pub corners: Option<&'a Corners>,
+}
+
+/// Candidates a piece is checked at alone ([`Candidates::with_corners`]), with how many of
+/// them lie before each candidate, so that those inside a piece are found with no search.
+pub(crate) struct Corners {
+    /// Increasing candidate indices.
+    at: Vec<usize>,
+    /// `before[k]`: how many of `at` are below k, for k up to the number of candidates.
+    before: Vec<usize>,
+}
+
+impl Corners {
+    /// The corners `at` (increasing indices) among `candidates` candidates.
+    pub(crate) fn new(at: Vec<usize>, candidates: usize) -> Self {
+        let mut before = Vec::with_capacity(candidates + 1);
+        let mut next = 0;
+        for k in 0..=candidates {
+            while next < at.len() && at[next] < k {
+                next += 1;
+            }
+            before.push(next);
+        }
+        Corners { at, before }
+    }
+
+    /// The corners strictly between candidates `i` and `j` (`i < j`).
+    fn inside(&self, i: usize, j: usize) -> &[usize] {
+        &self.at[self.before[i + 1]..self.before[j]]
+    }
 }
 
 impl<'a> Candidates<'a> {
@@ -236,7 +265,7 @@ impl<'a> Candidates<'a> {
     /// next and [`probes_needed`] says no probes are, the playback's error is linear (or all
     /// but) from corner to corner, and from a piece's end, where it is nought, to the
     /// first, so its size is largest at a corner.
-    pub(crate) fn with_corners(self, corners: &'a [usize]) -> Self {
+    pub(crate) fn with_corners(self, corners: &'a Corners) -> Self {
         Candidates {
             corners: Some(corners),
             ..self
@@ -285,9 +314,7 @@ impl<'a> Candidates<'a> {
         let reference = self.reference.unwrap_or(self.values);
         let at = |k: usize| value(reference, k);
         // Checked at corners alone, a piece with none inside fits: no arc to find.
-        let inside = self.corners.map(|corners| {
-            &corners[corners.partition_point(|&c| c <= i)..corners.partition_point(|&c| c < j)]
-        });
+        let inside = self.corners.map(|corners| corners.inside(i, j));
         if inside.is_some_and(<[usize]>::is_empty) {
             return true;
         }
@@ -530,6 +557,18 @@ mod tests {
     use crate::curve::{Keys, Shape, Space};
 
     #[test]
+    fn the_corners_inside_a_piece_are_those_strictly_between_its_ends() {
+        let at = vec![0, 3, 4, 9, 15];
+        let corners = Corners::new(at.clone(), 16);
+        for i in 0..16 {
+            for j in i + 1..16 {
+                let between: Vec<usize> = at.iter().copied().filter(|&c| i < c && c < j).collect();
+                assert_eq!(corners.inside(i, j), between, "{i}..{j}");
+            }
+        }
+    }
+
+    #[test]
     fn specs_set_the_paths_they_name() {
         let t = Tolerance::parse("rotation=0.5, translation=1e-3").unwrap();
         assert_eq!((t.rotation, t.translation), (0.5, 1e-3));
@@ -695,6 +734,7 @@ mod tests {
                 .filter(|&k| key_times.iter().any(|&t| t as f32 == times[k]))
                 .collect();
             assert_eq!(corners.len(), n);
+            let corners = Corners::new(corners, times.len());
             let at_keys = without.with_corners(&corners);
             assert_eq!(
                 kept,
