@@ -875,7 +875,8 @@ fn chosen_times(
             };
             let mut refines = true;
             for attempt in 1.. {
-                if options.keys_anywhere && refines {
+                // (Without probes no point lies inside a gap: every gap fits, none is halved.)
+                if options.keys_anywhere && refines && needs_probes {
                     refine(&mut candidates, &mut values, &mut probed, share);
                 }
                 // The original keys among the candidates: kept with `--keep-keys`, and, where no

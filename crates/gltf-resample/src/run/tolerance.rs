@@ -313,9 +313,14 @@ impl<'a> Candidates<'a> {
         };
         let reference = self.reference.unwrap_or(self.values);
         let at = |k: usize| value(reference, k);
-        // Checked at corners alone, a piece with none inside fits: no arc to find.
+        // A piece with no point inside to check (no corner where checked at corners alone,
+        // else no candidate and no probe) fits: no arc to find.
         let inside = self.corners.map(|corners| corners.inside(i, j));
-        if inside.is_some_and(<[usize]>::is_empty) {
+        let nothing_inside = match inside {
+            Some(inside) => inside.is_empty(),
+            None => j == i + 1 && self.probe_times.is_empty(),
+        };
+        if nothing_inside {
             return true;
         }
         let (a, b) = (value(self.values, i), value(self.values, j));
