@@ -637,23 +637,24 @@ fn a_reader_that_goes_away_ends_the_output_quietly() {
 }
 
 /// The peak memory (resident set, bytes) of the binary run with `args`, and whether it
-/// succeeded: from its own resource usage (`wait4`), not that of every child of the tests.
+/// succeeded: its own, as a fresh `python3` that runs it reads it from its children's
+/// usage. (Spawned from this process, the binary's peak would count the test harness's:
+/// Linux carries the high-water mark of the address space that `exec` replaces, which
+/// `vfork` shares with the parent, into the new program's. From python3 that is a few
+/// megabytes, the same for every run.)
 fn peak_memory(args: &[&str]) -> (u64, bool) {
-    #[allow(clippy::zombie_processes, reason = "reaped below, by wait4")]
-    let child = binary()
+    let script = "import resource, subprocess, sys\n\
+        run = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)\n\
+        print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, run.returncode)";
+    let o = Command::new("python3")
+        .args(["-c", script, env!("CARGO_BIN_EXE_gltf-resample")])
         .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut status = 0;
-    // SAFETY: a zeroed `rusage` is a valid value of the plain C struct that `wait4` fills.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: waits for our own child, writing into the two locals above, which outlive it.
-    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as i32);
-    let ok = libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0;
-    (usage.ru_maxrss as u64 * 1024, ok)
+        .output()
+        .expect("python3 runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let (kib, status) = out.trim().split_once(' ').expect("peak and status");
+    (kib.parse::<u64>().expect("KiB") * 1024, status == "0")
 }
 
 #[test]
@@ -662,8 +663,7 @@ fn a_huge_name_is_held_a_few_times_not_once_a_copy() {
     // table: the peak memory beyond that of the same file with a short name is at most 2.5
     // times the name's size (the file's text while it is read and the document, then the
     // document and the name shared by the report's rows; the output's and the report's
-    // texts are written as they are made, the table shows a few characters). It was 6, then
-    // 3.3 while the table copied the name to cut it.
+    // texts are written as they are made, the table shows a few characters).
     let dir = out_dir("hostile_huge_name");
     let size = 20_000_000;
     let mut peaks = Vec::new();
