@@ -107,19 +107,20 @@ impl ChannelId {
 
     /// What the channel animates, for a table: the node's index and name, or the pointer.
     pub fn target(&self) -> String {
-        match (self.node, &self.pointer) {
-            (Some(node), _) => name_of(node, self.node_name.as_deref()),
-            (None, Some(pointer)) => pointer.clone(),
-            (None, None) => String::new(),
-        }
+        self.target_from(|text| text)
     }
 
     /// [`ChannelId::target`] as a table cell of `width` characters, made from no more of
     /// the name or pointer than the cell can show.
     fn target_cell(&self, width: usize) -> String {
+        truncate(&self.target_from(|text| head(text, width)), width)
+    }
+
+    /// [`ChannelId::target`] made from `shown` of the node's name or the pointer.
+    fn target_from<'a>(&'a self, shown: impl Fn(&'a str) -> &'a str) -> String {
         match (self.node, &self.pointer) {
-            (Some(node), _) => name_cell(node, self.node_name.as_deref(), width),
-            (None, Some(pointer)) => truncate(head(pointer, width), width),
+            (Some(node), _) => name_of(node, self.node_name.as_deref().map(&shown)),
+            (None, Some(pointer)) => shown(pointer).to_owned(),
             (None, None) => String::new(),
         }
     }
@@ -453,6 +454,27 @@ mod tests {
                     truncate(&name_of(7, Some(name)), width),
                     "{name:?} in {width}"
                 );
+                // A node's name and a pointer as the target cell.
+                let by_node = ChannelId {
+                    animation: 0,
+                    animation_name: None,
+                    channel: 0,
+                    node: Some(3),
+                    node_name: Some(name.as_str().into()),
+                    path: TargetPath::Rotation,
+                    source_interpolation: Interpolation::Linear,
+                    pointer: None,
+                };
+                let by_pointer = ChannelId {
+                    node: None,
+                    node_name: None,
+                    path: TargetPath::Pointer,
+                    pointer: Some(format!("/materials/0/{name}")),
+                    ..by_node.clone()
+                };
+                for id in [by_node, by_pointer] {
+                    assert_eq!(id.target_cell(width), truncate(&id.target(), width));
+                }
             }
         }
         assert_eq!(name_cell(12, None, 18), "12");
