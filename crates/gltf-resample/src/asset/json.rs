@@ -302,7 +302,7 @@ impl PartialEq for Members {
 }
 
 impl Json {
-    /// The member `key` of an object, or element `index` of an array ([`Json::get_index`]).
+    /// The member `key` of an object (an array's elements: [`Json::get_index`]).
     pub fn get(&self, key: &str) -> Option<&Json> {
         self.as_object()?.get(key)
     }
