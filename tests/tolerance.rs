@@ -132,6 +132,19 @@ fn channels_of_one_key_accessor_share_their_times_where_that_weighs_less() {
         inputs.len()
     );
     assert_fox_within(&out, 1e-5, 0.01);
+    // The report's errors are those of the keys written, shared times and all: each
+    // channel's max is the one found here between its keys (which holds every key and
+    // 40 points a gap), to a part in a thousand of its tolerance.
+    let found = largest_errors(&testdata("Fox.glb"), &out);
+    for (row, (dim, worst)) in report["channels"].as_array().unwrap().iter().zip(found) {
+        let tolerance = if dim == 4 { 0.01 } else { 1e-5 };
+        let reported = row["baking_error"]["max"].as_f64().unwrap();
+        assert!(
+            (reported - worst).abs() <= 1e-3 * tolerance,
+            "channel {}: {reported} reported, {worst} found",
+            row["channel"]
+        );
+    }
 }
 
 /// Asserts that the keys at `out`, played against Fox's own (both LINEAR, measured here by

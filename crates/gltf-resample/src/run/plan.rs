@@ -250,6 +250,9 @@ struct Planned {
 /// Everything decided before a sample value is computed.
 struct Schedule {
     baked: Vec<Planned>,
+    /// Under `--tolerance`, each baked channel's error at its times where the key choice
+    /// measured it there (else empty).
+    measured: Vec<Option<ErrorStats>>,
     skipped: Vec<SkippedChannel>,
     untouched: usize,
     /// The distinct time series the baked channels are sampled at.
@@ -394,12 +397,20 @@ impl Schedule {
                 (None, _) => false,
             })
             .collect();
+        let mut measured: Vec<Option<ErrorStats>> = match options.tolerance {
+            Some(_) => chosen.iter().map(|c| c.as_ref()?.measured).collect(),
+            None => Vec::new(),
+        };
         let mut computed: Vec<Option<Vec<f32>>> =
             chosen.into_iter().map(|c| c.map(|c| c.times)).collect();
         if options.tolerance.is_some() {
-            share_chosen_times(asset, &prepared, &mut computed, &quantized, options)?;
+            // A channel keyed at times shared with others is measured when baked.
+            for i in share_chosen_times(asset, &prepared, &mut computed, &quantized, options)? {
+                measured[i] = None;
+            }
         }
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
+        let mut baked_measured = Vec::new();
         let mut times: Vec<Vec<f32>> = Vec::new();
         let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
         let mut series_of: Vec<Option<usize>> = vec![None; prepared.len()];
@@ -421,12 +432,16 @@ impl Schedule {
                         location: channel.location,
                         times: index,
                     });
+                    if let Some(&m) = measured.get(i) {
+                        baked_measured.push(m);
+                    }
                 }
             }
         }
         let bytes_in = AnimationBytes::of(&asset.json, &baked);
         Ok(Schedule {
             baked,
+            measured: baked_measured,
             skipped,
             untouched,
             times,
@@ -650,9 +665,13 @@ fn stream(
     let recycled = Recycled::default();
     let bake = |range: std::ops::Range<usize>| -> Baked {
         in_order(
-            plan.baked[range]
-                .par_iter()
-                .map(|p| bake_channel(asset, p, &plan.times[p.times], options, &recycled))
+            range
+                .into_par_iter()
+                .map(|i| {
+                    let p = &plan.baked[i];
+                    let measured = plan.measured.get(i).copied().flatten();
+                    bake_channel(asset, p, &plan.times[p.times], measured, options, &recycled)
+                })
                 .collect(),
         )
     };
@@ -737,6 +756,7 @@ impl Outcome {
             return Ok(ChosenKeys {
                 times: Vec::new(),
                 quantized: false,
+                measured: None,
             });
         };
         if let Some(tolerance) = options.tolerance_of(&channel.location) {
@@ -759,14 +779,17 @@ impl Outcome {
         Ok(ChosenKeys {
             times,
             quantized: quantizes(options, channel),
+            measured: None,
         })
     }
 }
 
-/// The times a channel is baked at, and whether its values are written in 16 bits.
+/// The times a channel is baked at, whether its values are written in 16 bits, and, where
+/// the times were chosen by tolerance, its baking error there.
 struct ChosenKeys {
     times: Vec<f32>,
     quantized: bool,
+    measured: Option<ErrorStats>,
 }
 
 /// The times of the keys `--tolerance` keeps of `channel`: of the samples the rule takes,
@@ -883,22 +906,21 @@ fn chosen_times(
                 // probes are needed, the points that bound every piece's error
                 // (`Candidates::with_corners`).
                 let keys = keys_among(&candidates, &track.times);
-                let mut required = vec![false; candidates.len()];
-                if options.keeps_every_key() {
-                    for &k in &keys {
-                        required[k] = true;
-                    }
-                }
-                let corners = (!needs_probes).then(|| Corners::new(keys, candidates.len()));
+                let required = match options.keeps_every_key() {
+                    true => keys.clone(),
+                    false => Vec::new(),
+                };
+                let corners = (!needs_probes).then(|| Corners::new(keys));
                 let mut checked = values.check(path, track.dim, &candidates, &probed, share);
                 if let Some(corners) = &corners {
                     checked = checked.with_corners(corners);
                 }
                 let kept = choose_keys(&checked, &required, tolerance);
                 let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
-                let error = measured_max(curve, &track, &chosen, quantized, tolerance);
+                let measured = measured_error(curve, &track, &chosen, quantized, tolerance);
+                let error = measured.max;
                 if attempt == last || error <= tolerance {
-                    return (chosen, error);
+                    return (chosen, measured);
                 }
                 // As much less as the error was over, and a little more; half at the least.
                 share *= (GUARD_SHRINK * tolerance / error).max(0.5);
@@ -918,10 +940,11 @@ fn chosen_times(
                 .all(|(p, r)| measure::difference(path, &widened(r), &widened(p)) < tolerance)
         };
         if !quantizable(options, channel) || !rounds_within() {
-            let (times, _) = choose(false, first, first_plain);
+            let (times, measured) = choose(false, first, first_plain);
             return Ok(ChosenKeys {
                 times,
                 quantized: false,
+                measured: Some(measured),
             });
         }
         // Three ways: keys chosen in floats and written in 16 bits by `round_keys`, where
@@ -930,11 +953,12 @@ fn chosen_times(
         // the lighter that meets the tolerance (the first, at equal bytes), or else the
         // nearest.
         let (float_times, float_error) = choose(false, first.clone(), first_plain.clone());
-        let rounded_error = measured_max(curve, &track, &float_times, true, tolerance);
-        if rounded_error <= tolerance {
+        let rounded_error = measured_error(curve, &track, &float_times, true, tolerance);
+        if rounded_error.max <= tolerance {
             return Ok(ChosenKeys {
                 times: float_times,
                 quantized: true,
+                measured: Some(rounded_error),
             });
         }
         let (times, error) = choose(true, first, first_plain);
@@ -944,15 +968,19 @@ fn chosen_times(
             (bytes(&float_times, 4), float_error, &float_times, false),
             (bytes(&float_times, 2), rounded_error, &float_times, true),
         ];
-        let meeting = ways.iter().filter(|w| w.1 <= tolerance).min_by_key(|w| w.0);
-        let (_, _, times, quantized) = meeting.unwrap_or_else(|| {
+        let meeting = ways
+            .iter()
+            .filter(|w| w.1.max <= tolerance)
+            .min_by_key(|w| w.0);
+        let (_, measured, times, quantized) = meeting.unwrap_or_else(|| {
             ways.iter()
-                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .min_by(|a, b| a.1.max.total_cmp(&b.1.max))
                 .expect("three ways")
         });
         Ok(ChosenKeys {
             times: times.to_vec(),
             quantized: *quantized,
+            measured: Some(*measured),
         })
     })
 }
@@ -997,34 +1025,40 @@ impl CandidateValues {
 const GUARD_TRIES: usize = 4;
 const GUARD_SHRINK: f64 = 0.99;
 
-/// The largest error of `track`'s curve played from keys at `times` (in 16 bits where
-/// `quantized`, rounded by [`round_keys`] for `tolerance`), as the report measures the
-/// written keys ([`measure::baking_error`]).
-fn measured_max(
+/// The error of `track`'s curve played from keys at `times` (in 16 bits where `quantized`,
+/// rounded by [`round_keys`] for `tolerance`), measured as [`bake_channel`] measures the
+/// keys it writes, to the bit.
+fn measured_error(
     curve: &Curve<'_>,
     track: &Track,
     times: &[f32],
     quantized: bool,
     tolerance: f64,
-) -> f64 {
-    let mut values = written_values(curve, track, times, Rule::FpsAndKeys(1.0));
-    if quantized {
-        round_keys(
-            curve,
-            track.location.path,
-            track.dim,
-            times,
-            &mut values,
-            tolerance,
-        );
+) -> ErrorStats {
+    if !quantized {
+        let mut values = vec![0.0; times.len() * track.dim];
+        return bake_and_measure(curve, CHOSEN_KEYS, track, times, &mut values);
     }
+    let mut values = written_values(curve, track, times, CHOSEN_KEYS);
+    round_keys(
+        curve,
+        track.location.path,
+        track.dim,
+        times,
+        &mut values,
+        tolerance,
+    );
     let samples = SampleView {
         times,
         values: &values,
         dim: track.dim,
     };
-    measure::baking_error(curve, samples, track.location.path, None).max
+    measure::baking_error(curve, samples, track.location.path, None)
 }
+
+/// How keys chosen by tolerance are baked at their times: each at its own time, as a
+/// frame-rate walk over the times given takes them (its rate then plays no part).
+const CHOSEN_KEYS: Rule = Rule::FpsAndKeys(1.0);
 
 /// The indices of `candidates` (increasing times) that are key times of `keys` (increasing),
 /// as f32.
@@ -1052,13 +1086,14 @@ fn written_values(curve: &Curve<'_>, track: &Track, times: &[f32], rule: Rule) -
 /// Under `--tolerance`: where channels reading one key-time accessor weigh less keyed at
 /// the union of their chosen times, sharing one time accessor ([`shared_times`]), and each
 /// still stays within its tolerance there (checked as the keys were chosen), they take it.
+/// Returns the channels that took such times.
 fn share_chosen_times(
     asset: &Asset,
     prepared: &[Outcome],
     computed: &mut [Option<Vec<f32>>],
     quantized: &[bool],
     options: &Options,
-) -> Result<()> {
+) -> Result<Vec<usize>> {
     let mut groups: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
     for (i, p) in prepared.iter().enumerate() {
         if let (Outcome::Ready(c), Some(_)) = (p, &computed[i]) {
@@ -1113,12 +1148,14 @@ fn share_chosen_times(
             })
             .collect(),
     )?;
+    let mut taken = Vec::new();
     for (union, members) in decided.into_iter().flatten() {
         for i in members {
             computed[i] = Some(union.clone());
+            taken.push(i);
         }
     }
-    Ok(())
+    Ok(taken)
 }
 
 /// Whether `channel`'s playback keyed at `times` (in 16 bits where `quantized`) stays
@@ -1133,7 +1170,7 @@ fn fits_at(
 ) -> Result<bool> {
     let track = track::read_checked(asset, channel.location.clone())?;
     with_curve(&track, options, |curve, _| {
-        Ok(measured_max(curve, &track, times, quantized, tolerance) <= tolerance)
+        Ok(measured_error(curve, &track, times, quantized, tolerance).max <= tolerance)
     })
 }
 
@@ -1304,12 +1341,14 @@ fn sampler_interpolation(asset: &Asset, location: &Location) -> Interpolation {
 }
 
 /// Bakes one planned channel at `times`: reads it again, fits the method, fills its values
-/// (in a buffer from `recycled`) and measures both errors. Returns the report's row and the
+/// (in a buffer from `recycled`) and measures both errors (its baking error is `measured`
+/// where the key choice measured it at these times). Returns the report's row and the
 /// values.
 fn bake_channel(
     asset: &Asset,
     planned: &Planned,
     times: &[f32],
+    measured: Option<ErrorStats>,
     options: &Options,
     recycled: &Recycled,
 ) -> Result<(ChannelReport, Vec<f32>)> {
@@ -1345,15 +1384,25 @@ fn bake_channel(
     }
     let method = options.method;
     // With a tolerance, the samples are the chosen keys, at times of their own.
-    let rule = if options.tolerance.is_some() {
-        Rule::FpsAndKeys(options.rule.frame_rate().unwrap_or(1.0))
-    } else {
-        options.rule
+    let rule = match options.tolerance {
+        Some(_) => CHOSEN_KEYS,
+        None => options.rule,
     };
     with_curve(&track, options, |curve, ends| {
         let mut values = recycled.take(times.len() * track.dim);
         let path = track.location.path;
-        let baking_error = if planned.quantized {
+        let baking_error = if let Some(measured) = measured {
+            // Measured as the keys were chosen, at these times with these values.
+            crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
+            if planned.quantized {
+                let tolerance = options.tolerance_of(&track.location).unwrap_or_default();
+                round_keys(curve, path, track.dim, times, &mut values, tolerance);
+            }
+            match options.measure {
+                true => measured,
+                false => ErrorStats::default(),
+            }
+        } else if planned.quantized {
             // Measured against the values as a player reads them back.
             crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
             match options.tolerance_of(&track.location) {

@@ -198,32 +198,46 @@ pub(crate) struct Candidates<'a> {
     pub corners: Option<&'a Corners>,
 }
 
-/// Candidates a piece is checked at alone ([`Candidates::with_corners`]), with how many of
-/// them lie before each candidate, so that those inside a piece are found with no search.
+/// Candidates a piece is checked at alone ([`Candidates::with_corners`]). The search reads
+/// them from a cursor that follows the start of the pieces it checks, so that the corners
+/// inside a piece are found near where the last were, in a few steps.
 pub(crate) struct Corners {
     /// Increasing candidate indices.
     at: Vec<usize>,
-    /// `before[k]`: how many of `at` are below k, for k up to the number of candidates.
-    before: Vec<usize>,
+    /// Where the first corner after the last piece's start is in `at`.
+    cursor: std::cell::Cell<usize>,
 }
 
 impl Corners {
-    /// The corners `at` (increasing indices) among `candidates` candidates.
-    pub(crate) fn new(at: Vec<usize>, candidates: usize) -> Self {
-        let mut before = Vec::with_capacity(candidates + 1);
-        let mut next = 0;
-        for k in 0..=candidates {
-            while next < at.len() && at[next] < k {
-                next += 1;
-            }
-            before.push(next);
+    /// The corners `at` (increasing candidate indices).
+    pub(crate) fn new(at: Vec<usize>) -> Self {
+        Corners {
+            at,
+            cursor: std::cell::Cell::new(0),
         }
-        Corners { at, before }
     }
 
     /// The corners strictly between candidates `i` and `j` (`i < j`).
     fn inside(&self, i: usize, j: usize) -> &[usize] {
-        &self.at[self.before[i + 1]..self.before[j]]
+        let at = &self.at;
+        // The first corner after `i`: from the cursor, which moves as `i` does.
+        let mut lo = self.cursor.get().min(at.len());
+        while lo > 0 && at[lo - 1] > i {
+            lo -= 1;
+        }
+        while lo < at.len() && at[lo] <= i {
+            lo += 1;
+        }
+        self.cursor.set(lo);
+        // The corners from there below `j`: a window doubled until it ends at or past `j`,
+        // then searched.
+        let rest = &at[lo..];
+        let mut window = 1;
+        while window < rest.len() && rest[window - 1] < j {
+            window *= 2;
+        }
+        let window = &rest[..window.min(rest.len())];
+        &window[..window.partition_point(|&c| c < j)]
     }
 }
 
@@ -367,11 +381,11 @@ impl<'a> Candidates<'a> {
 
 /// The candidates to keep, as indices (increasing, the first and the last always among
 /// them): the fewest the greedy choice finds such that the playback between each two
-/// stays within `tolerance` of the curve. `required[k]` marks a candidate that must be
-/// kept (an original key, with `--keep-keys`).
+/// stays within `tolerance` of the curve. `required` (increasing indices) are candidates
+/// that must be kept (the original keys, with `--keep-keys`).
 pub(crate) fn choose_keys(
     candidates: &Candidates<'_>,
-    required: &[bool],
+    required: &[usize],
     tolerance: f64,
 ) -> Vec<usize> {
     let m = candidates.times.len();
@@ -379,19 +393,15 @@ pub(crate) fn choose_keys(
         return (0..m).collect();
     }
     let fits = |i: usize, j: usize| candidates.piece_fits(i, j, tolerance);
-    // The first required candidate after each one (or the last).
-    let mut next_required = vec![m - 1; m];
-    for k in (0..m - 1).rev() {
-        next_required[k] = if required[k + 1] {
-            k + 1
-        } else {
-            next_required[k + 1]
-        };
-    }
     let mut kept = vec![0];
     let mut i = 0;
+    // The first required candidate after `i` (or the last).
+    let mut next_required = 0;
     while i < m - 1 {
-        let limit = next_required[i];
+        while next_required < required.len() && required[next_required] <= i {
+            next_required += 1;
+        }
+        let limit = required.get(next_required).map_or(m - 1, |&k| k.min(m - 1));
         // Reach doubled while the piece fits, then the gap to the first that does not halved.
         let mut good = i + 1;
         let mut bad = None;
@@ -564,12 +574,13 @@ mod tests {
     #[test]
     fn the_corners_inside_a_piece_are_those_strictly_between_its_ends() {
         let at = vec![0, 3, 4, 9, 15];
-        let corners = Corners::new(at.clone(), 16);
-        for i in 0..16 {
-            for j in i + 1..16 {
-                let between: Vec<usize> = at.iter().copied().filter(|&c| i < c && c < j).collect();
-                assert_eq!(corners.inside(i, j), between, "{i}..{j}");
-            }
+        let corners = Corners::new(at.clone());
+        // In any order of the pieces' starts: the cursor follows them either way.
+        let pieces = (0..16).flat_map(|i| (i + 1..16).map(move |j| (i, j)));
+        let backwards: Vec<(usize, usize)> = pieces.clone().rev().collect();
+        for (i, j) in pieces.chain(backwards) {
+            let between: Vec<usize> = at.iter().copied().filter(|&c| i < c && c < j).collect();
+            assert_eq!(corners.inside(i, j), between, "{i}..{j}");
         }
     }
 
@@ -617,7 +628,7 @@ mod tests {
             reference: None,
             corners: None,
         };
-        let kept = choose_keys(&candidates, &vec![false; n], tolerance);
+        let kept = choose_keys(&candidates, &[], tolerance);
         assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
         // sin'' <= 1: a chord of length h strays h²/8 at most, so about 20 / sqrt(8e-3)
         // ≈ 224 keys at the least; greedy on a grid of 0.01 s needs a few more.
@@ -645,9 +656,7 @@ mod tests {
             }
         }
         // Required candidates are kept.
-        let mut required = vec![false; n];
-        required[777] = true;
-        let kept = choose_keys(&candidates, &required, tolerance);
+        let kept = choose_keys(&candidates, &[777], tolerance);
         assert!(kept.contains(&777));
     }
 
@@ -726,7 +735,7 @@ mod tests {
         ] {
             let with = Candidates::new(path, 3, &times, &values, &probed, margin);
             let without = Candidates::new(path, 3, &times, &values, &none, margin);
-            let required = vec![false; times.len()];
+            let required = [];
             let kept = choose_keys(&with, &required, tolerance);
             assert!(kept.len() < times.len() / 2, "keys are dropped");
             assert_eq!(
@@ -739,7 +748,7 @@ mod tests {
                 .filter(|&k| key_times.iter().any(|&t| t as f32 == times[k]))
                 .collect();
             assert_eq!(corners.len(), n);
-            let corners = Corners::new(corners, times.len());
+            let corners = Corners::new(corners);
             let at_keys = without.with_corners(&corners);
             assert_eq!(
                 kept,
