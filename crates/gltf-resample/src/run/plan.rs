@@ -1391,18 +1391,9 @@ fn bake_channel(
     with_curve(&track, options, |curve, ends| {
         let mut values = recycled.take(times.len() * track.dim);
         let path = track.location.path;
-        let baking_error = if let Some(measured) = measured {
-            // Measured as the keys were chosen, at these times with these values.
-            crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
-            if planned.quantized {
-                let tolerance = options.tolerance_of(&track.location).unwrap_or_default();
-                round_keys(curve, path, track.dim, times, &mut values, tolerance);
-            }
-            match options.measure {
-                true => measured,
-                false => ErrorStats::default(),
-            }
-        } else if planned.quantized {
+        // Where the key choice measured these keys (at these times, with these values), its
+        // figure stands.
+        let baking_error = if planned.quantized {
             // Measured against the values as a player reads them back.
             crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
             match options.tolerance_of(&track.location) {
@@ -1417,16 +1408,16 @@ fn bake_channel(
                 values: &values,
                 dim: track.dim,
             };
-            if options.measure {
-                measure::baking_error(curve, samples, track.location.path, None)
-            } else {
-                ErrorStats::default()
+            match (options.measure, measured) {
+                (false, _) => ErrorStats::default(),
+                (true, Some(measured)) => measured,
+                (true, None) => measure::baking_error(curve, samples, track.location.path, None),
             }
-        } else if options.measure {
+        } else if options.measure && measured.is_none() {
             bake_and_measure(curve, rule, &track, times, &mut values)
         } else {
             crate::bake::bake_values(curve, rule, &track.values, times, &mut values);
-            ErrorStats::default()
+            measured.filter(|_| options.measure).unwrap_or_default()
         };
         // A cubic may overshoot its keys past the largest f32 (keys near ±3.4e38); lines and
         // slerp stay within their keys, so only Hermite curves are checked.
