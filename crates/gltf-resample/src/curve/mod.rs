@@ -318,7 +318,7 @@ mod slerp;
 
 pub use slerp::slerp;
 pub(crate) use slerp::SlerpArc;
-pub(crate) use slerp::{slerp_by_series, unit_scale};
+pub(crate) use slerp::{slerp_by_series, unit_scale, Chord};
 
 #[cfg(test)]
 mod tests {

@@ -59,6 +59,64 @@ pub(super) fn both_unit_to_f32(q0: &[f64], q1: &[f64]) -> bool {
     is_unit_to_f32(q0) & is_unit_to_f32(q1)
 }
 
+/// Slerp's arc between two quaternions stood in for by their chord: the point
+/// `(1 - v)·q0 + v·s·q1` (s = sign(q0·q1)) at a parameter v bent from u toward slerp's,
+/// with a bound on the angle between it and slerp's point at u. No inverse cosine or sine:
+/// a check that is far enough inside or outside a limit by the chord is so by the arc.
+///
+/// For unit keys an angle a apart (a <= π/2, the shorter arc) the chord's point at v lies
+/// at atan2(v·sin a, 1 - v + v·cos a) from `q0`, slerp's at u·a. The v that meets it is
+/// sin(u·a) / (sin(u·a) + sin((1 - u)·a)) = u + (a²/6)·u·(1 - u)·(1 - 2u) + O(a⁴); taken
+/// with a² ≈ 2·(1 - cos a), the angles differ by at most 0.00223·a⁵ (found on a dense grid
+/// of a in (0, π/2] and u; the unit test checks it), bounded by 0.0025·a⁵, where
+/// a² <= 2.47·(1 - cos a) on [0, π/2] (1 - cos a = 2·sin²(a/2), and sin x >= 0.9·x up to
+/// π/4). Keys off unit length by up to 5e-7 in |q|² (those slerp does not normalize) move
+/// cos a by about as much (taken in with 1e-6 more of 1 - cos a) and the points'
+/// directions by a small part of 1e-6 of a (taken in as 2e-6·a).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Chord {
+    /// a²/6, by 1 - cos a.
+    bend: f64,
+    sign: f64,
+    /// The bound, in radians of the angle between quaternions (half the rotation's).
+    stray: f64,
+}
+
+impl Chord {
+    /// The chord from `q0` to `q1`, where both are unit to f32 ([`is_unit_to_f32`]; else
+    /// `None`: slerp then normalizes, and no bound is given).
+    #[inline(always)]
+    pub(crate) fn between<const D: usize>(q0: &[f64; D], q1: &[f64; D]) -> Option<Chord> {
+        if !both_unit_to_f32(q0, q1) {
+            return None;
+        }
+        let d: f64 = q0.iter().zip(q1).map(|(a, b)| a * b).sum();
+        let off_one = 1.0 - d.abs();
+        let angle_sq = (2.52 * (off_one + 1e-6)).max(0.0);
+        let angle = angle_sq.sqrt();
+        Some(Chord {
+            bend: off_one / 3.0,
+            sign: if d < 0.0 { -1.0 } else { 1.0 },
+            stray: angle * (0.0025 * angle_sq * angle_sq + 2e-6) + 1e-12,
+        })
+    }
+
+    /// The chord's point standing in for slerp's at u (not normalized).
+    #[inline(always)]
+    pub(crate) fn at<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
+        let v = u + self.bend * u * (1.0 - u) * (1.0 - 2.0 * u);
+        let (w0, w1) = (1.0 - v, self.sign * v);
+        std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c])
+    }
+
+    /// The most the angle between [`Chord::at`] and slerp's point at the same u can be,
+    /// radians of the angle between quaternions.
+    #[inline(always)]
+    pub(crate) fn stray(&self) -> f64 {
+        self.stray
+    }
+}
+
 /// sin x for 0 <= x <= π/2 (the angles of a slerp arc): by its Taylor series below 0.5 rad,
 /// through x⁹ below 0.125 rad and through x¹⁵ above, each leaving a remainder below f64's
 /// rounding (adjacent keys are rarely further apart, and this is several times cheaper
@@ -249,5 +307,81 @@ impl SlerpArc {
     pub fn combination<const D: usize>(&self, q0: &[f64; D], q1: &[f64; D], u: f64) -> [f64; D] {
         let (w0, w1) = self.weights(u);
         std::array::from_fn(|c| w0 * q0[c] + w1 * q1[c])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The angle between the lines of two quaternions, radians: atan2(|x∧y|, |x·y|).
+    fn angle_between(x: &[f64; 4], y: &[f64; 4]) -> f64 {
+        let mut wedge_sq = 0.0;
+        for i in 0..4 {
+            for j in i + 1..4 {
+                let w = x[i] * y[j] - x[j] * y[i];
+                wedge_sq += w * w;
+            }
+        }
+        let dot: f64 = x.iter().zip(y).map(|(a, b)| a * b).sum();
+        wedge_sq.sqrt().atan2(dot.abs())
+    }
+
+    #[test]
+    fn the_chord_stays_within_its_bound_of_slerp() {
+        // Pairs of keys from 1e-7 rad to π/2 apart (either sign of their dot), unit or off
+        // unit length by up to 4.9e-7 in |q|² (slerp does not normalize those), at 201
+        // parameters each: the angle between slerp's point (as the bake and the checks
+        // compute it) and the chord's is within the bound, which is near the angle where
+        // the keys are far apart (it is not loose by orders there).
+        let mut rng = crate::rng::SplitMix64::new(5);
+        let mut tightest = 0.0_f64;
+        for pair in 0..4000 {
+            let random = |rng: &mut crate::rng::SplitMix64| -> [f64; 4] {
+                let q: [f64; 4] = std::array::from_fn(|_| rng.next_f64() - 0.5);
+                let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+                q.map(|x| x / len)
+            };
+            let q0 = random(&mut rng);
+            // A unit direction orthogonal to q0, and the second key `angle` away along it.
+            let r = random(&mut rng);
+            let d: f64 = q0.iter().zip(&r).map(|(a, b)| a * b).sum();
+            let mut w: [f64; 4] = std::array::from_fn(|c| r[c] - d * q0[c]);
+            let len = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            w = w.map(|x| x / len);
+            let angle = 1e-7 * (std::f64::consts::FRAC_PI_2 / 1e-7).powf(rng.next_f64());
+            let mut q1: [f64; 4] =
+                std::array::from_fn(|c| angle.cos() * q0[c] + angle.sin() * w[c]);
+            if pair % 2 == 1 {
+                q1 = q1.map(|x| -x);
+            }
+            // Off unit length: |q|² = 1 + s, |s| < 4.9e-7.
+            let stretch = |q: [f64; 4], s: f64| q.map(|x| x * (1.0 + s).sqrt());
+            let (q0, q1) = match pair % 4 {
+                0 | 1 => (q0, q1),
+                _ => (
+                    stretch(q0, 4.9e-7 * (2.0 * rng.next_f64() - 1.0)),
+                    stretch(q1, 4.9e-7 * (2.0 * rng.next_f64() - 1.0)),
+                ),
+            };
+            let arc = SlerpArc::between(&q0, &q1);
+            let chord = Chord::between(&q0, &q1).expect("unit to f32");
+            for k in 0..=200 {
+                let u = f64::from(k) / 200.0;
+                let off = angle_between(&arc.eval_fixed(&q0, &q1, u), &chord.at(&q0, &q1, u));
+                assert!(
+                    off <= chord.stray(),
+                    "{angle} rad apart, u = {u}: {off} > {}",
+                    chord.stray()
+                );
+                if angle > 0.5 {
+                    tightest = tightest.max(off / chord.stray());
+                }
+            }
+        }
+        assert!(tightest > 0.5, "{tightest}");
+        // Keys off unit length by more get no chord.
+        let long = [1.0 + 1e-6, 0.0, 0.0, 0.0];
+        assert!(Chord::between(&long, &[1.0, 0.0, 0.0, 0.0]).is_none());
     }
 }

@@ -8,7 +8,9 @@
 //! O(m log m) checks of pieces whose lengths sum to O(m log m) candidates. Each check compares
 //! the playback with the curve at every candidate inside the piece and at [`PROBES`] points
 //! of the curve inside every gap between candidates (computed once), against the values
-//! the bake then writes, to the bit. The report's `baking_error` then measures the written
+//! the bake then writes, to the bit (a rotation's piece first against the chord between
+//! its ends, which settles most without slerp's trigonometry:
+//! [`Candidates::rotation_by_chord`]). The report's `baking_error` then measures the written
 //! keys as it measures any bake, exactly where the curve is LINEAR; where it finds a piece
 //! over (its largest error between the points checked), the keys are chosen again with a
 //! share of the tolerance.
@@ -16,7 +18,7 @@
 use serde::Serialize;
 
 use crate::asset::track::TargetPath;
-use crate::curve::{Curve, SlerpArc};
+use crate::curve::{Chord, Curve, SlerpArc};
 
 /// The share of the tolerance a piece may use when keys are chosen, where the curve bends
 /// between candidates: the probes see it at [`PROBES`] points a gap, and its largest
@@ -173,6 +175,7 @@ pub(crate) fn probes(curve: &Curve<'_>, times: &[f32]) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// The candidates of a channel and the curve between them, as the key choice reads them.
+#[derive(Clone, Copy)]
 pub(crate) struct Candidates<'a> {
     /// The curve's path (the units of the tolerance) and its space (slerp for rotations).
     pub path: TargetPath,
@@ -196,6 +199,9 @@ pub(crate) struct Candidates<'a> {
     /// Where set, the only candidates a piece is checked at (and no probes): the keys of
     /// a curve that is a straight line between them ([`Candidates::with_corners`]).
     pub corners: Option<&'a Corners>,
+    /// Whether a rotation's pieces are settled by their chord where it can
+    /// ([`Candidates::rotation_by_chord`]; always, but where a test compares the two).
+    pub by_chord: bool,
 }
 
 /// Candidates a piece is checked at alone ([`Candidates::with_corners`]). The search reads
@@ -262,6 +268,7 @@ impl<'a> Candidates<'a> {
             margin,
             reference: None,
             corners: None,
+            by_chord: true,
         }
     }
 
@@ -319,14 +326,9 @@ impl<'a> Candidates<'a> {
         first: usize,
     ) -> bool {
         let dim = self.dim;
-        let part = |values: &[f64], k: usize| -> [f64; D] {
-            std::array::from_fn(|c| values[k * dim + first + c])
-        };
         let value = |values: &[f32], k: usize| -> [f64; D] {
             std::array::from_fn(|c| f64::from(values[k * dim + first + c]))
         };
-        let reference = self.reference.unwrap_or(self.values);
-        let at = |k: usize| value(reference, k);
         // A piece with no point inside to check (no corner where checked at corners alone,
         // else no candidate and no probe) fits: no arc to find.
         let inside = self.corners.map(|corners| corners.inside(i, j));
@@ -339,6 +341,13 @@ impl<'a> Candidates<'a> {
         }
         let (a, b) = (value(self.values, i), value(self.values, j));
         let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
+        // Squared sizes compared: the same order as the sizes', with no root taken.
+        let limit = (self.margin * tolerance).powi(2);
+        if self.path == TargetPath::Rotation && self.by_chord {
+            if let Some(fits) = self.rotation_by_chord(i, j, first, inside, (a, b), limit) {
+                return fits;
+            }
+        }
         // `slerp` is this arc's `eval`: the arc found once for the piece.
         let arc = (self.path == TargetPath::Rotation).then(|| SlerpArc::between(&a, &b));
         let play = |t: f64| -> [f64; D] {
@@ -348,16 +357,36 @@ impl<'a> Candidates<'a> {
                 None => std::array::from_fn(|c| a[c] + (b[c] - a[c]) * u),
             }
         };
-        // Squared sizes compared: the same order as the sizes', with no root taken.
-        let limit = (self.margin * tolerance).powi(2);
-        let off = |played: [f64; D], on: [f64; D]| {
-            crate::measure::difference_squared(self.path, &played, &on) > limit
+        let off = |t: f64, on: [f64; D]| {
+            crate::measure::difference_squared(self.path, &play(t), &on) > limit
+        };
+        !self.any_point_inside(i, j, first, inside, off)
+    }
+
+    /// Whether `off` holds at some point a piece from candidate `i` to candidate `j` is
+    /// checked at (the corners `inside` it where given, else every candidate and probe
+    /// inside it), given its time and the curve's `D` components there from `first` on.
+    /// The points are looked at from `j` back, where a piece that has grown too long fails
+    /// first; the answer is the same in any order.
+    #[inline(always)]
+    fn any_point_inside<const D: usize>(
+        &self,
+        i: usize,
+        j: usize,
+        first: usize,
+        inside: Option<&[usize]>,
+        mut off: impl FnMut(f64, [f64; D]) -> bool,
+    ) -> bool {
+        let dim = self.dim;
+        let reference = self.reference.unwrap_or(self.values);
+        let at = |k: usize| -> [f64; D] {
+            std::array::from_fn(|c| f64::from(reference[k * dim + first + c]))
         };
         if let Some(inside) = inside {
-            return !inside
+            return inside
                 .iter()
                 .rev()
-                .any(|&k| off(play(f64::from(self.times[k])), at(k)));
+                .any(|&k| off(f64::from(self.times[k]), at(k)));
         }
         let probes = if self.probe_times.is_empty() {
             0
@@ -367,17 +396,61 @@ impl<'a> Candidates<'a> {
         for k in (i..j).rev() {
             for p in (0..probes).rev() {
                 let q = k * PROBES + p;
-                if off(play(self.probe_times[q]), part(self.probe_values, q)) {
-                    return false;
+                let on = std::array::from_fn(|c| self.probe_values[q * dim + first + c]);
+                if off(self.probe_times[q], on) {
+                    return true;
                 }
             }
-            if k > i && off(play(f64::from(self.times[k])), at(k)) {
-                return false;
+            if k > i && off(f64::from(self.times[k]), at(k)) {
+                return true;
             }
         }
-        true
+        false
+    }
+
+    /// [`Candidates::piece_fits`] for a rotation, decided by the chord between the piece's
+    /// ends instead of slerp's arc where that settles it (`None` where it does not):
+    /// slerp's point at each u lies within [`Chord::stray`] of the chord's, so where the
+    /// chord's angle to the curve is under the limit by more than that at every point, the
+    /// arc's is under it too, and where it is over by more at some point, so is the arc's
+    /// there. The chord needs no inverse cosine or sines; the angle to it, as to the arc,
+    /// is that of any norm. A margin of 1e-9 of the limit covers the rounding of both.
+    /// Tested equal to the arc's answer wherever it gives one.
+    #[inline(always)]
+    fn rotation_by_chord<const D: usize>(
+        &self,
+        i: usize,
+        j: usize,
+        first: usize,
+        inside: Option<&[usize]>,
+        (a, b): ([f64; D], [f64; D]),
+        limit: f64,
+    ) -> Option<bool> {
+        let chord = Chord::between(&a, &b)?;
+        let stray = chord.stray() * DEGREES_PER_RADIAN_OF_HALF;
+        let size = limit.sqrt();
+        let (below, above) = (size * (1.0 - 1e-9) - stray, size * (1.0 + 1e-9) + stray);
+        let surely_within = if below > 0.0 { below * below } else { -1.0 };
+        let surely_off = above * above;
+        let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
+        let mut unsettled = false;
+        let off = self.any_point_inside(i, j, first, inside, |t, on: [f64; D]| {
+            let u = ((t - ti) / (tj - ti)).clamp(0.0, 1.0);
+            let chord = chord.at(&a, &b, u);
+            let size = crate::measure::difference_squared(TargetPath::Rotation, &chord, &on);
+            if size > surely_off {
+                return true;
+            }
+            unsettled = size.is_nan() || size > surely_within;
+            unsettled
+        });
+        (!unsettled).then_some(!off)
     }
 }
+
+/// Degrees of rotation a radian of the angle between two quaternions makes (the rotation
+/// turns twice that angle): the rotation path's report unit.
+const DEGREES_PER_RADIAN_OF_HALF: f64 = 2.0 * 180.0 / std::f64::consts::PI;
 
 /// The candidates to keep, as indices (increasing, the first and the last always among
 /// them): the fewest the greedy choice finds such that the playback between each two
@@ -627,6 +700,7 @@ mod tests {
             margin: 1.0,
             reference: None,
             corners: None,
+            by_chord: true,
         };
         let kept = choose_keys(&candidates, &[], tolerance);
         assert_eq!((kept[0], *kept.last().unwrap()), (0, n - 1));
@@ -658,6 +732,67 @@ mod tests {
         // Required candidates are kept.
         let kept = choose_keys(&candidates, &[777], tolerance);
         assert!(kept.contains(&777));
+    }
+
+    #[test]
+    fn a_rotations_chord_settles_a_piece_as_its_arc_does() {
+        // A random walk of unit quaternions (steps up to 0.3 rad), written in f32; every
+        // piece up to 16 candidates long, at tolerances 10 % apart from 0.001° to 60°,
+        // checked at every candidate and probe, and at every third candidate alone: the
+        // answer with the chord's shortcut is the arc's.
+        let mut rng = crate::rng::SplitMix64::new(11);
+        let n = 100;
+        let mut q = [1.0f64, 0.0, 0.0, 0.0];
+        let mut values = Vec::with_capacity(4 * n);
+        let mut exact = Vec::with_capacity(4 * n);
+        for _ in 0..n {
+            let step: [f64; 4] = std::array::from_fn(|_| 0.3 * (rng.next_f64() - 0.5));
+            for c in 0..4 {
+                q[c] += step[c];
+            }
+            let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            q = q.map(|x| x / len);
+            values.extend(q.map(|x| x as f32));
+            exact.extend(q);
+        }
+        let times: Vec<f32> = (0..n).map(|k| k as f32).collect();
+        let key_times: Vec<f64> = times.iter().map(|&t| f64::from(t)).collect();
+        let curve = Curve::new(
+            Keys {
+                times: &key_times,
+                values: &exact,
+                dim: 4,
+                space: Space::Quaternion,
+            },
+            Shape::Linear,
+        );
+        let probed = probes(&curve, &times);
+        let corners = Corners::new((0..n).step_by(3).collect());
+        let everywhere = Candidates::new(TargetPath::Rotation, 4, &times, &values, &probed, 1.0);
+        let (mut fitting, mut checks) = (0, 0);
+        for checked in [everywhere, everywhere.with_corners(&corners)] {
+            let by_arc = Candidates {
+                by_chord: false,
+                ..checked
+            };
+            for i in 0..n - 1 {
+                for j in i + 1..(i + 16).min(n) {
+                    let mut tolerance = 0.001;
+                    while tolerance < 60.0 {
+                        let fits = by_arc.piece_fits(i, j, tolerance);
+                        assert_eq!(checked.piece_fits(i, j, tolerance), fits, "{i}..{j}");
+                        checks += 1;
+                        fitting += usize::from(fits);
+                        tolerance *= 1.1;
+                    }
+                }
+            }
+        }
+        // Both answers are common.
+        assert!(
+            fitting > checks / 10 && fitting < checks * 9 / 10,
+            "{fitting} of {checks}"
+        );
     }
 
     #[test]
