@@ -142,8 +142,12 @@ fn wedge<const D: usize>(q: &[f64; D], r: &[f64; D]) -> (f64, f64, f64) {
 /// terms are exact to f64 there, with no root or inverse sine).
 const SERIES_BELOW: f64 = 1e-4;
 
+/// 2 · 180/π: degrees of rotation a radian of the angle φ between two quaternions makes (the
+/// rotation turns by 2φ), the rotation path's report unit.
+pub(crate) const DEGREES_PER_RADIAN_OF_HALF: f64 = 2.0 * 180.0 / std::f64::consts::PI;
+
 /// (2 · 180/π)²: (2φ)² in degrees squared from φ² in radians squared.
-const DEGREES_SQ: f64 = (2.0 * 180.0 / std::f64::consts::PI) * (2.0 * 180.0 / std::f64::consts::PI);
+const DEGREES_SQ: f64 = DEGREES_PER_RADIAN_OF_HALF * DEGREES_PER_RADIAN_OF_HALF;
 
 /// asin(x)² from x², by its series (exact to f64 below [`SERIES_BELOW`]).
 #[inline(always)]

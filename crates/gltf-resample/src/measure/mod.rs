@@ -26,6 +26,8 @@ use serde::Serialize;
 
 mod exact;
 mod metric;
+
+pub(crate) use metric::DEGREES_PER_RADIAN_OF_HALF;
 pub(crate) mod world;
 
 use crate::asset::track::TargetPath;

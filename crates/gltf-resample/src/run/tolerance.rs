@@ -19,6 +19,7 @@ use serde::Serialize;
 
 use crate::asset::track::TargetPath;
 use crate::curve::{Chord, Curve, SlerpArc};
+use crate::measure::DEGREES_PER_RADIAN_OF_HALF;
 
 /// The share of the tolerance a piece may use when keys are chosen, where the curve bends
 /// between candidates: the probes see it at [`PROBES`] points a gap, and its largest
@@ -341,17 +342,19 @@ impl<'a> Candidates<'a> {
         }
         let (a, b) = (value(self.values, i), value(self.values, j));
         let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
+        // The piece's parameter at time t.
+        let along = |t: f64| ((t - ti) / (tj - ti)).clamp(0.0, 1.0);
         // Squared sizes compared: the same order as the sizes', with no root taken.
         let limit = (self.margin * tolerance).powi(2);
         if self.path == TargetPath::Rotation && self.by_chord {
-            if let Some(fits) = self.rotation_by_chord(i, j, first, inside, (a, b), limit) {
+            if let Some(fits) = self.rotation_by_chord(i, j, first, inside, (a, b, along), limit) {
                 return fits;
             }
         }
         // `slerp` is this arc's `eval`: the arc found once for the piece.
         let arc = (self.path == TargetPath::Rotation).then(|| SlerpArc::between(&a, &b));
         let play = |t: f64| -> [f64; D] {
-            let u = ((t - ti) / (tj - ti)).clamp(0.0, 1.0);
+            let u = along(t);
             match &arc {
                 Some(arc) => arc.eval_fixed(&a, &b, u),
                 None => std::array::from_fn(|c| a[c] + (b[c] - a[c]) * u),
@@ -408,8 +411,9 @@ impl<'a> Candidates<'a> {
         false
     }
 
-    /// [`Candidates::piece_fits`] for a rotation, decided by the chord between the piece's
-    /// ends instead of slerp's arc where that settles it (`None` where it does not):
+    /// [`Candidates::piece_fits`] for a rotation from `a` to `b` (`along` giving the
+    /// piece's parameter at a time), decided by the chord between the piece's ends instead
+    /// of slerp's arc where that settles it (`None` where it does not):
     /// slerp's point at each u lies within [`Chord::stray`] of the chord's, so where the
     /// chord's angle to the curve is under the limit by more than that at every point, the
     /// arc's is under it too, and where it is over by more at some point, so is the arc's
@@ -417,13 +421,13 @@ impl<'a> Candidates<'a> {
     /// is that of any norm. A margin of 1e-9 of the limit covers the rounding of both.
     /// Tested equal to the arc's answer wherever it gives one.
     #[inline(always)]
-    fn rotation_by_chord<const D: usize>(
+    fn rotation_by_chord<const D: usize, F: Fn(f64) -> f64>(
         &self,
         i: usize,
         j: usize,
         first: usize,
         inside: Option<&[usize]>,
-        (a, b): ([f64; D], [f64; D]),
+        (a, b, along): ([f64; D], [f64; D], F),
         limit: f64,
     ) -> Option<bool> {
         let chord = Chord::between(&a, &b)?;
@@ -432,11 +436,9 @@ impl<'a> Candidates<'a> {
         let (below, above) = (size * (1.0 - 1e-9) - stray, size * (1.0 + 1e-9) + stray);
         let surely_within = if below > 0.0 { below * below } else { -1.0 };
         let surely_off = above * above;
-        let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
         let mut unsettled = false;
         let off = self.any_point_inside(i, j, first, inside, |t, on: [f64; D]| {
-            let u = ((t - ti) / (tj - ti)).clamp(0.0, 1.0);
-            let chord = chord.at(&a, &b, u);
+            let chord = chord.at(&a, &b, along(t));
             let size = crate::measure::difference_squared(TargetPath::Rotation, &chord, &on);
             if size > surely_off {
                 return true;
@@ -447,10 +449,6 @@ impl<'a> Candidates<'a> {
         (!unsettled).then_some(!off)
     }
 }
-
-/// Degrees of rotation a radian of the angle between two quaternions makes (the rotation
-/// turns twice that angle): the rotation path's report unit.
-const DEGREES_PER_RADIAN_OF_HALF: f64 = 2.0 * 180.0 / std::f64::consts::PI;
 
 /// The candidates to keep, as indices (increasing, the first and the last always among
 /// them): the fewest the greedy choice finds such that the playback between each two
