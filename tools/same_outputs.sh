@@ -25,6 +25,8 @@ modes=(
   "--paths all --method cm --ends paper --fps 60 --steps bake"
   "--paths all --method source --tolerance --quantize"
   "--paths all --tolerance world=1 --quantize"
+  "--paths all --method cm --tolerance --fps 30"
+  "--paths all --method source --tolerance --du 1 --keep-keys --quantize"
 )
 
 # One run of one build: the exit status, stdout, stderr and every file written, in DIR.

@@ -404,9 +404,18 @@ impl Schedule {
         let mut computed: Vec<Option<Vec<f32>>> =
             chosen.into_iter().map(|c| c.map(|c| c.times)).collect();
         if options.tolerance.is_some() {
-            // A channel keyed at times shared with others is measured when baked.
-            for i in share_chosen_times(asset, &prepared, &mut computed, &quantized, options)? {
-                measured[i] = None;
+            // A channel that takes a series shared with others carries its error measured
+            // there into the bake, which then measures it no more.
+            let shared = share_chosen_times(
+                asset,
+                &prepared,
+                &mut computed,
+                &measured,
+                &quantized,
+                options,
+            )?;
+            for (i, at_shared) in shared {
+                measured[i] = at_shared;
             }
         }
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
@@ -1085,15 +1094,18 @@ fn written_values(curve: &Curve<'_>, track: &Track, times: &[f32], rule: Rule) -
 
 /// Under `--tolerance`: where channels reading one key-time accessor weigh less keyed at
 /// the union of their chosen times, sharing one time accessor ([`shared_times`]), and each
-/// still stays within its tolerance there (checked as the keys were chosen), they take it.
-/// Returns the channels that took such times.
+/// still stays within its tolerance there (measured as the keys were chosen, or taken from
+/// `measured` where the series is the channel's own), they take it. Returns the channels
+/// that took such times, each with its error there as the bake would measure it (`None`
+/// where the bake must measure it itself).
 fn share_chosen_times(
     asset: &Asset,
     prepared: &[Outcome],
     computed: &mut [Option<Vec<f32>>],
+    measured: &[Option<ErrorStats>],
     quantized: &[bool],
     options: &Options,
-) -> Result<Vec<usize>> {
+) -> Result<Vec<(usize, Option<ErrorStats>)>> {
     let mut groups: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
     for (i, p) in prepared.iter().enumerate() {
         if let (Outcome::Ready(c), Some(_)) = (p, &computed[i]) {
@@ -1112,7 +1124,8 @@ fn share_chosen_times(
         Outcome::Ready(c) => c,
         _ => unreachable!("groups hold ready channels"),
     };
-    let decided: Vec<Option<(Vec<f32>, Vec<usize>)>> = in_order(
+    type Taken = Vec<(usize, Option<ErrorStats>)>;
+    let decided: Vec<Option<(Vec<f32>, Taken)>> = in_order(
         groups
             .par_iter()
             .map(|group| {
@@ -1134,43 +1147,53 @@ fn share_chosen_times(
                 let Some((union, takers)) = shared_times(&chosen, keys.as_deref()) else {
                     return Ok(None);
                 };
-                let mut fitting = Vec::new();
+                let (mut fitting, mut errors) = (Vec::new(), Vec::new());
                 for k in takers {
-                    let c = channel(group[k]);
-                    let tolerance = options.tolerance_of(&c.location).unwrap_or(0.0);
-                    if fits_at(asset, c, options, tolerance, quantized[group[k]], &union)? {
+                    let i = group[k];
+                    let c = channel(i);
+                    let own = options.tolerance_of(&c.location);
+                    let tolerance = own.unwrap_or(0.0);
+                    // A series that is the channel's own was measured when chosen. The bake
+                    // takes the figure where it rounds keys for the same tolerance: where
+                    // the channel has one.
+                    let error = match (&measured[i], computed[i].as_deref() == Some(&union[..])) {
+                        (Some(error), true) => *error,
+                        _ => measured_at(asset, c, options, tolerance, quantized[i], &union)?,
+                    };
+                    if error.max <= tolerance {
                         fitting.push(k);
+                        errors.push((i, own.map(|_| error)));
                     }
                 }
                 // Checked again with the takers that fit: still lighter?
                 let lighter = saving(&chosen, &union, &fitting).is_some();
-                Ok(lighter.then(|| (union, fitting.iter().map(|&k| group[k]).collect())))
+                Ok(lighter.then_some((union, errors)))
             })
             .collect(),
     )?;
     let mut taken = Vec::new();
     for (union, members) in decided.into_iter().flatten() {
-        for i in members {
+        for (i, error) in members {
             computed[i] = Some(union.clone());
-            taken.push(i);
+            taken.push((i, error));
         }
     }
     Ok(taken)
 }
 
-/// Whether `channel`'s playback keyed at `times` (in 16 bits where `quantized`) stays
-/// within `tolerance` of its curve between every two of them, as the report measures it.
-fn fits_at(
+/// The error of `channel`'s playback keyed at `times` (in 16 bits where `quantized`,
+/// rounded for `tolerance`) against its curve, as the report measures it.
+fn measured_at(
     asset: &Asset,
     channel: &CheckedChannel,
     options: &Options,
     tolerance: f64,
     quantized: bool,
     times: &[f32],
-) -> Result<bool> {
+) -> Result<ErrorStats> {
     let track = track::read_checked(asset, channel.location.clone())?;
     with_curve(&track, options, |curve, _| {
-        Ok(measured_error(curve, &track, times, quantized, tolerance).max <= tolerance)
+        Ok(measured_error(curve, &track, times, quantized, tolerance))
     })
 }
 
