@@ -415,7 +415,7 @@ impl Schedule {
                 options,
             )?;
             for (i, at_shared) in shared {
-                measured[i] = at_shared;
+                measured[i] = Some(at_shared);
             }
         }
         let (mut baked, mut skipped, mut untouched) = (Vec::new(), Vec::new(), 0);
@@ -1096,8 +1096,7 @@ fn written_values(curve: &Curve<'_>, track: &Track, times: &[f32], rule: Rule) -
 /// the union of their chosen times, sharing one time accessor ([`shared_times`]), and each
 /// still stays within its tolerance there (measured as the keys were chosen, or taken from
 /// `measured` where the series is the channel's own), they take it. Returns the channels
-/// that took such times, each with its error there as the bake would measure it (`None`
-/// where the bake must measure it itself).
+/// that took such times, each with its error there as the bake would measure it.
 fn share_chosen_times(
     asset: &Asset,
     prepared: &[Outcome],
@@ -1105,7 +1104,7 @@ fn share_chosen_times(
     measured: &[Option<ErrorStats>],
     quantized: &[bool],
     options: &Options,
-) -> Result<Vec<(usize, Option<ErrorStats>)>> {
+) -> Result<Vec<(usize, ErrorStats)>> {
     let mut groups: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
     for (i, p) in prepared.iter().enumerate() {
         if let (Outcome::Ready(c), Some(_)) = (p, &computed[i]) {
@@ -1124,8 +1123,9 @@ fn share_chosen_times(
         Outcome::Ready(c) => c,
         _ => unreachable!("groups hold ready channels"),
     };
-    type Taken = Vec<(usize, Option<ErrorStats>)>;
-    let decided: Vec<Option<(Vec<f32>, Taken)>> = in_order(
+    // The channels that take a series, each with its error there.
+    type Takers = Vec<(usize, ErrorStats)>;
+    let decided: Vec<Option<(Vec<f32>, Takers)>> = in_order(
         groups
             .par_iter()
             .map(|group| {
@@ -1151,18 +1151,19 @@ fn share_chosen_times(
                 for k in takers {
                     let i = group[k];
                     let c = channel(i);
-                    let own = options.tolerance_of(&c.location);
-                    let tolerance = own.unwrap_or(0.0);
-                    // A series that is the channel's own was measured when chosen. The bake
-                    // takes the figure where it rounds keys for the same tolerance: where
-                    // the channel has one.
+                    // Every channel has a tolerance under `--tolerance`, the only time this
+                    // runs; the bake rounds its keys for the same one.
+                    let Some(tolerance) = options.tolerance_of(&c.location) else {
+                        continue;
+                    };
+                    // A series that is the channel's own was measured when chosen.
                     let error = match (&measured[i], computed[i].as_deref() == Some(&union[..])) {
                         (Some(error), true) => *error,
                         _ => measured_at(asset, c, options, tolerance, quantized[i], &union)?,
                     };
                     if error.max <= tolerance {
                         fitting.push(k);
-                        errors.push((i, own.map(|_| error)));
+                        errors.push((i, error));
                     }
                 }
                 // Checked again with the takers that fit: still lighter?
