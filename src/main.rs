@@ -429,7 +429,8 @@ fn resample(args: ResampleArgs) -> Result<(), Error> {
         Some(fps) if args.keep_keys => Rule::FpsAndKeys(fps),
         Some(fps) => Rule::Fps(fps),
         // With a tolerance and no grid, keys may go anywhere: candidates every 1/16 of
-        // each segment.
+        // each segment (none on a LINEAR curve, whose pieces end where the closed form
+        // finds).
         None if tolerance.is_some() && args.du.is_none() => Rule::Du(1.0 / 16.0),
         None => Rule::Du(args.du.unwrap_or(0.1)),
     };

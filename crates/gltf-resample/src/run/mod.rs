@@ -3,6 +3,7 @@
 
 pub(crate) mod batch;
 pub(crate) mod diff;
+pub(crate) mod farthest_end;
 pub(crate) mod files;
 pub(crate) mod options;
 pub(crate) mod plan;

@@ -24,6 +24,7 @@ use crate::curve::{Curve, Shape};
 use crate::error::{Error, ErrorKind, Result};
 use crate::measure;
 use crate::measure::ErrorStats;
+use crate::run::farthest_end::linear_keys;
 use crate::run::files::{check_outputs, OutputFile, Staged};
 use crate::run::options::{Options, Steps};
 use crate::run::quantize::{quantizable, quantize, quantizes, round_keys};
@@ -818,8 +819,15 @@ fn chosen_times(
         // by the frame-rate walk over the times as given, as the keys will be baked (the
         // same values to the bit, where a ΔU kernel's f32 lanes would round otherwise).
         let given = Rule::FpsAndKeys(1.0);
-        let first = bake::sample_times(&track.times, options.rule);
-        let first_plain = written_values(curve, &track, &first, given);
+        let dense = || {
+            let first = bake::sample_times(&track.times, options.rule);
+            let plain = written_values(curve, &track, &first, given);
+            (first, plain)
+        };
+        let tries = match options.keys_anywhere {
+            true => 2 * GUARD_TRIES,
+            false => GUARD_TRIES,
+        };
         // The keys chosen from `candidates` (whose float values are `plain`) with values
         // `quantized` or not, and their measured error.
         let choose = |quantized: bool, mut candidates: Vec<f32>, plain: Vec<f32>| {
@@ -893,75 +901,77 @@ fn chosen_times(
                     *probed = probed_at(candidates);
                 }
             };
-            // The keys chosen are measured as the report measures them; where the checks (at
-            // points) passed a piece that the measure (everywhere) finds beyond the tolerance,
-            // they are chosen again with less of it to use, at most half as much a time.
-            // Where keys may lie anywhere, the candidates are refined for the smaller share
-            // too (which adds probes, and keys) where the error was more than twice the
-            // tolerance (the points checked missed more than a share can make up) and in
-            // the second half of the tries.
-            let mut share = margin(curve);
-            let last = match options.keys_anywhere {
-                true => 2 * GUARD_TRIES,
-                false => GUARD_TRIES,
-            };
-            let mut refines = true;
-            for attempt in 1.. {
-                // (Without probes no point lies inside a gap: every gap fits, none is halved.)
-                if options.keys_anywhere && refines && needs_probes {
-                    refine(&mut candidates, &mut values, &mut probed, share);
-                }
-                // The original keys among the candidates: kept with `--keep-keys`, and, where no
-                // probes are needed, the points that bound every piece's error
-                // (`Candidates::with_corners`).
-                let keys = keys_among(&candidates, &track.times);
-                let required = match options.keeps_every_key() {
-                    true => keys.clone(),
-                    false => Vec::new(),
-                };
-                let corners = (!needs_probes).then(|| Corners::new(keys));
-                let mut checked = values.check(path, track.dim, &candidates, &probed, share);
-                if let Some(corners) = &corners {
-                    checked = checked.with_corners(corners);
-                }
-                let kept = choose_keys(&checked, &required, tolerance);
-                let chosen: Vec<f32> = kept.into_iter().map(|k| candidates[k]).collect();
-                let measured = measured_error(curve, &track, &chosen, quantized, tolerance);
-                let error = measured.max;
-                if attempt == last || error <= tolerance {
-                    return (chosen, measured);
-                }
-                // As much less as the error was over, and a little more; half at the least.
-                share *= (GUARD_SHRINK * tolerance / error).max(0.5);
-                refines = error > 2.0 * tolerance || attempt >= GUARD_TRIES;
+            guarded(
+                curve,
+                &track,
+                quantized,
+                tolerance,
+                tries,
+                |share, refines| {
+                    // (Without probes no point lies inside a gap: every gap fits, none is halved.)
+                    if options.keys_anywhere && refines && needs_probes {
+                        refine(&mut candidates, &mut values, &mut probed, share);
+                    }
+                    // The original keys among the candidates: kept with `--keep-keys`, and, where no
+                    // probes are needed, the points that bound every piece's error
+                    // (`Candidates::with_corners`).
+                    let keys = keys_among(&candidates, &track.times);
+                    let required = match options.keeps_every_key() {
+                        true => keys.clone(),
+                        false => Vec::new(),
+                    };
+                    let corners = (!needs_probes).then(|| Corners::new(keys));
+                    let mut checked = values.check(path, track.dim, &candidates, &probed, share);
+                    if let Some(corners) = &corners {
+                        checked = checked.with_corners(corners);
+                    }
+                    let kept = choose_keys(&checked, &required, tolerance);
+                    kept.into_iter().map(|k| candidates[k]).collect()
+                },
+            )
+        };
+        // Keys anywhere on a LINEAR curve whose error is largest at its keys, in floats:
+        // each piece's end in closed form, with no candidates (`linear_keys`).
+        let on_line = options.keys_anywhere && track.dim <= 4 && !probes_needed(curve, path, true);
+        let float_keys = |dense_values: Option<(Vec<f32>, Vec<f32>)>| match on_line {
+            true => guarded(curve, &track, false, tolerance, tries, |share, _| {
+                linear_keys(curve, path, share * tolerance, options.keeps_every_key())
+                    .expect("up to four components")
+            }),
+            false => {
+                let (first, plain) = dense_values.unwrap_or_else(dense);
+                choose(false, first, plain)
             }
-            unreachable!("the last try returns")
         };
         // Floats alone where 16 bits may not be written, or where the rounding of a
         // candidate alone is beyond the tolerance.
-        let rounds_within = || {
-            let mut rounded = first_plain.clone();
-            quantize(&mut rounded, track.dim, path);
-            let widened = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
-            first_plain
-                .chunks_exact(track.dim)
-                .zip(rounded.chunks_exact(track.dim))
-                .all(|(p, r)| measure::difference(path, &widened(r), &widened(p)) < tolerance)
-        };
-        if !quantizable(options, channel) || !rounds_within() {
-            let (times, measured) = choose(false, first, first_plain);
-            return Ok(ChosenKeys {
+        let floats_alone = |(times, measured): (Vec<f32>, ErrorStats)| {
+            Ok(ChosenKeys {
                 times,
                 quantized: false,
                 measured: Some(measured),
-            });
+            })
+        };
+        if !quantizable(options, channel) {
+            return floats_alone(float_keys(None));
+        }
+        let (first, first_plain) = dense();
+        let mut rounded = first_plain.clone();
+        quantize(&mut rounded, track.dim, path);
+        let widened = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
+        let rounds_within = first_plain
+            .chunks_exact(track.dim)
+            .zip(rounded.chunks_exact(track.dim))
+            .all(|(p, r)| measure::difference(path, &widened(r), &widened(p)) < tolerance);
+        if !rounds_within {
+            return floats_alone(float_keys(Some((first, first_plain))));
         }
         // Three ways: keys chosen in floats and written in 16 bits by `round_keys`, where
         // its codes bring them within the tolerance (as few keys as floats need, in half
         // their value bytes); else keys chosen in 16 bits, or in floats and written so,
         // the lighter that meets the tolerance (the first, at equal bytes), or else the
         // nearest.
-        let (float_times, float_error) = choose(false, first.clone(), first_plain.clone());
+        let (float_times, float_error) = float_keys(Some((first.clone(), first_plain.clone())));
         let rounded_error = measured_error(curve, &track, &float_times, true, tolerance);
         if rounded_error.max <= tolerance {
             return Ok(ChosenKeys {
@@ -1024,6 +1034,37 @@ impl CandidateValues {
             None => checked,
         }
     }
+}
+
+/// Keys chosen by `choose` (given the share of the tolerance a piece may use, and whether
+/// to refine its candidates for it) and measured as the report measures them (in 16 bits
+/// where `quantized`); where the checks (at points) passed a piece that the measure
+/// (everywhere) finds beyond the tolerance, chosen again with less of it to use, at most
+/// half as much a time, up to `tries` times in all. Candidates are refined for the smaller
+/// share where the error was more than twice the tolerance (the points checked missed
+/// more than a share can make up) and from the [`GUARD_TRIES`]th try on.
+fn guarded(
+    curve: &Curve<'_>,
+    track: &Track,
+    quantized: bool,
+    tolerance: f64,
+    tries: usize,
+    mut choose: impl FnMut(f64, bool) -> Vec<f32>,
+) -> (Vec<f32>, ErrorStats) {
+    let mut share = margin(curve);
+    let mut refines = true;
+    for attempt in 1.. {
+        let chosen = choose(share, refines);
+        let measured = measured_error(curve, track, &chosen, quantized, tolerance);
+        let error = measured.max;
+        if attempt == tries || error <= tolerance {
+            return (chosen, measured);
+        }
+        // As much less as the error was over, and a little more; half at the least.
+        share *= (GUARD_SHRINK * tolerance / error).max(0.5);
+        refines = error > 2.0 * tolerance || attempt >= GUARD_TRIES;
+    }
+    unreachable!("the last try returns")
 }
 
 /// How many times [`chosen_times`] chooses a channel's keys at most, until the measure

@@ -10,10 +10,12 @@
 //! of the curve inside every gap between candidates (computed once), against the values
 //! the bake then writes, to the bit (a rotation's piece first against the chord between
 //! its ends, which settles most without slerp's trigonometry:
-//! [`Candidates::rotation_by_chord`]). The report's `baking_error` then measures the written
+//! [`Piece::by_chord`]). The report's `baking_error` then measures the written
 //! keys as it measures any bake, exactly where the curve is LINEAR; where it finds a piece
 //! over (its largest error between the points checked), the keys are chosen again with a
-//! share of the tolerance.
+//! share of the tolerance. Keys anywhere on a LINEAR curve need no candidates:
+//! [`super::farthest_end`] finds each piece's end in closed form and checks it with
+//! [`Piece::fits`].
 
 use serde::Serialize;
 
@@ -201,7 +203,7 @@ pub(crate) struct Candidates<'a> {
     /// a curve that is a straight line between them ([`Candidates::with_corners`]).
     pub corners: Option<&'a Corners>,
     /// Whether a rotation's pieces are settled by their chord where it can
-    /// ([`Candidates::rotation_by_chord`]; always, but where a test compares the two).
+    /// ([`Piece::by_chord`]; always, but where a test compares the two).
     pub by_chord: bool,
 }
 
@@ -340,105 +342,140 @@ impl<'a> Candidates<'a> {
         if nothing_inside {
             return true;
         }
-        let (a, b) = (value(self.values, i), value(self.values, j));
-        let (ti, tj) = (f64::from(self.times[i]), f64::from(self.times[j]));
-        // The piece's parameter at time t.
-        let along = |t: f64| ((t - ti) / (tj - ti)).clamp(0.0, 1.0);
-        // Squared sizes compared: the same order as the sizes', with no root taken.
-        let limit = (self.margin * tolerance).powi(2);
-        if self.path == TargetPath::Rotation && self.by_chord {
-            if let Some(fits) = self.rotation_by_chord(i, j, first, inside, (a, b, along), limit) {
-                return fits;
-            }
-        }
-        // `slerp` is this arc's `eval`: the arc found once for the piece.
-        let arc = (self.path == TargetPath::Rotation).then(|| SlerpArc::between(&a, &b));
-        let play = |t: f64| -> [f64; D] {
-            let u = along(t);
-            match &arc {
-                Some(arc) => arc.eval_fixed(&a, &b, u),
-                None => std::array::from_fn(|c| a[c] + (b[c] - a[c]) * u),
-            }
+        let piece = Piece {
+            path: self.path,
+            ends: (value(self.values, i), value(self.values, j)),
+            times: (f64::from(self.times[i]), f64::from(self.times[j])),
+            // Squared sizes compared: the same order as the sizes', with no root taken.
+            limit: (self.margin * tolerance).powi(2),
+            by_chord: self.by_chord,
         };
-        let off = |t: f64, on: [f64; D]| {
-            crate::measure::difference_squared(self.path, &play(t), &on) > limit
-        };
-        !self.any_point_inside(i, j, first, inside, off)
+        piece.fits(&CandidatesInside {
+            candidates: self,
+            i,
+            j,
+            first,
+            inside,
+        })
     }
+}
 
-    /// Whether `off` holds at some point a piece from candidate `i` to candidate `j` is
-    /// checked at (the corners `inside` it where given, else every candidate and probe
-    /// inside it), given its time and the curve's `D` components there from `first` on.
-    /// The points are looked at from `j` back, where a piece that has grown too long fails
-    /// first; the answer is the same in any order.
+/// The points a piece is checked at: each one's time and the curve's `D` components there.
+pub(crate) trait PointsInside<const D: usize> {
+    /// Whether `off` holds at some point. The points are looked at from the piece's end
+    /// back, where a piece that has grown too long fails first; the answer is the same in
+    /// any order.
+    fn any(&self, off: impl FnMut(f64, [f64; D]) -> bool) -> bool;
+}
+
+/// The points a piece from candidate `i` to candidate `j` is checked at, of the `D`
+/// components from `first` on: the corners `inside` it where given, else every candidate
+/// and probe inside it.
+struct CandidatesInside<'c, 'a> {
+    candidates: &'c Candidates<'a>,
+    i: usize,
+    j: usize,
+    first: usize,
+    inside: Option<&'c [usize]>,
+}
+
+impl<const D: usize> PointsInside<D> for CandidatesInside<'_, '_> {
     #[inline(always)]
-    fn any_point_inside<const D: usize>(
-        &self,
-        i: usize,
-        j: usize,
-        first: usize,
-        inside: Option<&[usize]>,
-        mut off: impl FnMut(f64, [f64; D]) -> bool,
-    ) -> bool {
-        let dim = self.dim;
-        let reference = self.reference.unwrap_or(self.values);
+    fn any(&self, mut off: impl FnMut(f64, [f64; D]) -> bool) -> bool {
+        let Candidates {
+            dim, times, values, ..
+        } = *self.candidates;
+        let (i, j, first) = (self.i, self.j, self.first);
+        let reference = self.candidates.reference.unwrap_or(values);
         let at = |k: usize| -> [f64; D] {
             std::array::from_fn(|c| f64::from(reference[k * dim + first + c]))
         };
-        if let Some(inside) = inside {
+        if let Some(inside) = self.inside {
             return inside
                 .iter()
                 .rev()
-                .any(|&k| off(f64::from(self.times[k]), at(k)));
+                .any(|&k| off(f64::from(times[k]), at(k)));
         }
-        let probes = if self.probe_times.is_empty() {
-            0
-        } else {
-            PROBES
-        };
+        let (probe_times, probe_values) =
+            (self.candidates.probe_times, self.candidates.probe_values);
+        let probes = if probe_times.is_empty() { 0 } else { PROBES };
         for k in (i..j).rev() {
             for p in (0..probes).rev() {
                 let q = k * PROBES + p;
-                let on = std::array::from_fn(|c| self.probe_values[q * dim + first + c]);
-                if off(self.probe_times[q], on) {
+                let on = std::array::from_fn(|c| probe_values[q * dim + first + c]);
+                if off(probe_times[q], on) {
                     return true;
                 }
             }
-            if k > i && off(f64::from(self.times[k]), at(k)) {
+            if k > i && off(f64::from(times[k]), at(k)) {
                 return true;
             }
         }
         false
     }
+}
 
-    /// [`Candidates::piece_fits`] for a rotation from `a` to `b` (`along` giving the
-    /// piece's parameter at a time), decided by the chord between the piece's ends instead
-    /// of slerp's arc where that settles it (`None` where it does not):
-    /// slerp's point at each u lies within [`Chord::stray`] of the chord's, so where the
-    /// chord's angle to the curve is under the limit by more than that at every point, the
-    /// arc's is under it too, and where it is over by more at some point, so is the arc's
-    /// there. The chord needs no inverse cosine or sines; the angle to it, as to the arc,
-    /// is that of any norm. A margin of 1e-9 of the limit covers the rounding of both.
-    /// Tested equal to the arc's answer wherever it gives one.
+/// One piece of playback, as a check sees it: LINEAR (slerp for rotations) from `ends.0` at
+/// `times.0` to `ends.1` at `times.1`, held to `limit`, a squared size in the path's units.
+pub(crate) struct Piece<const D: usize> {
+    pub path: TargetPath,
+    pub ends: ([f64; D], [f64; D]),
+    pub times: (f64, f64),
+    pub limit: f64,
+    /// Whether a rotation is settled by its chord where it can ([`Piece::by_chord`]).
+    pub by_chord: bool,
+}
+
+impl<const D: usize> Piece<D> {
+    /// The piece's parameter at time t.
     #[inline(always)]
-    fn rotation_by_chord<const D: usize, F: Fn(f64) -> f64>(
-        &self,
-        i: usize,
-        j: usize,
-        first: usize,
-        inside: Option<&[usize]>,
-        (a, b, along): ([f64; D], [f64; D], F),
-        limit: f64,
-    ) -> Option<bool> {
-        let chord = Chord::between(&a, &b)?;
+    fn along(&self, t: f64) -> f64 {
+        let (ti, tj) = self.times;
+        ((t - ti) / (tj - ti)).clamp(0.0, 1.0)
+    }
+
+    /// Whether the playback stays within the limit of the curve at every point `inside`.
+    #[inline(always)]
+    pub(crate) fn fits(&self, inside: &impl PointsInside<D>) -> bool {
+        if self.path == TargetPath::Rotation && self.by_chord {
+            if let Some(fits) = self.by_chord(inside) {
+                return fits;
+            }
+        }
+        let (a, b) = &self.ends;
+        // `slerp` is this arc's `eval`: the arc found once for the piece.
+        let arc = (self.path == TargetPath::Rotation).then(|| SlerpArc::between(a, b));
+        let play = |t: f64| -> [f64; D] {
+            let u = self.along(t);
+            match &arc {
+                Some(arc) => arc.eval_fixed(a, b, u),
+                None => std::array::from_fn(|c| a[c] + (b[c] - a[c]) * u),
+            }
+        };
+        !inside
+            .any(|t, on| crate::measure::difference_squared(self.path, &play(t), &on) > self.limit)
+    }
+
+    /// [`Piece::fits`] for a rotation, decided by the chord between the piece's ends
+    /// instead of slerp's arc where that settles it (`None` where it does not): slerp's
+    /// point at each u lies within [`Chord::stray`] of the chord's, so where the chord's
+    /// angle to the curve is under the limit by more than that at every point, the arc's is
+    /// under it too, and where it is over by more at some point, so is the arc's there. The
+    /// chord needs no inverse cosine or sines; the angle to it, as to the arc, is that of
+    /// any norm. A margin of 1e-9 of the limit covers the rounding of both. Tested equal to
+    /// the arc's answer wherever it gives one.
+    #[inline(always)]
+    fn by_chord(&self, inside: &impl PointsInside<D>) -> Option<bool> {
+        let (a, b) = &self.ends;
+        let chord = Chord::between(a, b)?;
         let stray = chord.stray() * DEGREES_PER_RADIAN_OF_HALF;
-        let size = limit.sqrt();
+        let size = self.limit.sqrt();
         let (below, above) = (size * (1.0 - 1e-9) - stray, size * (1.0 + 1e-9) + stray);
         let surely_within = if below > 0.0 { below * below } else { -1.0 };
         let surely_off = above * above;
         let mut unsettled = false;
-        let off = self.any_point_inside(i, j, first, inside, |t, on: [f64; D]| {
-            let chord = chord.at(&a, &b, along(t));
+        let off = inside.any(|t, on: [f64; D]| {
+            let chord = chord.at(a, b, self.along(t));
             let size = crate::measure::difference_squared(TargetPath::Rotation, &chord, &on);
             if size > surely_off {
                 return true;
