@@ -70,12 +70,29 @@ const MODEL_SHARE: f64 = 0.99;
 const STRAY_SHARE: f64 = 0.05;
 
 /// The playback's velocity w = V + C λ as the end of a piece from A moves along a
-/// segment, and slerp's bend there ([`crate::curve::Chord`]; 0 but for rotations).
+/// segment from P at time t_g.
+#[derive(Clone, Copy)]
 struct Line<const D: usize> {
     a: [f64; D],
+    p: [f64; D],
     v: [f64; D],
     c: [f64; D],
-    bend: f64,
+    tg: f64,
+}
+
+impl<const D: usize> Line<D> {
+    /// Slerp's bend ([`crate::curve::Chord`]) for a piece from time `ts` ending at
+    /// λ = `near` (0 but for rotations): slerp's point at u lies (all but) in the
+    /// direction of the chord's at u + bend·u(1 − u)(1 − 2u).
+    #[inline(always)]
+    fn bend(&self, path: TargetPath, ts: f64, near: f64) -> f64 {
+        if path != TargetPath::Rotation {
+            return 0.0;
+        }
+        let end: [f64; D] =
+            std::array::from_fn(|i| self.p[i] + self.v[i] * (1.0 / near + ts - self.tg));
+        (1.0 - (dot(&self.a, &end) / dot(&end, &end).sqrt()).abs().min(1.0)) / 3.0
+    }
 }
 
 /// How far a piece may reach into a segment, by the closed form.
@@ -323,29 +340,31 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
         let (ts, tg, tn) = (start.time, times[good], times[good + 1]);
         let (known, past) = (1.0 / (tg - ts), 1.0 / (tn - ts));
         let time = |lowest: f64| Reach::Time(ts + 1.0 / lowest.max(past));
-        if self.holds_at(start, good, past) {
+        let line = self.line(start, good);
+        if self.holds_at(start, good, &line, past) {
             return Reach::Past;
         }
         if self.path != TargetPath::Rotation {
-            return match self.lowest_near(start, good, known) {
+            return match self.lowest_near(start, good, &line, known) {
                 None => Reach::Key,
                 Some(lowest) => time(lowest),
             };
         }
         // Slerp's bend depends on where the piece ends: taken for an end at the segment's
         // start, then where the end was found.
-        let Some(first) = self.lowest_near(start, good, known) else {
+        let Some(first) = self.lowest_near(start, good, &line, known) else {
             return Reach::Key;
         };
         let first = first.max(past);
-        time(self.lowest_near(start, good, first).unwrap_or(first))
+        time(self.lowest_near(start, good, &line, first).unwrap_or(first))
     }
 
     /// Whether the playback from `start` ending in segment `good` at λ holds every key
     /// from the first after `start` to `good` within the size, by the closed form's model
     /// ([`Search::lowest_near`] at λ alone).
-    fn holds_at(&self, start: &Start<D>, good: usize, lambda: f64) -> bool {
-        let Line { a, v, c, bend } = self.line(start, good, lambda);
+    fn holds_at(&self, start: &Start<D>, good: usize, line: &Line<D>, lambda: f64) -> bool {
+        let Line { a, v, c, .. } = *line;
+        let bend = line.bend(self.path, start.time, lambda);
         let w: [f64; D] = std::array::from_fn(|i| v[i] + c[i] * lambda);
         let size = self.size * MODEL_SHARE;
         let (times, values) = (self.curve.keys.times, self.curve.keys.values);
@@ -385,8 +404,8 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
     }
 
     /// The line the playback's velocity moves on as the end of a piece from `start`
-    /// moves along segment `good`, and slerp's bend for an end at λ = `near`.
-    fn line(&self, start: &Start<D>, good: usize, near: f64) -> Line<D> {
+    /// moves along segment `good`.
+    fn line(&self, start: &Start<D>, good: usize) -> Line<D> {
         let (times, values) = (self.curve.keys.times, self.curve.keys.values);
         let ts = start.time;
         let (tg, tn) = (times[good], times[good + 1]);
@@ -401,28 +420,21 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
         if rotation && dot(&p, &q) < 0.0 {
             q = q.map(|x| -x);
         }
-        let v: [f64; D] = std::array::from_fn(|c| (q[c] - p[c]) / (tn - tg));
-        // Slerp's point at u lies (all but) in the direction of the chord's at
-        // u + bend·u(1 − u)(1 − 2u) ([`crate::curve::Chord`]).
-        let bend = match rotation {
-            true => {
-                let end: [f64; D] = std::array::from_fn(|i| p[i] + v[i] * (1.0 / near + ts - tg));
-                (1.0 - (dot(&a, &end) / dot(&end, &end).sqrt()).abs().min(1.0)) / 3.0
-            }
-            false => 0.0,
-        };
+        let per_second = 1.0 / (tn - tg);
+        let v: [f64; D] = std::array::from_fn(|c| (q[c] - p[c]) * per_second);
         let c: [f64; D] = std::array::from_fn(|i| p[i] - a[i] - v[i] * (tg - ts));
-        Line { a, v, c, bend }
+        Line { a, p, v, c, tg }
     }
 
     /// The lowest λ, from `near` down, at which the playback from `start` ending in
     /// segment `good` holds every key from the first after `start` to `good` within the
     /// size, with slerp's bend taken for an end at λ = `near` (`past`, the λ of the
     /// segment's end, where it holds there too); `None` where it does not hold at `near`.
-    fn lowest_near(&self, start: &Start<D>, good: usize, near: f64) -> Option<f64> {
+    fn lowest_near(&self, start: &Start<D>, good: usize, line: &Line<D>, near: f64) -> Option<f64> {
         let (times, values) = (self.curve.keys.times, self.curve.keys.values);
         let ts = start.time;
-        let Line { a, v, c, bend } = self.line(start, good, near);
+        let Line { a, v, c, .. } = *line;
+        let bend = line.bend(self.path, ts, near);
         let past = 1.0 / (times[good + 1] - ts);
         let mut lowest = f64::NEG_INFINITY;
         let first = start.segment + 1;
