@@ -28,7 +28,7 @@ use crate::asset::track::TargetPath;
 use crate::curve::{Chord, Curve};
 use crate::measure::DEGREES_PER_RADIAN_OF_HALF;
 
-use super::tolerance::{Piece, PointsInside};
+use super::tolerance::{farthest_fitting, Piece, PointsInside};
 
 /// The key times [`super::tolerance::choose_keys`]' greedy choice keeps on a LINEAR
 /// `curve` of `path` with keys anywhere, each piece within `size` (the tolerance times its
@@ -286,34 +286,10 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
     /// halving the gap to the first that does not fit.
     fn farthest_key(&self, start: &Start<D>) -> usize {
         let (times, values) = (self.curve.keys.times, self.curve.keys.values);
-        let last = times.len() - 1;
-        let fits = |e: usize| self.fits(start, written(key(values, e)), times[e], e);
-        // The first key after the start: no key inside, so it fits.
-        let first = start.segment + 1;
-        let mut good = first;
-        let mut bad = None;
-        let mut reach = 1;
-        while good < last {
-            let e = (first + reach).min(last);
-            if fits(e) {
-                good = e;
-                reach *= 2;
-            } else {
-                bad = Some(e);
-                break;
-            }
-        }
-        if let Some(mut bad) = bad {
-            while bad - good > 1 {
-                let mid = good + (bad - good) / 2;
-                if fits(mid) {
-                    good = mid;
-                } else {
-                    bad = mid;
-                }
-            }
-        }
-        good
+        // (The first key after the start has no key inside, so it fits.)
+        farthest_fitting(start.segment, times.len() - 1, |e| {
+            self.fits(start, written(key(values, e)), times[e], e)
+        })
     }
 
     /// The end of a piece from `start` past key `good` (where one fits) and before the
@@ -364,18 +340,9 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
     /// ([`Search::lowest_near`] at λ alone).
     fn holds_at(&self, start: &Start<D>, good: usize, line: &Line<D>, lambda: f64) -> bool {
         let Line { a, v, c, .. } = *line;
-        let bend = line.bend(self.path, start.time, lambda);
         let w: [f64; D] = std::array::from_fn(|i| v[i] + c[i] * lambda);
         let size = self.size * MODEL_SHARE;
-        let (times, values) = (self.curve.keys.times, self.curve.keys.values);
-        let (ts, first) = (start.time, start.segment + 1);
-        let inside = times[first..=good]
-            .iter()
-            .zip(values[first * D..].chunks_exact(D));
-        for (&tk, on) in inside {
-            let u = (tk - ts) * lambda;
-            let tau = tk - ts + bend * u * (1.0 - u) * (1.0 - 2.0 * u) / lambda;
-            let on: [f64; D] = on.try_into().expect("D components");
+        for (tau, on) in self.keys_inside(start, good, line, lambda) {
             let x: [f64; D] = std::array::from_fn(|i| a[i] + tau * w[i]);
             let off: [f64; D] = std::array::from_fn(|i| x[i] - on[i]);
             let holds = match self.path {
@@ -431,25 +398,39 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
     /// size, with slerp's bend taken for an end at λ = `near` (`past`, the λ of the
     /// segment's end, where it holds there too); `None` where it does not hold at `near`.
     fn lowest_near(&self, start: &Start<D>, good: usize, line: &Line<D>, near: f64) -> Option<f64> {
-        let (times, values) = (self.curve.keys.times, self.curve.keys.values);
-        let ts = start.time;
         let Line { a, v, c, .. } = *line;
-        let bend = line.bend(self.path, ts, near);
-        let past = 1.0 / (times[good + 1] - ts);
+        let past = 1.0 / (self.curve.keys.times[good + 1] - start.time);
         let mut lowest = f64::NEG_INFINITY;
-        let first = start.segment + 1;
-        let inside = times[first..=good]
-            .iter()
-            .zip(values[first * D..].chunks_exact(D));
-        for (&tk, on) in inside {
-            let u = (tk - ts) * near;
-            let tau = tk - ts + bend * u * (1.0 - u) * (1.0 - 2.0 * u) / near;
+        for (tau, on) in self.keys_inside(start, good, line, near) {
             let alpha: [f64; D] = std::array::from_fn(|i| a[i] + tau * v[i]);
             let beta: [f64; D] = c.map(|x| tau * x);
-            let on: [f64; D] = on.try_into().expect("D components");
             lowest = lowest.max(self.lowest_lambda(alpha, beta, on, (past, near))?);
         }
         Some(lowest)
+    }
+
+    /// The keys inside a piece from `start` ending in segment `good` (from the first after
+    /// `start` to `good`): each one's τ (its time from the start, moved by slerp's bend for
+    /// an end at λ = `near`) and its value.
+    #[inline(always)]
+    fn keys_inside<'s>(
+        &'s self,
+        start: &Start<D>,
+        good: usize,
+        line: &Line<D>,
+        near: f64,
+    ) -> impl Iterator<Item = (f64, [f64; D])> + 's {
+        let (times, values) = (self.curve.keys.times, self.curve.keys.values);
+        let (ts, first) = (start.time, start.segment + 1);
+        let bend = line.bend(self.path, ts, near);
+        times[first..=good]
+            .iter()
+            .zip(values[first * D..].chunks_exact(D))
+            .map(move |(&tk, on)| {
+                let u = (tk - ts) * near;
+                let tau = tk - ts + bend * u * (1.0 - u) * (1.0 - 2.0 * u) / near;
+                (tau, on.try_into().expect("D components"))
+            })
     }
 
     /// The lowest λ of the interval around `known` in which the playback at a key,

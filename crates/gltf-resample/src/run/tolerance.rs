@@ -510,34 +510,45 @@ pub(crate) fn choose_keys(
             next_required += 1;
         }
         let limit = required.get(next_required).map_or(m - 1, |&k| k.min(m - 1));
-        // Reach doubled while the piece fits, then the gap to the first that does not halved.
-        let mut good = i + 1;
-        let mut bad = None;
-        let mut reach = 2;
-        while good < limit {
-            let j = (i + reach).min(limit);
-            if fits(i, j) {
-                good = j;
-                reach *= 2;
-            } else {
-                bad = Some(j);
-                break;
-            }
-        }
-        if let Some(mut bad) = bad {
-            while bad - good > 1 {
-                let mid = good + (bad - good) / 2;
-                if fits(i, mid) {
-                    good = mid;
-                } else {
-                    bad = mid;
-                }
-            }
-        }
+        let good = farthest_fitting(i, limit, |j| fits(i, j));
         kept.push(good);
         i = good;
     }
     kept
+}
+
+/// The farthest end a piece from `from` may reach, of `from + 1` (taken to fit) to
+/// `limit`: the reach doubled while `fits` holds there, then the gap to the first end where
+/// it does not halved.
+pub(crate) fn farthest_fitting(
+    from: usize,
+    limit: usize,
+    mut fits: impl FnMut(usize) -> bool,
+) -> usize {
+    let mut good = from + 1;
+    let mut bad = None;
+    let mut reach = 2;
+    while good < limit {
+        let j = (from + reach).min(limit);
+        if fits(j) {
+            good = j;
+            reach *= 2;
+        } else {
+            bad = Some(j);
+            break;
+        }
+    }
+    if let Some(mut bad) = bad {
+        while bad - good > 1 {
+            let mid = good + (bad - good) / 2;
+            if fits(mid) {
+                good = mid;
+            } else {
+                bad = mid;
+            }
+        }
+    }
+    good
 }
 
 /// A channel whose keys were chosen on their own, among those that read one key-time
