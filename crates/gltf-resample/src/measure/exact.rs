@@ -246,11 +246,12 @@ fn add_keyed<const D: usize, M: Metric<D>>(
         err: arrays.at_sample[j],
     };
     let (mut x, last) = (end_at(j - 1), end_at(j));
-    let (start, from) = (x.t, x.played);
+    let start = x.t;
+    let playback = M::playback(x.played, last.played);
     let key_times = keys.times;
     while key < key_times.len() && key_times[key] < last.t {
         let t = key_times[key];
-        let played = M::played_at(&from, &last.played, fraction(t, start, last.t));
+        let played = playback(fraction(t, start, last.t));
         let curve = element::<D>(keys.values, key);
         let err = measured::<D, M>(&played, &curve);
         let y = End {

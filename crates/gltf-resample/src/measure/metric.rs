@@ -38,16 +38,17 @@ pub(super) trait Metric<const D: usize> {
     ) -> f64 {
         Self::middle(played, curve, ends)
     }
-    /// The LINEAR playback from `a` to `b` at fraction `s`: lerp (slerp for rotations).
+    /// The LINEAR playback from `a` to `b`, by fraction: lerp (slerp for rotations, its arc
+    /// found once for every fraction taken).
     #[inline(always)]
-    fn played_at(a: &[f64; D], b: &[f64; D], s: f64) -> [f64; D] {
-        std::array::from_fn(|c| a[c] + s * (b[c] - a[c]))
+    fn playback(a: [f64; D], b: [f64; D]) -> impl Fn(f64) -> [f64; D] {
+        move |s| std::array::from_fn(|c| a[c] + s * (b[c] - a[c]))
     }
-    /// [`Self::played_at`] free of branches, for the loops that run four intervals a vector,
+    /// [`Self::playback`] free of branches, for the loops that run four intervals a vector,
     /// and whether it holds there (always, but for slerp on arcs too long for its series).
     #[inline(always)]
     fn played_in_lanes(a: &[f64; D], b: &[f64; D], s: f64) -> ([f64; D], bool) {
-        (Self::played_at(a, b, s), true)
+        (Self::playback(*a, *b)(s), true)
     }
     /// Whether a played value can be measured by [`Self::middle`] (slerp turns evenly only
     /// from unit quaternions).
@@ -190,8 +191,9 @@ impl<const D: usize> Metric<D> for Angle {
         Self::exact(&arc_middle(played), &arc_middle(curve))
     }
     #[inline(always)]
-    fn played_at(a: &[f64; D], b: &[f64; D], s: f64) -> [f64; D] {
-        SlerpArc::between(a, b).eval_fixed(a, b, s)
+    fn playback(a: [f64; D], b: [f64; D]) -> impl Fn(f64) -> [f64; D] {
+        let arc = SlerpArc::between(&a, &b);
+        move |s| arc.eval_fixed(&a, &b, s)
     }
     #[inline(always)]
     fn played_in_lanes(a: &[f64; D], b: &[f64; D], s: f64) -> ([f64; D], bool) {
