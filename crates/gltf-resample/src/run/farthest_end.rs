@@ -25,7 +25,7 @@
 //! inside the segment after the last that fits (half way there where the check fails).
 
 use crate::asset::track::TargetPath;
-use crate::curve::{Chord, Curve};
+use crate::curve::{element, Chord, Curve};
 use crate::measure::DEGREES_PER_RADIAN_OF_HALF;
 
 use super::tolerance::{farthest_fitting, Piece, PointsInside};
@@ -137,14 +137,8 @@ impl<const D: usize> PointsInside<D> for KeysInside<'_, D> {
     fn any(&self, mut off: impl FnMut(f64, [f64; D]) -> bool) -> bool {
         (self.first..self.end)
             .rev()
-            .any(|k| off(self.times[k], key(self.values, k)))
+            .any(|k| off(self.times[k], element(self.values, k)))
     }
-}
-
-/// Key `k` of `values`, `D` components a key.
-#[inline(always)]
-fn key<const D: usize>(values: &[f64], k: usize) -> [f64; D] {
-    std::array::from_fn(|c| values[k * D + c])
 }
 
 /// `value` as written: each component rounded to f32.
@@ -182,7 +176,7 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
         let mut kept = vec![times[0] as f32];
         let mut start = Start {
             time: times[0],
-            value: written(key(values, 0)),
+            value: written(element(values, 0)),
             segment: 0,
         };
         while start.segment < last {
@@ -202,7 +196,7 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
     fn at_key(&self, k: usize) -> Start<D> {
         Start {
             time: self.curve.keys.times[k],
-            value: written(key(self.curve.keys.values, k)),
+            value: written(element(self.curve.keys.values, k)),
             segment: k,
         }
     }
@@ -288,7 +282,7 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
         let (times, values) = (self.curve.keys.times, self.curve.keys.values);
         // (The first key after the start has no key inside, so it fits.)
         farthest_fitting(start.segment, times.len() - 1, |e| {
-            self.fits(start, written(key(values, e)), times[e], e)
+            self.fits(start, written(element(values, e)), times[e], e)
         })
     }
 
@@ -378,8 +372,8 @@ impl<'c, 'a, const D: usize> Search<'c, 'a, D> {
         let (tg, tn) = (times[good], times[good + 1]);
         let a = start.value;
         let rotation = self.path == TargetPath::Rotation;
-        let mut p: [f64; D] = key(values, good);
-        let mut q: [f64; D] = key(values, good + 1);
+        let mut p: [f64; D] = element(values, good);
+        let mut q: [f64; D] = element(values, good + 1);
         // Slerp's shorter ways round: from the start to the segment, along the segment.
         if rotation && dot(&a, &p) < 0.0 {
             p = p.map(|x| -x);
@@ -551,25 +545,13 @@ fn lower_end(a: f64, b: f64, c: f64, (past, known): (f64, f64)) -> Option<f64> {
 mod tests {
     use super::*;
     use crate::curve::{Keys, Shape, Space};
-
-    /// A small deterministic generator in [0, 1).
-    struct Numbers(u64);
-
-    impl Numbers {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::rng::SplitMix64;
 
     #[test]
     fn the_lower_end_bounds_the_interval_around_the_known_point() {
-        let mut n = Numbers(7);
+        let mut n = SplitMix64::new(7);
         for _ in 0..20_000 {
-            let mut r = || 4.0 * n.next() - 2.0;
+            let mut r = || 4.0 * n.next_f64() - 2.0;
             let (a, b, c) = (r(), r(), r());
             let (past, known) = (r().min(0.0) - 0.1, r().max(0.0) + 0.1);
             let g = |x: f64| a * x * x + b * x + c;
@@ -678,13 +660,13 @@ mod tests {
     /// `n` keys at jittered times.
     fn hard_curves(path: TargetPath, n: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
         let dim = if path == TargetPath::Rotation { 4 } else { 3 };
-        let mut r = Numbers(seed);
+        let mut r = SplitMix64::new(seed);
         let times: Vec<f64> = {
             let mut t = 0.0;
             (0..n)
                 .map(|_| {
                     let now = f64::from(t as f32);
-                    t += 1.0 / 30.0 * (0.7 + 0.6 * r.next());
+                    t += 1.0 / 30.0 * (0.7 + 0.6 * r.next_f64());
                     now
                 })
                 .collect()
@@ -699,14 +681,14 @@ mod tests {
                     // Fast turns: the velocity redrawn every few keys.
                     0 => {
                         if k % 5 == 0 {
-                            velocity = (0..3).map(|_| r.next() - 0.5).collect();
+                            velocity = (0..3).map(|_| r.next_f64() - 0.5).collect();
                         }
                         for (x, v) in x.iter_mut().zip(&velocity) {
                             *x += 0.3 * v;
                         }
                     }
                     // Near-constant noise.
-                    1 => x = (0..3).map(|_| 1e-4 * (r.next() - 0.5)).collect(),
+                    1 => x = (0..3).map(|_| 1e-4 * (r.next_f64() - 0.5)).collect(),
                     // A long straight run in time, a bend, then another.
                     _ => {
                         let (t, bend) = (times[k], times[n / 2]);

@@ -971,7 +971,10 @@ fn chosen_times(
         // their value bytes); else keys chosen in 16 bits, or in floats and written so,
         // the lighter that meets the tolerance (the first, at equal bytes), or else the
         // nearest.
-        let (float_times, float_error) = float_keys(Some((first.clone(), first_plain.clone())));
+        // (The candidates copied only where the float choice takes them: keys on a line
+        // have none.)
+        let candidates = (!on_line).then(|| (first.clone(), first_plain.clone()));
+        let (float_times, float_error) = float_keys(candidates);
         let rounded_error = measured_error(curve, &track, &float_times, true, tolerance);
         if rounded_error.max <= tolerance {
             return Ok(ChosenKeys {
